@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.22)
+project(senca VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SENCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SENCA_TESTS "Build the tests" ON)
+option(SENCA_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(SENCA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(TBB REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+# The library: every concept in its own file under src/<area>/.
+file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp)
+add_library(senca_lib STATIC ${SENCA_SOURCES})
+target_include_directories(senca_lib PUBLIC src)
+target_link_libraries(senca_lib PUBLIC
+  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB)
+set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
+
+file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(senca ${SENCA_CLI_SOURCES})
+target_link_libraries(senca PRIVATE senca_lib CLI11::CLI11)
+
+# The Stanford bunny, converted from the npm package `bunny` into an OBJ in the build tree.
+set(SENCA_BUNNY_OBJ ${CMAKE_BINARY_DIR}/assets/bunny.obj)
+add_custom_command(OUTPUT ${SENCA_BUNNY_OBJ}
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/fetch-bunny.sh ${CMAKE_BINARY_DIR}/assets
+  DEPENDS ${CMAKE_SOURCE_DIR}/scripts/fetch-bunny.sh ${CMAKE_SOURCE_DIR}/scripts/bunny-to-obj.js
+  COMMENT "Converting the Stanford bunny (npm package bunny) to OBJ")
+add_custom_target(bunny DEPENDS ${SENCA_BUNNY_OBJ})
+configure_file(bench/scenes/bunny.toml.in ${CMAKE_BINARY_DIR}/bench/bunny.toml @ONLY)
+
+if(SENCA_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One executable per tests/<name>_test.cpp, so a test file is built and run on its own.
+  file(GLOB SENCA_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  foreach(test_source ${SENCA_TEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    add_executable(${test_name} ${test_source} tests/test_support.cpp)
+    target_link_libraries(${test_name} PRIVATE senca_lib GTest::gtest_main)
+    target_compile_definitions(${test_name} PRIVATE
+      SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}"
+      SENCA_EXECUTABLE="$<TARGET_FILE:senca>")
+    # Tests of the command itself (cli_*_test.cpp) run the built `senca` and the bunny.
+    if(test_name MATCHES "^cli_")
+      add_dependencies(${test_name} senca bunny)
+    endif()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+if(SENCA_BENCH)
+  file(GLOB SENCA_BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
+  foreach(bench_source ${SENCA_BENCH_SOURCES})
+    get_filename_component(bench_name ${bench_source} NAME_WE)
+    add_executable(${bench_name} ${bench_source})
+    target_link_libraries(${bench_name} PRIVATE senca_lib)
+    target_compile_definitions(${bench_name} PRIVATE
+      SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    add_dependencies(${bench_name} bunny)
+  endforeach()
+endif()

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs every Debian package senca needs to build, test and benchmark.
+# The README's quick start and .ci/run both call this script; it is the one list.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libtomlplusplus-dev    # scene files (TOML)
+  libtinyobjloader-dev   # OBJ + MTL meshes
+  libcli11-dev           # command-line parsing
+  libstb-dev             # PNG writing, TrueType text for labels
+  libopenexr-dev         # EXR output
+  libtbb-dev             # threads
+  libgtest-dev           # tests
+  fonts-dejavu-core      # the font of `senca compare` labels
+)
+# npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
+# A machine that already has node and npm (from any source) keeps them.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi

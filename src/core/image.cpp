@@ -1,0 +1,10 @@
+#include "core/image.h"
+
+namespace senca {
+
+uint8_t encode_8bit(float linear, OutputEncoding encoding) {
+    float v = encoding == OutputEncoding::Srgb ? linear_to_srgb(linear) : clamp01(linear);
+    return static_cast<uint8_t>(v * 255.0f + 0.5f);
+}
+
+}  // namespace senca

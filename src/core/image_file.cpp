@@ -1,0 +1,138 @@
+#include "core/image_file.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <stb/stb_image.h>
+#include <stb/stb_image_write.h>
+
+#include "core/error.h"
+
+namespace senca {
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext;
+}
+
+std::vector<uint8_t> encode_rgb8(const Image& image, OutputEncoding encoding) {
+    std::vector<uint8_t> bytes(image.pixels.size() * 3);
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) bytes[3 * i + c] = encode_8bit(image.pixels[i][c], encoding);
+    return bytes;
+}
+
+void write_png(const std::string& path, const Image& image, OutputEncoding encoding) {
+    std::vector<uint8_t> bytes = encode_rgb8(image, encoding);
+    if (!stbi_write_png(path.c_str(), image.width, image.height, 3, bytes.data(), image.width * 3))
+        throw RenderError(path + ": cannot write PNG file");
+}
+
+void write_ppm(const std::string& path, const Image& image, OutputEncoding encoding) {
+    std::vector<uint8_t> bytes = encode_rgb8(image, encoding);
+    std::ofstream out(path, std::ios::binary);
+    out << "P6\n" << image.width << " " << image.height << "\n255\n";
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!out) throw RenderError(path + ": cannot write PPM file");
+}
+
+void write_exr(const std::string& path, const Image& image) {
+    try {
+        Imf::Header header(image.width, image.height);
+        const char* names[3] = {"R", "G", "B"};
+        for (const char* name : names) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+        Imf::OutputFile file(path.c_str(), header);
+        Imf::FrameBuffer frame;
+        char* base = const_cast<char*>(reinterpret_cast<const char*>(image.pixels.data()));
+        for (int c = 0; c < 3; ++c)
+            frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Color),
+                                              sizeof(Color) * size_t(image.width)));
+        file.setFrameBuffer(frame);
+        file.writePixels(image.height);
+    } catch (const std::exception& e) {
+        throw RenderError(path + ": cannot write EXR file: " + e.what());
+    }
+}
+
+Image read_exr(const std::string& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        Imath::Box2i window = file.header().dataWindow();
+        int w = window.max.x - window.min.x + 1, h = window.max.y - window.min.y + 1;
+        Image image(w, h);
+        Imf::FrameBuffer frame;
+        char* base = reinterpret_cast<char*>(image.pixels.data()) -
+                     (size_t(window.min.x) + size_t(window.min.y) * size_t(w)) * sizeof(Color);
+        const char* names[3] = {"R", "G", "B"};
+        for (int c = 0; c < 3; ++c)
+            frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Color),
+                                              sizeof(Color) * size_t(w)));
+        file.setFrameBuffer(frame);
+        file.readPixels(window.min.y, window.max.y);
+        return image;
+    } catch (const std::exception& e) {
+        throw InputError(path, 0, std::string("cannot read EXR file: ") + e.what());
+    }
+}
+
+}  // namespace
+
+ImageFormat image_format_for(const std::string& path) {
+    std::string ext = lower_extension(path);
+    if (ext == ".png") return ImageFormat::Png;
+    if (ext == ".ppm") return ImageFormat::Ppm;
+    if (ext == ".exr") return ImageFormat::Exr;
+    throw InputError(path, 0, "unknown output format '" + ext + "' (use .png, .ppm or .exr)");
+}
+
+void write_image(const std::string& path, const Image& image, OutputEncoding encoding) {
+    ImageFormat format = image_format_for(path);
+    // A unique temporary name in the same folder, so the final rename is atomic.
+    static std::atomic<int> counter{0};
+    std::string temporary = path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+    try {
+        switch (format) {
+            case ImageFormat::Png: write_png(temporary, image, encoding); break;
+            case ImageFormat::Ppm: write_ppm(temporary, image, encoding); break;
+            case ImageFormat::Exr: write_exr(temporary, image); break;
+        }
+        std::error_code ec;
+        std::filesystem::rename(temporary, path, ec);
+        if (ec) throw RenderError(path + ": cannot write file: " + ec.message());
+    } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(temporary, ec);
+        throw;
+    }
+}
+
+Image read_image(const std::string& path, OutputEncoding encoding) {
+    if (image_format_for(path) == ImageFormat::Exr) return read_exr(path);
+    int w = 0, h = 0, channels = 0;
+    uint8_t* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+    if (!data) throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    Image image(w, h);
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = data[3 * i + c] / 255.0f;
+            image.pixels[i][c] = encoding == OutputEncoding::Srgb ? srgb_to_linear(v) : v;
+        }
+    stbi_image_free(data);
+    return image;
+}
+
+}  // namespace senca

@@ -1,0 +1,69 @@
+// Triangle coverage by edge functions (Pineda 1988) on a 1/256-pixel grid, with the top-left rule.
+#pragma once
+
+#include <cstdint>
+
+#include "raster/sample_pattern.h"
+
+namespace senca {
+
+// A triangle on screen in 1/256-pixel units, y down, with positive area:
+// E_2(v_2) = (x1 - x0)(y2 - y0) - (y1 - y0)(x2 - x0) > 0.
+struct EdgeFunctions {
+    // Edge k runs from vertex k+1 to vertex k+2; E_k(p) = A_k p.x + B_k p.y + C_k is twice the
+    // area of (edge, p), positive inside, and E_k / area is the barycentric weight of vertex k.
+    int64_t A[3], B[3], C[3];
+    // -1 for edges that are not top or left: a sample exactly on such an edge is outside,
+    // so two triangles sharing an edge draw each sample on it exactly once.
+    int64_t bias[3];
+    int64_t area;
+
+    EdgeFunctions(const int32_t x[3], const int32_t y[3]) {
+        for (int k = 0; k < 3; ++k) {
+            int a = (k + 1) % 3, b = (k + 2) % 3;
+            int64_t dx = int64_t(x[b]) - x[a], dy = int64_t(y[b]) - y[a];
+            A[k] = -dy;
+            B[k] = dx;
+            C[k] = -(A[k] * x[a] + B[k] * y[a]);
+            // With y down and positive area, a top edge runs exactly rightward and a left edge upward.
+            bool top_left = dy < 0 || (dy == 0 && dx > 0);
+            bias[k] = top_left ? 0 : -1;
+        }
+        area = C[0] + A[0] * x[0] + B[0] * y[0];
+    }
+
+    int64_t at(int k, int64_t px, int64_t py) const { return A[k] * px + B[k] * py + C[k]; }
+};
+
+// Twice the signed area in 1/256-pixel units; negative for a triangle that is counter-clockwise
+// in normalised device coordinates (y up), i.e. front-facing by OpenGL's default GL_CCW.
+inline int64_t signed_area(const int32_t x[3], const int32_t y[3]) {
+    return int64_t(x[1] - x[0]) * (y[2] - y[0]) - int64_t(y[1] - y[0]) * (x[2] - x[0]);
+}
+
+// Calls covered(px, py, sample, e0, e1, e2) for every sample of pixels [x0, x1] x [y0, y1]
+// inside the triangle, with the unbiased edge values (the barycentric weights times area).
+template <class Covered>
+inline void for_each_covered_sample(const EdgeFunctions& edges, const SamplePattern& pattern, int x0, int x1, int y0,
+                                    int y1, Covered&& covered) {
+    const int samples = pattern.count;
+    int64_t offset[3][16];  // edge value of sample i relative to its pixel's corner, bias included
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < samples; ++i)
+            offset[k][i] = edges.A[k] * pattern.offsets[i].x + edges.B[k] * pattern.offsets[i].y + edges.bias[k];
+    for (int py = y0; py <= y1; ++py) {
+        int64_t row[3];
+        for (int k = 0; k < 3; ++k)
+            row[k] = edges.at(k, int64_t(x0) << kSubpixelBits, int64_t(py) << kSubpixelBits);
+        for (int px = x0; px <= x1; ++px) {
+            for (int i = 0; i < samples; ++i) {
+                int64_t e0 = row[0] + offset[0][i], e1 = row[1] + offset[1][i], e2 = row[2] + offset[2][i];
+                if ((e0 | e1 | e2) < 0) continue;  // outside some edge
+                covered(px, py, i, e0 - edges.bias[0], e1 - edges.bias[1], e2 - edges.bias[2]);
+            }
+            for (int k = 0; k < 3; ++k) row[k] += edges.A[k] << kSubpixelBits;
+        }
+    }
+}
+
+}  // namespace senca

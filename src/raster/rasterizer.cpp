@@ -1,0 +1,460 @@
+#include "raster/rasterizer.h"
+
+#include <atomic>
+#include <unordered_map>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/error.h"
+#include "raster/clip.h"
+#include "raster/edge_functions.h"
+#include "raster/sample_pattern.h"
+#include "shading/fog.h"
+#include "shading/lighting.h"
+
+namespace senca {
+
+namespace {
+
+constexpr int kTileSize = 64;
+constexpr uint32_t kNoTriangle = 0xffffffffu;
+// Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
+// every tile's triangle order, is the same whatever the thread count.
+constexpr size_t kChunkTriangles = 16384;
+// A visible sample remembers its triangle as (chunk << kLocalBits) | index in the chunk;
+// clipping makes at most kMaxClipVertices - 2 triangles of one, so a chunk stays below 2^17.
+constexpr int kLocalBits = 17;
+static_assert(kChunkTriangles * (kMaxClipVertices - 2) < (size_t(1) << kLocalBits));
+constexpr size_t kMaxTriangles = (size_t(1) << (32 - kLocalBits)) * kChunkTriangles - 1;
+
+// Screen coordinates stay within +-kGuardBandPixels of the viewport, so snapped positions
+// fit 24 bits and edge functions (products of two differences) fit comfortably in int64.
+constexpr float kGuardBandPixels = 8192.0f;
+
+// Outcode bits: outside one of the six view-volume planes.
+enum : uint8_t { kLeft = 1, kRight = 2, kBottom = 4, kTop = 8, kNear = 16, kFar = 32 };
+
+// A vertex projected to the screen: valid only when its clip position needed no clipping.
+struct ScreenVertex {
+    int32_t x, y;  // position in 1/256 pixel, y down
+    float z;       // window depth in [0, 1]
+    float inv_w;   // 1 / w_clip, for perspective-correct interpolation
+};
+
+// Everything the raster and shade stages need of one triangle on screen.
+struct TriangleSetup {
+    int32_t x[3], y[3];
+    float z[3];
+    float inv_w[3];
+    float inv_area;  // 1 / (twice the signed area), area in (1/256 pixel)^2
+    uint32_t source;  // the mesh triangle it came from
+    int32_t clipped;  // index into the chunk's barycentric table, or -1 when not clipped
+    bool swapped;     // vertices 1 and 2 were exchanged to make the area positive
+    bool front;       // counter-clockwise in normalised device coordinates (OpenGL's GL_CCW)
+    int32_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
+};
+
+// The triangles that one chunk of the mesh produced, sorted by tile.
+struct Chunk {
+    std::vector<TriangleSetup> setups;
+    std::vector<std::array<Vec3, 3>> clipped_bary;  // source barycentrics of clipped vertices
+    std::vector<uint32_t> tile_offsets;             // tile t's setups are tile_items[off[t]..off[t+1])
+    std::vector<uint32_t> tile_items;
+};
+
+struct TileBuffers {
+    std::vector<float> depth;
+    std::vector<uint32_t> triangle;
+};
+
+}  // namespace
+
+Rasterizer::Rasterizer(const Scene& scene) : scene_(scene) {
+    const Mesh& mesh = scene.mesh;
+    if (!mesh.has_normals() && mesh.vertex_count() > 0) throw RenderError("mesh has no vertex normals");
+    if (mesh.triangle_count() > kMaxTriangles)
+        throw RenderError("too many triangles (" + std::to_string(mesh.triangle_count()) + "; at most " +
+                          std::to_string(kMaxTriangles) + ")");
+    positions_ = mesh.positions;
+    normals_ = mesh.normals;
+    indices_ = mesh.indices;
+    vertex_material_.assign(mesh.vertex_count(), kNoTriangle);
+    // Split vertices shared by triangles of different materials.
+    std::unordered_map<uint64_t, uint32_t> copies;
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        uint32_t material = mesh.material_ids[t];
+        for (int k = 0; k < 3; ++k) {
+            uint32_t& v = indices_[3 * t + k];
+            if (vertex_material_[v] == kNoTriangle) vertex_material_[v] = material;
+            if (vertex_material_[v] == material) continue;
+            uint64_t key = (uint64_t(v) << 32) | material;
+            auto [it, inserted] = copies.try_emplace(key, uint32_t(positions_.size()));
+            if (inserted) {
+                positions_.push_back(positions_[v]);
+                normals_.push_back(normals_[v]);
+                vertex_material_.push_back(material);
+            }
+            v = it->second;
+        }
+    }
+}
+
+Rasterizer::~Rasterizer() = default;
+
+RenderOutput Rasterizer::render(const RenderOptions& options) const {
+    const Scene& scene = scene_;
+    const int width = scene.output.width, height = scene.output.height;
+    if (width <= 0 || height <= 0) throw RenderError("image size must be positive");
+    const SamplePattern pattern = sample_pattern(scene.output.samples);
+    const int samples = pattern.count;
+    const ShadingSettings& shading = scene.shading;
+    const ShadingMethod method = shading.method;
+    const bool two_sided = shading.two_sided;
+    const bool perspective_correct = shading.interpolation == Interpolation::Perspective;
+    const bool passes = options.passes;
+
+    const LightingModel lighting(scene);
+    const FogModel fog(scene.fog, scene.camera);
+    const Mat4 view_projection =
+        scene.camera.projection_matrix(float(width) / float(height)) * scene.camera.view();
+
+    const size_t vertex_count = positions_.size();
+    const size_t triangle_count = indices_.size() / 3;
+    const int tiles_x = (width + kTileSize - 1) / kTileSize;
+    const int tiles_y = (height + kTileSize - 1) / kTileSize;
+    const int tile_count = tiles_x * tiles_y;
+    const size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
+
+    // Guard-band planes: x/w within +-guard_x keeps screen x within the band.
+    const float guard_x = 1.0f + 2.0f * kGuardBandPixels / float(width);
+    const float guard_y = 1.0f + 2.0f * kGuardBandPixels / float(height);
+    const ClipPlane near_plane{0, 0, 1, 1}, far_plane{0, 0, -1, 1};
+    const ClipPlane guard_planes[4] = {{1, 0, 0, guard_x}, {-1, 0, 0, guard_x}, {0, 1, 0, guard_y}, {0, -1, 0, guard_y}};
+
+    std::vector<Vec4> clip(vertex_count);
+    std::vector<ScreenVertex> screen(vertex_count);
+    std::vector<uint8_t> outcode(vertex_count);
+    std::vector<uint8_t> needs_clip(vertex_count);  // outside near, far or the guard band
+    // Gouraud: the lit (and in classic mode clamped) colour of each vertex, front and back.
+    std::vector<Color> vertex_color[2];
+    std::vector<LightingTerms> vertex_terms[2];
+    // Flat: one colour per mesh triangle.
+    std::vector<Color> flat_color;
+    std::vector<LightingTerms> flat_terms;
+    const int sides = two_sided ? 2 : 1;
+    if (method == ShadingMethod::Gouraud)
+        for (int side = 0; side < sides; ++side) {
+            vertex_color[side].resize(vertex_count);
+            if (passes) vertex_terms[side].resize(vertex_count);
+        }
+    if (method == ShadingMethod::Flat) {
+        flat_color.resize(triangle_count);
+        if (passes) flat_terms.resize(triangle_count);
+    }
+    std::vector<Chunk> chunks(chunk_count);
+
+    RenderOutput output;
+    output.color = Image(width, height);
+    if (passes) output.ambient = output.diffuse = output.specular = output.emission = Image(width, height);
+
+    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        // ---- Vertex stage ----
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t v = r.begin(); v != r.end(); ++v) {
+                Vec4 c = view_projection * Vec4(positions_[v], 1.0f);
+                clip[v] = c;
+                uint8_t code = 0;
+                if (c.x < -c.w) code |= kLeft;
+                if (c.x > c.w) code |= kRight;
+                if (c.y < -c.w) code |= kBottom;
+                if (c.y > c.w) code |= kTop;
+                if (c.z < -c.w) code |= kNear;
+                if (c.z > c.w) code |= kFar;
+                outcode[v] = code;
+                bool outside_band = std::fabs(c.x) > guard_x * c.w || std::fabs(c.y) > guard_y * c.w;
+                needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
+                if (!needs_clip[v]) {
+                    float inv_w = 1.0f / c.w;
+                    // Viewport transform (glViewport over the whole image, y flipped so row 0 is the top).
+                    float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
+                    float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
+                    screen[v] = {int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
+                                 (c.z * inv_w) * 0.5f + 0.5f, inv_w};
+                }
+                if (method == ShadingMethod::Gouraud) {
+                    const Material& material = scene.materials[vertex_material_[v]];
+                    for (int side = 0; side < sides; ++side) {
+                        Vec3 n = side == 0 ? normals_[v] : -normals_[v];
+                        LightingTerms terms = lighting.evaluate(positions_[v], n, material);
+                        vertex_color[side][v] = lighting.finish(terms);  // clamped at the vertex, as OpenGL
+                        if (passes) vertex_terms[side][v] = terms;
+                    }
+                }
+            }
+        });
+
+        // ---- Setup and binning stage ----
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t c = r.begin(); c != r.end(); ++c) {
+                Chunk& chunk = chunks[c];
+                size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count, t_begin + kChunkTriangles);
+                std::vector<uint32_t> tile_counts(tile_count + 1, 0);
+
+                auto flat_shade = [&](size_t t, bool front) {
+                    const Material& material = scene.materials[scene.mesh.material_ids[t]];
+                    const uint32_t* tri = &indices_[3 * t];
+                    Vec3 p, n;
+                    if (shading.flat == FlatSource::ProvokingVertex) {
+                        p = positions_[tri[2]];  // OpenGL's provoking vertex: the last one
+                        n = normals_[tri[2]];
+                    } else {
+                        const Vec3 &a = positions_[tri[0]], &b = positions_[tri[1]], &d = positions_[tri[2]];
+                        p = (a + b + d) * (1.0f / 3.0f);
+                        n = normalize(cross(b - a, d - a));
+                    }
+                    if (two_sided && !front) n = -n;
+                    LightingTerms terms = lighting.evaluate(p, n, material);
+                    flat_color[t] = lighting.finish(terms);
+                    if (passes) flat_terms[t] = terms;
+                };
+
+                // Emits one screen triangle; bary is null for an unclipped triangle.
+                auto emit = [&](size_t t, const ScreenVertex& a, ScreenVertex b, ScreenVertex d,
+                                const Vec3* bary, bool& flat_done) {
+                    const int32_t xs[3] = {a.x, b.x, d.x}, ys[3] = {a.y, b.y, d.y};
+                    int64_t area = signed_area(xs, ys);
+                    if (area == 0) return;  // degenerate on screen: covers no sample
+                    bool front = area < 0;  // counter-clockwise with y up is clockwise with y down
+                    if (shading.cull == Culling::Back && !front) return;
+                    if (shading.cull == Culling::Front && front) return;
+                    std::array<Vec3, 3> b3;
+                    if (bary) b3 = {bary[0], bary[1], bary[2]};
+                    bool swapped = false;
+                    if (area < 0) {
+                        std::swap(b, d);
+                        if (bary) std::swap(b3[1], b3[2]);
+                        area = -area;
+                        swapped = true;
+                    }
+                    TriangleSetup s;
+                    const ScreenVertex* v[3] = {&a, &b, &d};
+                    int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
+                    for (int k = 0; k < 3; ++k) {
+                        s.x[k] = v[k]->x;
+                        s.y[k] = v[k]->y;
+                        s.z[k] = v[k]->z;
+                        s.inv_w[k] = v[k]->inv_w;
+                        min_x = std::min(min_x, s.x[k]);
+                        max_x = std::max(max_x, s.x[k]);
+                        min_y = std::min(min_y, s.y[k]);
+                        max_y = std::max(max_y, s.y[k]);
+                    }
+                    // Pixels whose sample points the triangle can cover (arithmetic shift = floor).
+                    s.px0 = std::max(0, min_x >> kSubpixelBits);
+                    s.py0 = std::max(0, min_y >> kSubpixelBits);
+                    s.px1 = std::min(width - 1, max_x >> kSubpixelBits);
+                    s.py1 = std::min(height - 1, max_y >> kSubpixelBits);
+                    if (s.px0 > s.px1 || s.py0 > s.py1) return;
+                    s.inv_area = float(1.0 / double(area));
+                    s.source = uint32_t(t);
+                    s.swapped = swapped;
+                    s.front = front;
+                    s.clipped = -1;
+                    if (bary) {
+                        s.clipped = int32_t(chunk.clipped_bary.size());
+                        chunk.clipped_bary.push_back(b3);
+                    }
+                    if (method == ShadingMethod::Flat && !flat_done) {
+                        flat_shade(t, front);
+                        flat_done = true;
+                    }
+                    for (int ty = s.py0 / kTileSize; ty <= s.py1 / kTileSize; ++ty)
+                        for (int tx = s.px0 / kTileSize; tx <= s.px1 / kTileSize; ++tx) ++tile_counts[ty * tiles_x + tx];
+                    chunk.setups.push_back(s);
+                };
+
+                auto project = [&](const Vec4& c) {
+                    float inv_w = 1.0f / c.w;
+                    float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
+                    float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
+                    return ScreenVertex{int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
+                                        (c.z * inv_w) * 0.5f + 0.5f, inv_w};
+                };
+
+                for (size_t t = t_begin; t < t_end; ++t) {
+                    const uint32_t* tri = &indices_[3 * t];
+                    if (outcode[tri[0]] & outcode[tri[1]] & outcode[tri[2]]) continue;  // all outside one plane
+                    bool flat_done = false;
+                    if (!(needs_clip[tri[0]] | needs_clip[tri[1]] | needs_clip[tri[2]])) {
+                        emit(t, screen[tri[0]], screen[tri[1]], screen[tri[2]], nullptr, flat_done);
+                        continue;
+                    }
+                    ClipPlane planes[kMaxClipPlanes] = {near_plane, far_plane, guard_planes[0], guard_planes[1],
+                                                        guard_planes[2], guard_planes[3]};
+                    ClipVertex polygon[kMaxClipVertices];
+                    int n = clip_triangle(clip[tri[0]], clip[tri[1]], clip[tri[2]], planes, kMaxClipPlanes, polygon);
+                    if (n < 3) continue;
+                    ScreenVertex projected[kMaxClipVertices];
+                    for (int k = 0; k < n; ++k) projected[k] = project(polygon[k].position);
+                    for (int k = 1; k + 1 < n; ++k) {
+                        Vec3 bary[3] = {polygon[0].source_bary, polygon[k].source_bary, polygon[k + 1].source_bary};
+                        emit(t, projected[0], projected[k], projected[k + 1], bary, flat_done);
+                    }
+                }
+
+                // Counting sort of the setups by tile, keeping submission order within a tile.
+                chunk.tile_offsets.assign(tile_count + 1, 0);
+                for (int i = 0; i < tile_count; ++i) chunk.tile_offsets[i + 1] = chunk.tile_offsets[i] + tile_counts[i];
+                chunk.tile_items.resize(chunk.tile_offsets[tile_count]);
+                std::vector<uint32_t> cursor(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1);
+                for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
+                    const TriangleSetup& s = chunk.setups[i];
+                    for (int ty = s.py0 / kTileSize; ty <= s.py1 / kTileSize; ++ty)
+                        for (int tx = s.px0 / kTileSize; tx <= s.px1 / kTileSize; ++tx)
+                            chunk.tile_items[cursor[ty * tiles_x + tx]++] = i;
+                }
+            }
+        });
+
+        // ---- Raster, shade and resolve stages, one tile at a time ----
+        tbb::enumerable_thread_specific<TileBuffers> buffers([&] {
+            TileBuffers b;
+            b.depth.resize(size_t(kTileSize) * kTileSize * samples);
+            b.triangle.resize(size_t(kTileSize) * kTileSize * samples);
+            return b;
+        });
+        std::atomic<int> tiles_done{0};
+        const Color background = scene.output.background;
+
+        tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& r) {
+            TileBuffers& buffer = buffers.local();
+            for (int tile = r.begin(); tile != r.end(); ++tile) {
+                const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
+                const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
+                const int tile_y1 = std::min(height, tile_y0 + kTileSize) - 1;
+                std::fill(buffer.depth.begin(), buffer.depth.end(), 1.0f);  // glClearDepth(1), GL_LESS
+                std::fill(buffer.triangle.begin(), buffer.triangle.end(), kNoTriangle);
+
+                // Raster: coverage and depth of every triangle binned here, in submission order.
+                for (size_t c = 0; c < chunk_count; ++c) {
+                    const Chunk& chunk = chunks[c];
+                    for (uint32_t item = chunk.tile_offsets[tile]; item < chunk.tile_offsets[tile + 1]; ++item) {
+                        uint32_t local = chunk.tile_items[item];
+                        const TriangleSetup& s = chunk.setups[local];
+                        const uint32_t id = uint32_t(c << kLocalBits) | local;
+                        const EdgeFunctions edges(s.x, s.y);
+                        const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
+                        const int x0 = std::max(s.px0, tile_x0), x1 = std::min(s.px1, tile_x1);
+                        const int y0 = std::max(s.py0, tile_y0), y1 = std::min(s.py1, tile_y1);
+                        for_each_covered_sample(edges, pattern, x0, x1, y0, y1,
+                                                [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
+                                                    size_t at = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples + i;
+                                                    float z = s.z[0] + float(e1) * dz1 + float(e2) * dz2;
+                                                    if (z < buffer.depth[at]) {
+                                                        buffer.depth[at] = z;
+                                                        buffer.triangle[at] = id;
+                                                    }
+                                                });
+                    }
+                }
+
+                // Shade every visible sample and resolve each pixel to the mean of its samples.
+                const float inv_samples = 1.0f / float(samples);
+                for (int py = tile_y0; py <= tile_y1; ++py) {
+                    for (int px = tile_x0; px <= tile_x1; ++px) {
+                        size_t base = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples;
+                        Color sum;
+                        LightingTerms terms_sum;
+                        for (int i = 0; i < samples; ++i) {
+                            uint32_t id = buffer.triangle[base + i];
+                            if (id == kNoTriangle) {
+                                sum += background;
+                                continue;
+                            }
+                            const Chunk& chunk = chunks[id >> kLocalBits];
+                            const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
+                            // Screen-space barycentrics of the sample.
+                            int64_t sx = (int64_t(px) << kSubpixelBits) + pattern.offsets[i].x;
+                            int64_t sy = (int64_t(py) << kSubpixelBits) + pattern.offsets[i].y;
+                            const EdgeFunctions edges(s.x, s.y);
+                            float b[3];
+                            for (int k = 0; k < 3; ++k) b[k] = float(edges.at(k, sx, sy)) * s.inv_area;
+                            // Perspective-correct: interpolate b/w and renormalise (attributes are
+                            // linear in clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
+                            if (perspective_correct) {
+                                float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+                                float inv = 1.0f / (q0 + q1 + q2);
+                                b[0] = q0 * inv;
+                                b[1] = q1 * inv;
+                                b[2] = q2 * inv;
+                            }
+                            // Weights of the mesh triangle's own vertices.
+                            Vec3 lambda;
+                            if (s.clipped >= 0) {
+                                const auto& cb = chunk.clipped_bary[s.clipped];
+                                lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
+                            } else if (s.swapped) {
+                                lambda = {b[0], b[2], b[1]};
+                            } else {
+                                lambda = {b[0], b[1], b[2]};
+                            }
+                            const uint32_t t = s.source;
+                            const uint32_t* tri = &indices_[3 * t];
+                            const bool back = two_sided && !s.front;
+                            Vec3 p = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
+                                     positions_[tri[2]] * lambda.z;
+                            Color color;
+                            LightingTerms terms;
+                            if (method == ShadingMethod::Phong) {
+                                Vec3 n = normalize(normals_[tri[0]] * lambda.x + normals_[tri[1]] * lambda.y +
+                                                   normals_[tri[2]] * lambda.z);
+                                if (back) n = -n;
+                                terms = lighting.evaluate(p, n, scene.materials[scene.mesh.material_ids[t]]);
+                                color = lighting.finish(terms);
+                            } else if (method == ShadingMethod::Gouraud) {
+                                int side = back ? 1 : 0;
+                                const auto& vc = vertex_color[side];
+                                color = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
+                                if (passes) {
+                                    const auto& vt = vertex_terms[side];
+                                    auto mix = [&](Color LightingTerms::*part) {
+                                        return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y +
+                                               vt[tri[2]].*part * lambda.z;
+                                    };
+                                    terms = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
+                                             mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
+                                }
+                            } else {
+                                color = flat_color[t];
+                                if (passes) terms = flat_terms[t];
+                            }
+                            sum += fog.apply(color, p);
+                            if (passes) {
+                                terms_sum.emission += terms.emission;
+                                terms_sum.ambient += terms.ambient;
+                                terms_sum.diffuse += terms.diffuse;
+                                terms_sum.specular += terms.specular;
+                            }
+                        }
+                        output.color.at(px, py) = sum * inv_samples;
+                        if (passes) {
+                            output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
+                            output.diffuse.at(px, py) = terms_sum.diffuse * inv_samples;
+                            output.specular.at(px, py) = terms_sum.specular * inv_samples;
+                            output.emission.at(px, py) = terms_sum.emission * inv_samples;
+                        }
+                    }
+                }
+                int done = ++tiles_done;
+                if (options.progress) options.progress(float(done) / float(tile_count));
+            }
+        });
+    });
+    return output;
+}
+
+}  // namespace senca

@@ -1,0 +1,56 @@
+// The scan-conversion renderer: flat, Gouraud and Phong shading of a Scene.
+//
+// Stages (llvmpipe's shape, each a narrow interface):
+//   vertex   clip-space positions; Gouraud: the lighting model at every vertex
+//   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
+//            flat: the lighting model once per triangle; binning into 64x64 tiles
+//   raster   per tile, in submission order: coverage by edge functions with the top-left
+//            rule, depth test; the tile keeps the nearest triangle of every sample
+//   shade    per visible sample: interpolate, Phong: the lighting model per sample; fog
+//   resolve  average the samples of each pixel
+// Tiles are the unit of parallel work; the result does not depend on the thread count.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "core/image.h"
+#include "scene/scene.h"
+
+namespace senca {
+
+struct RenderOptions {
+    int threads = 0;      // 0: one per core
+    bool passes = false;  // also produce the ambient, diffuse, specular and emission images
+    // Called from worker threads with the fraction of tiles done; must be thread-safe.
+    std::function<void(float)> progress;
+};
+
+struct RenderOutput {
+    Image color;  // linear, fogged, the background where nothing was drawn
+    // With RenderOptions::passes: the lighting terms alone, unclamped and unfogged.
+    Image ambient, diffuse, specular, emission;
+};
+
+class Rasterizer {
+public:
+    // Prepares what depends only on the scene (it must outlive the Rasterizer).
+    explicit Rasterizer(const Scene& scene);
+    ~Rasterizer();
+    Rasterizer(const Rasterizer&) = delete;
+    Rasterizer& operator=(const Rasterizer&) = delete;
+
+    // Renders one frame.
+    RenderOutput render(const RenderOptions& options) const;
+
+private:
+    const Scene& scene_;
+    // The scene's mesh with vertices split where triangles of different materials meet,
+    // so a vertex lit once per frame (Gouraud) has exactly one material.
+    std::vector<Vec3> positions_;
+    std::vector<Vec3> normals_;
+    std::vector<uint32_t> vertex_material_;
+    std::vector<uint32_t> indices_;
+};
+
+}  // namespace senca

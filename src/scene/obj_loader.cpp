@@ -1,0 +1,289 @@
+#include "scene/obj_loader.h"
+
+#include <tiny_obj_loader.h>
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+
+#include "core/error.h"
+
+namespace senca {
+
+Material default_material() {
+    Material m;
+    m.name = "default";
+    m.ambient = {0.2f, 0.2f, 0.2f};
+    m.diffuse = {0.6f, 0.6f, 0.6f};
+    m.specular = {0.4f, 0.4f, 0.4f};
+    m.shininess = 32.0f;
+    return m;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_whole_file(const std::string& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open file (no such file)");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "cannot open file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InputError(path, 0, "cannot read file");
+    return text.str();
+}
+
+// One line of an OBJ file split into whitespace-separated words, comments dropped.
+std::vector<std::string_view> words_of(std::string_view line) {
+    if (size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    std::vector<std::string_view> words;
+    size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+        size_t start = i;
+        while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+        if (i > start) words.push_back(line.substr(start, i - start));
+    }
+    return words;
+}
+
+// Calls f(line_number, words) for every non-empty line.
+template <typename F>
+void for_each_line(const std::string& text, F&& f) {
+    int number = 0;
+    size_t pos = 0;
+    while (pos <= text.size()) {
+        size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        ++number;
+        auto words = words_of(std::string_view(text).substr(pos, end - pos));
+        if (!words.empty()) f(number, words);
+        pos = end + 1;
+    }
+}
+
+// A float as the file spells it; nullopt when the word is not a number at all.
+std::optional<float> parse_float(std::string_view word) {
+    // strtod, unlike tinyobjloader, reads "nan" and "inf", and turns 1e999 into inf (1e-999 into 0).
+    std::string s(word);
+    char* end = nullptr;
+    double value = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size()) return std::nullopt;
+    return static_cast<float>(value);  // beyond float range becomes inf, as tinyobjloader would read it
+}
+
+std::optional<long long> parse_index(std::string_view word) {
+    long long value = 0;
+    if (!word.empty() && word[0] == '+') word.remove_prefix(1);
+    auto [end, ec] = std::from_chars(word.data(), word.data() + word.size(), value);
+    if (ec != std::errc() || end != word.data() + word.size()) return std::nullopt;
+    return value;
+}
+
+// tinyobjloader reads "nan" as 0 and does not say which face index is out of range, so the
+// file is checked here first, line by line, to report the offending line.
+void check_obj_text(const std::string& path, const std::string& text) {
+    long long positions = 0, normals = 0, texcoords = 0;
+    auto check_numbers = [&](int line, const std::vector<std::string_view>& w, const char* what) {
+        if (w.size() < 4) throw InputError(path, line, std::string(what) + " needs 3 coordinates");
+        for (size_t i = 1; i <= 3; ++i) {
+            auto value = parse_float(w[i]);
+            if (!value) throw InputError(path, line, std::string(what) + " coordinate '" + std::string(w[i]) + "' is not a number");
+            if (!std::isfinite(*value))
+                throw InputError(path, line, std::string("non-finite ") + what + " coordinate '" + std::string(w[i]) + "'");
+        }
+    };
+    for_each_line(text, [&](int line, const std::vector<std::string_view>& w) {
+        if (w[0] == "v") {
+            check_numbers(line, w, "vertex");
+            ++positions;
+        } else if (w[0] == "vn") {
+            check_numbers(line, w, "normal");
+            ++normals;
+        } else if (w[0] == "vt") {
+            ++texcoords;
+        }
+    });
+
+    // Second pass: faces may name vertices defined further down, so the totals are known first.
+    long long positions_so_far = 0, normals_so_far = 0, texcoords_so_far = 0;
+    auto check_index = [&](int line, std::string_view word, long long so_far, long long total, const char* what,
+                           const char* plural) {
+        auto index = parse_index(word);
+        if (!index) throw InputError(path, line, "face " + std::string(what) + " index '" + std::string(word) + "' is not an integer");
+        if (*index == 0) throw InputError(path, line, "face " + std::string(what) + " index 0 is invalid (OBJ indices start at 1)");
+        long long resolved = *index > 0 ? *index - 1 : so_far + *index;  // negative: relative to the last one defined
+        if (resolved < 0 || resolved >= total)
+            throw InputError(path, line, "face " + std::string(what) + " index " + std::string(word) + " is out of range (the file has " +
+                                             std::to_string(total) + " " + (total == 1 ? what : plural) + ")");
+    };
+    for_each_line(text, [&](int line, const std::vector<std::string_view>& w) {
+        if (w[0] == "v") ++positions_so_far;
+        else if (w[0] == "vn") ++normals_so_far;
+        else if (w[0] == "vt") ++texcoords_so_far;
+        else if (w[0] == "f") {
+            if (w.size() < 4) throw InputError(path, line, "face has fewer than 3 vertices");
+            for (size_t i = 1; i < w.size(); ++i) {
+                // v, v/vt, v//vn or v/vt/vn
+                std::string_view corner = w[i];
+                size_t s1 = corner.find('/');
+                check_index(line, corner.substr(0, s1), positions_so_far, positions, "vertex", "vertices");
+                if (s1 == std::string_view::npos) continue;
+                std::string_view rest = corner.substr(s1 + 1);
+                size_t s2 = rest.find('/');
+                std::string_view vt = rest.substr(0, s2);
+                if (!vt.empty()) check_index(line, vt, texcoords_so_far, texcoords, "texture coordinate", "texture coordinates");
+                if (s2 != std::string_view::npos)
+                    check_index(line, rest.substr(s2 + 1), normals_so_far, normals, "normal", "normals");
+            }
+        }
+    });
+}
+
+// tinyobjloader's messages end in newlines and often carry "line N" (or "line: N").
+int line_in_message(const std::string& message) {
+    for (size_t at = message.find("line"); at != std::string::npos; at = message.find("line", at + 4)) {
+        size_t digits = message.find_first_not_of(": ", at + 4);
+        if (digits == at + 4 || digits == std::string::npos || !std::isdigit(static_cast<unsigned char>(message[digits])))
+            continue;
+        return std::atoi(message.c_str() + digits);
+    }
+    return 0;
+}
+
+std::string first_message(const std::string& text) {
+    std::string s = text.substr(0, text.find('\n'));
+    while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '.')) s.pop_back();
+    return s;
+}
+
+Material convert_material(const std::string& path, const tinyobj::material_t& m) {
+    Material out;
+    out.name = m.name;
+    out.ambient = {m.ambient[0], m.ambient[1], m.ambient[2]};
+    out.diffuse = {m.diffuse[0], m.diffuse[1], m.diffuse[2]};
+    out.specular = {m.specular[0], m.specular[1], m.specular[2]};
+    out.shininess = m.shininess;
+    out.emission = {m.emission[0], m.emission[1], m.emission[2]};
+    out.opacity = m.dissolve;
+    auto bad_colour = [](const Color& c) { return !is_finite(c) || c.x < 0 || c.y < 0 || c.z < 0; };
+    auto complain = [&](const char* what) {
+        throw InputError(path, 0, "material '" + m.name + "': " + what);
+    };
+    if (bad_colour(out.ambient)) complain("Ka must be finite and >= 0");
+    if (bad_colour(out.diffuse)) complain("Kd must be finite and >= 0");
+    if (bad_colour(out.specular)) complain("Ks must be finite and >= 0");
+    if (bad_colour(out.emission)) complain("Ke must be finite and >= 0");
+    if (!std::isfinite(out.shininess) || out.shininess < 0) complain("Ns must be finite and >= 0");
+    if (!std::isfinite(out.opacity)) complain("d must be finite");
+    out.opacity = std::clamp(out.opacity, 0.0f, 1.0f);
+    return out;
+}
+
+}  // namespace
+
+ObjModel load_obj(const std::string& path) {
+    const std::string text = read_whole_file(path);
+    check_obj_text(path, text);
+
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warn, err;
+    std::istringstream stream(text);
+    // MTL files are looked up next to the OBJ, whatever the working directory.
+    std::string base_dir = fs::path(path).parent_path().string();
+    tinyobj::MaterialFileReader material_reader(base_dir.empty() ? std::string() : base_dir + "/");
+    bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &material_reader,
+                               /*triangulate=*/true, /*default_vcols_fallback=*/false);
+    if (!ok || !err.empty()) {
+        std::string message = err.empty() ? std::string("cannot parse OBJ file") : err;
+        throw InputError(path, line_in_message(message), first_message(message));
+    }
+
+    ObjModel model;
+    // Warnings tinyobjloader tolerates (a missing MTL file, an unknown usemtl name) leave those
+    // faces with the default material; the caller may show them.
+    std::istringstream warnings(warn);
+    for (std::string line; std::getline(warnings, line);) {
+        line = first_message(line);
+        if (!line.empty()) model.warnings.push_back(line);
+    }
+
+    for (const auto& m : materials) model.materials.push_back(convert_material(path, m));
+
+    // The file's normals are used only when every corner names one and all are usable.
+    bool use_normals = !attrib.normals.empty();
+    size_t corners = 0;
+    for (const auto& shape : shapes) {
+        corners += shape.mesh.indices.size();
+        for (const auto& index : shape.mesh.indices)
+            if (index.normal_index < 0) use_normals = false;
+    }
+    if (corners == 0) throw InputError(path, 0, "the OBJ file has no faces");
+    if (use_normals) {
+        for (size_t i = 0; i + 2 < attrib.normals.size(); i += 3) {
+            Vec3 n{attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2]};
+            if (!(length(n) > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
+        }
+    }
+
+    Mesh& mesh = model.mesh;
+    // One mesh vertex per distinct (position, normal) pair the faces use.
+    std::unordered_map<uint64_t, uint32_t> vertex_of;
+    auto vertex = [&](const tinyobj::index_t& index) {
+        uint32_t normal = use_normals ? static_cast<uint32_t>(index.normal_index) + 1 : 0;
+        uint64_t key = (static_cast<uint64_t>(index.vertex_index) << 32) | normal;
+        auto [it, inserted] = vertex_of.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
+        if (inserted) {
+            size_t p = 3 * static_cast<size_t>(index.vertex_index);
+            mesh.positions.push_back({attrib.vertices[p], attrib.vertices[p + 1], attrib.vertices[p + 2]});
+            if (use_normals) {
+                size_t n = 3 * static_cast<size_t>(index.normal_index);
+                mesh.normals.push_back(normalize({attrib.normals[n], attrib.normals[n + 1], attrib.normals[n + 2]}));
+            }
+        }
+        return it->second;
+    };
+
+    std::optional<uint32_t> default_id;  // added to the list only when some face lacks a material
+    for (const auto& shape : shapes) {
+        size_t offset = 0;
+        for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
+            size_t n = shape.mesh.num_face_vertices[f];
+            int id = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
+            uint32_t material;
+            if (id >= 0 && static_cast<size_t>(id) < model.materials.size()) {
+                material = static_cast<uint32_t>(id);
+            } else {
+                if (!default_id) {
+                    default_id = static_cast<uint32_t>(model.materials.size());
+                    model.materials.push_back(default_material());
+                }
+                material = *default_id;
+            }
+            // Triangulation already made triangles; a fan covers anything it left as a polygon.
+            for (size_t k = 1; k + 1 < n; ++k) {
+                mesh.indices.push_back(vertex(shape.mesh.indices[offset]));
+                mesh.indices.push_back(vertex(shape.mesh.indices[offset + k]));
+                mesh.indices.push_back(vertex(shape.mesh.indices[offset + k + 1]));
+                mesh.material_ids.push_back(material);
+            }
+            offset += n;
+        }
+    }
+    if (mesh.indices.empty()) throw InputError(path, 0, "the OBJ file has no faces");
+    model.normals_from_file = use_normals;
+    return model;
+}
+
+}  // namespace senca

@@ -1,0 +1,69 @@
+// The Scene: everything a renderer needs, loaded and validated; renderers never parse.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/image.h"
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/mesh.h"
+
+namespace senca {
+
+// The surface rendering method: where the lighting model is evaluated.
+enum class ShadingMethod { Flat, Gouraud, Phong };
+// The specular term: Phong's max(0, r.v)^f or Blinn's max(0, n.h)^f.
+enum class SpecularModel { Phong, Blinn };
+// Which point and normal a flat-shaded triangle is lit with.
+enum class FlatSource { Centroid, ProvokingVertex };
+// How vertex attributes are interpolated across a triangle.
+enum class Interpolation { Perspective, Screen };
+enum class FogMode { None, Linear, Exp, Exp2 };
+enum class FogDistance { Planar, Radial };
+using Encoding = OutputEncoding;  // how linear values become 8-bit code values
+enum class Culling { None, Back, Front };
+
+struct OutputSettings {
+    int width = 640;
+    int height = 480;
+    Color background{0, 0, 0};
+    Encoding encoding = Encoding::Srgb;
+    int samples = 1;  // supersamples per pixel: 1, 4 or 16
+};
+
+struct ShadingSettings {
+    ShadingMethod method = ShadingMethod::Phong;
+    SpecularModel specular = SpecularModel::Phong;
+    bool local_viewer = true;
+    Color global_ambient{0.2f, 0.2f, 0.2f};  // G_a, OpenGL's GL_LIGHT_MODEL_AMBIENT default
+    bool two_sided = false;
+    Interpolation interpolation = Interpolation::Perspective;
+    FlatSource flat = FlatSource::Centroid;
+    Culling cull = Culling::None;
+    bool clamp = true;  // classic mode: clamp the lit colour to [0, 1] as OpenGL does
+};
+
+struct Fog {
+    FogMode mode = FogMode::None;
+    float start = 0.0f;
+    float end = 1.0f;
+    float density = 1.0f;
+    Color color{0, 0, 0};
+    FogDistance distance = FogDistance::Planar;
+};
+
+struct Scene {
+    std::string source;  // the file it was loaded from
+    OutputSettings output;
+    Camera camera;
+    ShadingSettings shading;
+    Fog fog;
+    std::vector<Light> lights;
+    std::vector<Material> materials;  // never empty once loaded
+    Mesh mesh;                        // every object, in world space
+};
+
+}  // namespace senca

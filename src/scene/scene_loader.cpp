@@ -1,0 +1,778 @@
+#include "scene/scene_loader.h"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.h"
+#include "scene/key_suggestion.h"
+#include "scene/obj_loader.h"
+#include "scene/primitives.h"
+#include "scene/vertex_normals.h"
+
+namespace senca {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Keys = std::span<const std::string_view>;
+
+constexpr std::string_view kTopKeys[] = {"output", "camera", "shading", "fog", "light", "material", "object"};
+constexpr std::string_view kOutputKeys[] = {"width", "height", "background", "encoding", "samples"};
+constexpr std::string_view kCameraKeys[] = {"projection", "position", "look_at", "up", "fov_y", "height", "near", "far"};
+constexpr std::string_view kShadingKeys[] = {"method", "specular",      "local_viewer", "global_ambient", "two_sided",
+                                             "interpolation", "flat", "cull",         "clamp"};
+constexpr std::string_view kFogKeys[] = {"mode", "start", "end", "density", "color", "distance"};
+constexpr std::string_view kLightKeys[] = {"type",     "position", "direction",   "ambient", "diffuse",
+                                           "specular", "attenuation", "cutoff", "exponent"};
+constexpr std::string_view kMaterialKeys[] = {"name", "ambient", "diffuse", "specular", "shininess", "emission", "opacity"};
+constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
+                                            "normals",  "crease",   "subdivisions", "segments", "rings",
+                                            "divisions", "major",   "minor",     "sides",        "tessellation"};
+constexpr std::string_view kPrimitives[] = {"sphere", "uv-sphere", "plane", "cube", "torus", "teapot"};
+
+// Output size limits: a 16384-pixel side, and 8192^2 = 64 Mi pixels in all.
+constexpr int64_t kMaxSide = 16384;
+constexpr int64_t kMaxPixels = int64_t(8192) * 8192;
+// Upper bounds on tessellation counts, so a typo cannot ask for billions of triangles.
+constexpr int64_t kMaxSegments = 1024;
+
+int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
+int line_of(const toml::key& key) { return static_cast<int>(key.source().begin.line); }
+
+// Built piecewise: "'" + std::string(s) trips a false -Wrestrict in GCC 12 at -O3 (GCC PR 105651).
+std::string in_quotes(std::string_view s) {
+    std::string r(1, '\'');
+    r += s;
+    r += '\'';
+    return r;
+}
+
+// Shortest round-trip spelling of a number for messages ("0.1", "180", "nan"); floats as
+// floats, so the -0.1 a user wrote is not shown as -0.10000000149011612.
+template <typename T>
+std::string number_text(T v) {
+    char buffer[64];
+    auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return ec == std::errc() ? std::string(buffer, end) : std::to_string(v);
+}
+
+std::string type_text(toml::node_type type) {
+    switch (type) {
+        case toml::node_type::string: return "a string";
+        case toml::node_type::integer: return "an integer";
+        case toml::node_type::floating_point: return "a floating-point number";
+        case toml::node_type::boolean: return "a boolean";
+        case toml::node_type::array: return "an array";
+        case toml::node_type::table: return "a table";
+        case toml::node_type::date: return "a date";
+        case toml::node_type::time: return "a time";
+        case toml::node_type::date_time: return "a date-time";
+        default: return "nothing";
+    }
+}
+
+// "a", "a or b", "a, b or c", each in double quotes: the choices of an enumerated key.
+std::string choices_text(Keys names) {
+    std::string s;
+    for (size_t i = 0; i < names.size(); ++i) {
+        if (i > 0) s += i + 1 == names.size() ? " or " : ", ";
+        // Appended piecewise for the same GCC 12 false warning as in_quotes.
+        s += '"';
+        s += names[i];
+        s += '"';
+    }
+    return s;
+}
+
+std::string keys_text(Keys names) {
+    std::string s;
+    for (size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + std::string(names[i]);
+    return s;
+}
+
+// A numeric range for messages and checks: "in [0, 90]", "> 0", "> 0 and < 180", ">= 0".
+struct Range {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    bool lo_open = false, hi_open = false;
+
+    bool contains(double v) const {
+        return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    }
+    std::string text() const {
+        bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+        if (has_lo && has_hi && !lo_open && !hi_open) return "in [" + number_text(lo) + ", " + number_text(hi) + "]";
+        std::string s;
+        if (has_lo) s += (lo_open ? "> " : ">= ") + number_text(lo);
+        if (has_hi) s += (has_lo ? " and " : "") + std::string(hi_open ? "< " : "<= ") + number_text(hi);
+        return s;
+    }
+};
+const Range kAny{};
+const Range kNonNegative{0.0};
+const Range kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+
+// Reads the keys of one TOML table, with its name for messages ("[output]", "[[light]]").
+// Every accessor checks the type, finiteness and range, and throws InputError at the
+// offending node's line.
+class Section {
+public:
+    Section(const std::string& file, const toml::table& table, std::string where)
+        : file_(file), table_(table), where_(std::move(where)) {}
+
+    const toml::table& table() const { return table_; }
+    const std::string& where() const { return where_; }
+    int line() const { return line_of(table_); }
+    bool has(std::string_view key) const { return table_.contains(key); }
+    const toml::node* node(std::string_view key) const { return table_.get(key); }
+    int line(std::string_view key) const {
+        const toml::node* n = node(key);
+        return n ? line_of(*n) : line();
+    }
+
+    [[noreturn]] void fail(int line, const std::string& message) const { throw InputError(file_, line, message); }
+    [[noreturn]] void fail(std::string_view key, const std::string& message) const { fail(line(key), message); }
+    std::string label(std::string_view key) const { return in_quotes(key) + " in " + where_; }
+
+    // Unknown keys are errors, the earliest in the file first, with the nearest valid key.
+    void allow_only(Keys valid) const {
+        const toml::key* earliest = nullptr;
+        for (auto&& [key, value] : table_) {
+            (void)value;
+            if (std::find(valid.begin(), valid.end(), key.str()) != valid.end()) continue;
+            if (!earliest || line_of(key) < line_of(*earliest)) earliest = &key;
+        }
+        if (!earliest) return;
+        std::string message = "unknown key " + in_quotes(earliest->str()) + " in " + where_;
+        if (auto suggestion = nearest_key(earliest->str(), valid))
+            message += "; did you mean " + in_quotes(*suggestion) + "?";
+        else
+            message += " (valid keys: " + keys_text(valid) + ")";
+        fail(line_of(*earliest), message);
+    }
+
+    [[noreturn]] void wrong_type(std::string_view key, const toml::node& n, const std::string& expected) const {
+        fail(line_of(n), label(key) + " must be " + expected + ", not " + type_text(n.type()));
+    }
+
+    // A number node (integers allowed) as a finite float.
+    float to_float(std::string_view key, const toml::node& n, const std::string& expected) const {
+        double v;
+        if (auto i = n.as_integer()) v = static_cast<double>(i->get());
+        else if (auto f = n.as_floating_point()) v = f->get();
+        else wrong_type(key, n, expected);
+        if (!std::isfinite(v) || !std::isfinite(static_cast<float>(v)))
+            fail(line_of(n), label(key) + " must be a finite number (got " + number_text(v) + ")");
+        return static_cast<float>(v);
+    }
+
+    std::optional<float> number(std::string_view key, const Range& range = kAny) const {
+        const toml::node* n = node(key);
+        if (!n) return std::nullopt;
+        float v = to_float(key, *n, "a number");
+        if (!range.contains(v)) fail(line_of(*n), label(key) + " must be " + range.text() + " (got " + number_text(v) + ")");
+        return v;
+    }
+    float number(std::string_view key, float fallback, const Range& range = kAny) const {
+        return number(key, range).value_or(fallback);
+    }
+
+    std::optional<int64_t> integer(std::string_view key, int64_t lo, int64_t hi) const {
+        const toml::node* n = node(key);
+        if (!n) return std::nullopt;
+        auto i = n->as_integer();
+        if (!i) wrong_type(key, *n, "an integer");
+        int64_t v = i->get();
+        if (v < lo || v > hi)
+            fail(line_of(*n), label(key) + " must be an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                                  " (got " + std::to_string(v) + ")");
+        return v;
+    }
+    int integer(std::string_view key, int fallback, int64_t lo, int64_t hi) const {
+        return static_cast<int>(integer(key, lo, hi).value_or(fallback));
+    }
+
+    std::optional<bool> boolean(std::string_view key) const {
+        const toml::node* n = node(key);
+        if (!n) return std::nullopt;
+        auto b = n->as_boolean();
+        if (!b) wrong_type(key, *n, "true or false");
+        return b->get();
+    }
+    bool boolean(std::string_view key, bool fallback) const { return boolean(key).value_or(fallback); }
+
+    std::optional<std::string> string(std::string_view key) const {
+        const toml::node* n = node(key);
+        if (!n) return std::nullopt;
+        auto s = n->as_string();
+        if (!s) wrong_type(key, *n, "a string");
+        return s->get();
+    }
+
+    // An array of exactly 3 numbers, each in range.
+    std::optional<Vec3> vec3(std::string_view key, const Range& range = kAny) const {
+        const toml::node* n = node(key);
+        if (!n) return std::nullopt;
+        const char* expected = "an array of 3 numbers";
+        auto array = n->as_array();
+        if (!array) wrong_type(key, *n, expected);
+        if (array->size() != 3)
+            fail(line_of(*n), label(key) + " must be " + expected + " (got " + std::to_string(array->size()) +
+                                  (array->size() == 1 ? " element)" : " elements)"));
+        Vec3 v;
+        for (int i = 0; i < 3; ++i) {
+            const toml::node& e = *array->get(static_cast<size_t>(i));
+            if (!e.is_number())
+                fail(line_of(e), label(key) + " must be " + expected + "; element " + std::to_string(i + 1) + " is " +
+                                     type_text(e.type()));
+            v[i] = to_float(key, e, "a number");
+            if (!range.contains(v[i]))
+                fail(line_of(e), label(key) + " components must be " + range.text() + " (got " + number_text(v[i]) + ")");
+        }
+        return v;
+    }
+    Vec3 vec3(std::string_view key, const Vec3& fallback, const Range& range = kAny) const {
+        return vec3(key, range).value_or(fallback);
+    }
+    Color colour(std::string_view key, const Color& fallback) const { return vec3(key, fallback, kNonNegative); }
+
+    // One of a fixed set of strings, mapped to an enum.
+    template <typename E, size_t N>
+    E choice(std::string_view key, E fallback, const std::string_view (&names)[N], const E (&values)[N]) const {
+        auto s = string(key);
+        if (!s) return fallback;
+        for (size_t i = 0; i < N; ++i)
+            if (*s == names[i]) return values[i];
+        std::string message = label(key) + " must be " + choices_text(names) + " (got \"" + *s + "\")";
+        if (auto suggestion = nearest_key(*s, names)) message += "; did you mean \"" + *suggestion + "\"?";
+        fail(key, message);
+    }
+
+private:
+    const std::string& file_;
+    const toml::table& table_;
+    std::string where_;
+};
+
+std::string read_text(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw InputError(path, 0, "cannot open file (no such file)");
+    if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open file (not a regular file)");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "cannot open file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+std::string lowercase_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// A name not yet used by any material in the list: "name", else "name#2", "name#3", ...
+std::string unique_material_name(const std::vector<Material>& materials, const std::string& name) {
+    auto taken = [&](const std::string& n) {
+        return std::any_of(materials.begin(), materials.end(), [&](const Material& m) { return m.name == n; });
+    };
+    if (!taken(name)) return name;
+    for (int i = 2;; ++i)
+        if (std::string candidate = name + "#" + std::to_string(i); !taken(candidate)) return candidate;
+}
+
+class SceneReader {
+public:
+    SceneReader(std::string path, const toml::table& root) : path_(std::move(path)), root_(root) {
+        scene_.source = path_;
+    }
+
+    Scene read() {
+        check_top_level();
+        if (auto t = table("output")) read_output(*t);
+        bool has_camera = false;
+        if (auto t = table("camera")) {
+            read_camera(*t);
+            has_camera = true;
+        }
+        if (auto t = table("shading")) read_shading(*t);
+        if (auto t = table("fog")) read_fog(*t);
+        for (const toml::table* t : tables("light")) read_light(Section(path_, *t, "[[light]]"));
+        for (const toml::table* t : tables("material")) read_material(Section(path_, *t, "[[material]]"));
+        file_materials_ = scene_.materials.size();
+        for (const toml::table* t : tables("object")) read_object(Section(path_, *t, "[[object]]"));
+        if (scene_.materials.empty()) scene_.materials.push_back(default_material());
+        if (!has_camera) frame_camera(scene_);
+        return std::move(scene_);
+    }
+
+private:
+    [[noreturn]] void fail(int line, const std::string& message) const { throw InputError(path_, line, message); }
+
+    void check_top_level() const {
+        const toml::key* earliest = nullptr;
+        for (auto&& [key, value] : root_) {
+            (void)value;
+            if (std::find(std::begin(kTopKeys), std::end(kTopKeys), key.str()) == std::end(kTopKeys) &&
+                (!earliest || line_of(key) < line_of(*earliest)))
+                earliest = &key;
+        }
+        if (!earliest) return;
+        const toml::node& value = *root_.get(earliest->str());
+        bool is_table = value.is_table() || value.is_array_of_tables();
+        std::string name = std::string(earliest->str());
+        std::string message = is_table ? "unknown table " + in_quotes(name) : "unknown key " + in_quotes(name) + " at the top level";
+        if (auto suggestion = nearest_key(name, kTopKeys)) {
+            message += "; did you mean " + in_quotes(*suggestion) + "?";
+        } else if (!is_table) {
+            // A key written above its table, like width = 640 before [output].
+            struct Owner { std::string_view table; Keys keys; };
+            const Owner owners[] = {{"output", kOutputKeys}, {"camera", kCameraKeys}, {"shading", kShadingKeys},
+                                    {"fog", kFogKeys}};
+            for (const Owner& o : owners)
+                if (std::find(o.keys.begin(), o.keys.end(), name) != o.keys.end()) {
+                    message += "; did you mean to put it under [" + std::string(o.table) + "]?";
+                    break;
+                }
+        } else {
+            message += " (valid tables: " + keys_text(kTopKeys) + ")";
+        }
+        fail(line_of(*earliest), message);
+    }
+
+    // A single table such as [output]; absent gives nullopt.
+    std::optional<Section> table(std::string_view name) const {
+        const toml::node* n = root_.get(name);
+        if (!n) return std::nullopt;
+        if (!n->is_table())
+            fail(line_of(*n), in_quotes(name) + " must be a table ([" + std::string(name) + "]), not " + type_text(n->type()));
+        return Section(path_, *n->as_table(), "[" + std::string(name) + "]");
+    }
+
+    // An array of tables such as [[light]]; absent gives none.
+    std::vector<const toml::table*> tables(std::string_view name) const {
+        std::vector<const toml::table*> result;
+        const toml::node* n = root_.get(name);
+        if (!n) return result;
+        const toml::array* array = n->as_array();
+        if (!array)
+            fail(line_of(*n), in_quotes(name) + " must be an array of tables ([[" + std::string(name) + "]]), not " +
+                                  type_text(n->type()));
+        for (const toml::node& e : *array) {
+            if (!e.is_table())
+                fail(line_of(e), "every element of " + in_quotes(name) + " must be a table ([[" + std::string(name) +
+                                     "]]), not " + type_text(e.type()));
+            result.push_back(e.as_table());
+        }
+        return result;
+    }
+
+    void read_output(const Section& s) {
+        s.allow_only(kOutputKeys);
+        OutputSettings& o = scene_.output;
+        o.width = s.integer("width", o.width, 1, kMaxSide);
+        o.height = s.integer("height", o.height, 1, kMaxSide);
+        if (int64_t(o.width) * o.height > kMaxPixels)
+            s.fail(s.has("height") ? "height" : "width",
+                   "the image in [output] is too large: " + std::to_string(o.width) + " x " + std::to_string(o.height) +
+                       " is over 67108864 pixels (8192 x 8192)");
+        o.background = s.colour("background", o.background);
+        static constexpr std::string_view encodings[] = {"srgb", "linear"};
+        static constexpr Encoding encoding_values[] = {Encoding::Srgb, Encoding::Linear};
+        o.encoding = s.choice("encoding", o.encoding, encodings, encoding_values);
+        if (auto samples = s.integer("samples", 1, 16)) {
+            if (*samples != 1 && *samples != 4 && *samples != 16)
+                s.fail("samples", s.label("samples") + " must be 1, 4 or 16 (got " + std::to_string(*samples) + ")");
+            o.samples = static_cast<int>(*samples);
+        }
+    }
+
+    void read_camera(const Section& s) {
+        s.allow_only(kCameraKeys);
+        Camera& c = scene_.camera;
+        static constexpr std::string_view projections[] = {"perspective", "orthographic"};
+        static constexpr Projection projection_values[] = {Projection::Perspective, Projection::Orthographic};
+        c.projection = s.choice("projection", c.projection, projections, projection_values);
+        c.position = s.vec3("position", c.position);
+        c.look_at = s.vec3("look_at", c.look_at);
+        c.up = s.vec3("up", c.up);
+        c.fov_y_degrees = s.number("fov_y", c.fov_y_degrees, Range{0, 180, true, true});
+        c.ortho_height = s.number("height", c.ortho_height, kPositive);
+        c.near = s.number("near", c.near, kPositive);
+        c.far = s.number("far", c.far, kPositive);
+        if (!(c.far > c.near))
+            s.fail(s.has("far") ? "far" : "near", "'far' in [camera] must be greater than 'near' (near " +
+                                                      number_text(c.near) + ", far " + number_text(c.far) + ")");
+        Vec3 view = c.look_at - c.position;
+        if (!(length(view) > 0))
+            s.fail(s.has("look_at") ? "look_at" : "position", "'position' and 'look_at' in [camera] must differ");
+        if (!(length(cross(normalize(view), normalize(c.up))) > 1e-6f))
+            s.fail("up", "'up' in [camera] must not be zero or parallel to the view direction (look_at - position)");
+    }
+
+    void read_shading(const Section& s) {
+        s.allow_only(kShadingKeys);
+        ShadingSettings& sh = scene_.shading;
+        static constexpr std::string_view methods[] = {"flat", "gouraud", "phong"};
+        static constexpr ShadingMethod method_values[] = {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong};
+        sh.method = s.choice("method", sh.method, methods, method_values);
+        static constexpr std::string_view speculars[] = {"phong", "blinn"};
+        static constexpr SpecularModel specular_values[] = {SpecularModel::Phong, SpecularModel::Blinn};
+        sh.specular = s.choice("specular", sh.specular, speculars, specular_values);
+        sh.local_viewer = s.boolean("local_viewer", sh.local_viewer);
+        sh.global_ambient = s.colour("global_ambient", sh.global_ambient);
+        sh.two_sided = s.boolean("two_sided", sh.two_sided);
+        static constexpr std::string_view interpolations[] = {"perspective", "screen"};
+        static constexpr Interpolation interpolation_values[] = {Interpolation::Perspective, Interpolation::Screen};
+        sh.interpolation = s.choice("interpolation", sh.interpolation, interpolations, interpolation_values);
+        static constexpr std::string_view flats[] = {"centroid", "provoking-vertex"};
+        static constexpr FlatSource flat_values[] = {FlatSource::Centroid, FlatSource::ProvokingVertex};
+        sh.flat = s.choice("flat", sh.flat, flats, flat_values);
+        static constexpr std::string_view culls[] = {"none", "back", "front"};
+        static constexpr Culling cull_values[] = {Culling::None, Culling::Back, Culling::Front};
+        sh.cull = s.choice("cull", sh.cull, culls, cull_values);
+        sh.clamp = s.boolean("clamp", sh.clamp);
+    }
+
+    void read_fog(const Section& s) {
+        s.allow_only(kFogKeys);
+        Fog& f = scene_.fog;
+        static constexpr std::string_view modes[] = {"none", "linear", "exp", "exp2"};
+        static constexpr FogMode mode_values[] = {FogMode::None, FogMode::Linear, FogMode::Exp, FogMode::Exp2};
+        f.mode = s.choice("mode", f.mode, modes, mode_values);
+        f.start = s.number("start", f.start);
+        f.end = s.number("end", f.end);
+        f.density = s.number("density", f.density, kNonNegative);
+        f.color = s.colour("color", f.color);
+        static constexpr std::string_view distances[] = {"planar", "radial"};
+        static constexpr FogDistance distance_values[] = {FogDistance::Planar, FogDistance::Radial};
+        f.distance = s.choice("distance", f.distance, distances, distance_values);
+        // Linear fog divides by end - start.
+        if (f.mode == FogMode::Linear && f.end == f.start)
+            s.fail(s.has("end") ? "end" : (s.has("start") ? "start" : "mode"),
+                   "'end' and 'start' in [fog] must differ for linear fog (both " + number_text(f.start) + ")");
+    }
+
+    void read_light(const Section& s) {
+        s.allow_only(kLightKeys);
+        Light light;
+        static constexpr std::string_view types[] = {"directional", "point", "spot"};
+        static constexpr LightType type_values[] = {LightType::Directional, LightType::Point, LightType::Spot};
+        if (!s.has("type")) s.fail(s.line(), "[[light]] needs a 'type': " + choices_text(types));
+        light.type = s.choice("type", light.type, types, type_values);
+        const bool directional = light.type == LightType::Directional;
+        const bool spot = light.type == LightType::Spot;
+        const std::string type_name = directional ? "directional" : spot ? "spot" : "point";
+
+        // Keys that have no meaning for this type of light are mistakes, not silently ignored.
+        auto does_not_apply = [&](std::string_view key, const std::string& why) {
+            if (s.has(key)) s.fail(key, in_quotes(key) + " does not apply to a " + type_name + " light (" + why + ")");
+        };
+        if (directional) {
+            does_not_apply("position", "it is infinitely far away; give its 'direction'");
+            does_not_apply("attenuation", "it is infinitely far away, so its light does not fall off");
+        } else if (!spot) {
+            does_not_apply("direction", "it shines equally in every direction");
+        }
+        if (!spot) {
+            does_not_apply("cutoff", "only spot lights have a cone");
+            does_not_apply("exponent", "only spot lights have a cone");
+        }
+        auto require = [&](std::string_view key) {
+            if (!s.has(key)) s.fail(s.line(), "a " + type_name + " light needs a " + in_quotes(key));
+        };
+
+        if (!directional) {
+            require("position");
+            light.position = *s.vec3("position");
+        }
+        if (directional || spot) {
+            require("direction");
+            Vec3 d = *s.vec3("direction");
+            if (!(length(d) > 0)) s.fail("direction", s.label("direction") + " must not be the zero vector");
+            light.direction = normalize(d);
+        }
+        light.ambient = s.colour("ambient", light.ambient);
+        light.diffuse = s.colour("diffuse", light.diffuse);
+        light.specular = s.colour("specular", light.specular);
+        if (auto k = s.vec3("attenuation", kNonNegative)) {
+            if (k->x == 0 && k->y == 0 && k->z == 0)
+                s.fail("attenuation", s.label("attenuation") + " must not be all zero (it divides the light)");
+            light.constant_attenuation = k->x;
+            light.linear_attenuation = k->y;
+            light.quadratic_attenuation = k->z;
+        }
+        if (spot) {
+            light.cutoff_degrees = s.number("cutoff", 30.0f, Range{0, 90});
+            light.exponent = s.number("exponent", 0.0f, Range{0, 128});
+        }
+        scene_.lights.push_back(light);
+    }
+
+    void read_material(const Section& s) {
+        s.allow_only(kMaterialKeys);
+        Material m;
+        auto name = s.string("name");
+        if (!name) s.fail(s.line(), "[[material]] needs a 'name'");
+        if (name->empty()) s.fail("name", "'name' in [[material]] must not be empty");
+        if (auto it = material_lines_.find(*name); it != material_lines_.end())
+            s.fail("name", "duplicate material name '" + *name + "' (first defined on line " + std::to_string(it->second) + ")");
+        material_lines_[*name] = s.line("name");
+        m.name = *name;
+        m.ambient = s.colour("ambient", m.ambient);
+        m.diffuse = s.colour("diffuse", m.diffuse);
+        m.specular = s.colour("specular", m.specular);
+        m.shininess = s.number("shininess", m.shininess, kNonNegative);
+        m.emission = s.colour("emission", m.emission);
+        m.opacity = s.number("opacity", m.opacity, Range{0, 1});
+        scene_.materials.push_back(m);
+    }
+
+    // The material index a primitive gets when its [[object]] names none.
+    uint32_t default_material_id() {
+        if (file_materials_ > 0) return 0;
+        if (!fallback_material_) {
+            Material m = default_material();
+            m.name = unique_material_name(scene_.materials, m.name);
+            fallback_material_ = static_cast<uint32_t>(scene_.materials.size());
+            scene_.materials.push_back(m);
+        }
+        return *fallback_material_;
+    }
+
+    // Which of the object keys belong to each primitive.
+    static Keys primitive_keys(std::string_view mesh) {
+        static constexpr std::string_view sphere[] = {"subdivisions"};
+        static constexpr std::string_view uv_sphere[] = {"segments", "rings"};
+        static constexpr std::string_view plane[] = {"divisions"};
+        static constexpr std::string_view torus[] = {"major", "minor", "segments", "sides"};
+        static constexpr std::string_view teapot[] = {"tessellation"};
+        if (mesh == "sphere") return sphere;
+        if (mesh == "uv-sphere") return uv_sphere;
+        if (mesh == "plane") return plane;
+        if (mesh == "torus") return torus;
+        if (mesh == "teapot") return teapot;
+        return {};
+    }
+
+    Mesh make_primitive(const Section& s, const std::string& name) const {
+        if (name == "sphere") return make_icosphere(s.integer("subdivisions", 3, 0, 8));
+        if (name == "uv-sphere")
+            return make_uv_sphere(s.integer("segments", 64, 3, kMaxSegments), s.integer("rings", 32, 2, kMaxSegments));
+        if (name == "plane") return make_plane(s.integer("divisions", 1, 1, kMaxSegments));
+        if (name == "cube") return make_cube();
+        if (name == "torus") {
+            float major = s.number("major", 1.0f, kPositive);
+            float minor = s.number("minor", 0.35f, kPositive);
+            if (!(minor < major))
+                s.fail(s.has("minor") ? "minor" : "major", "'minor' in [[object]] must be less than 'major' (minor " +
+                                                               number_text(minor) + ", major " + number_text(major) + ")");
+            return make_torus(major, minor, s.integer("segments", 64, 3, kMaxSegments), s.integer("sides", 32, 3, kMaxSegments));
+        }
+        return make_teapot(s.integer("tessellation", 8, 1, 64));
+    }
+
+    // T * Rz * Ry * Rx * S from translate, rotate (degrees) and scale.
+    Mat4 object_transform(const Section& s) const {
+        Vec3 t = s.vec3("translate", Vec3{0, 0, 0});
+        Vec3 r = s.vec3("rotate", Vec3{0, 0, 0});
+        Vec3 k{1, 1, 1};
+        if (const toml::node* n = s.node("scale")) {
+            if (n->is_array()) k = *s.vec3("scale");
+            else if (n->is_number()) k = Vec3(s.to_float("scale", *n, "a number or an array of 3 numbers"));
+            else s.wrong_type("scale", *n, "a number or an array of 3 numbers");
+            if (k.x == 0 || k.y == 0 || k.z == 0) s.fail("scale", "'scale' in [[object]] must not be zero in any component");
+        }
+        return Mat4::translate(t) * Mat4::rotate({0, 0, 1}, radians(r.z)) * Mat4::rotate({0, 1, 0}, radians(r.y)) *
+               Mat4::rotate({1, 0, 0}, radians(r.x)) * Mat4::scale(k);
+    }
+
+    void read_object(const Section& s) {
+        s.allow_only(kObjectKeys);
+        auto mesh_name = s.string("mesh");
+        if (!mesh_name) s.fail(s.line(), "[[object]] needs a 'mesh': a built-in primitive (" + keys_text(kPrimitives) +
+                                             ") or the path of an .obj file");
+        const bool primitive = std::find(std::begin(kPrimitives), std::end(kPrimitives), *mesh_name) != std::end(kPrimitives);
+
+        // Keys of another primitive (or of any primitive, for a file) are mistakes.
+        Keys own = primitive_keys(*mesh_name);
+        for (std::string_view key : {"subdivisions", "segments", "rings", "divisions", "major", "minor", "sides", "tessellation"})
+            if (s.has(key) && std::find(own.begin(), own.end(), key) == own.end())
+                s.fail(key, in_quotes(key) + " does not apply to mesh \"" + *mesh_name + "\"" +
+                                (primitive ? (own.empty() ? " (it takes no parameters)" : " (it takes " + keys_text(own) + ")")
+                                           : " (only built-in primitives take parameters)"));
+
+        std::optional<uint32_t> material;
+        if (auto name = s.string("material")) {
+            auto it = std::find_if(scene_.materials.begin(), scene_.materials.begin() + static_cast<long>(file_materials_),
+                                   [&](const Material& m) { return m.name == *name; });
+            if (it == scene_.materials.begin() + static_cast<long>(file_materials_)) {
+                std::vector<std::string_view> names;
+                for (size_t i = 0; i < file_materials_; ++i) names.push_back(scene_.materials[i].name);
+                std::string message = "unknown material '" + *name + "'";
+                if (auto suggestion = nearest_key(*name, names)) message += "; did you mean '" + *suggestion + "'?";
+                else if (names.empty()) message += " (the scene defines no [[material]])";
+                s.fail("material", message);
+            }
+            material = static_cast<uint32_t>(it - scene_.materials.begin());
+        }
+
+        static constexpr std::string_view normal_modes[] = {"auto", "uniform", "area", "angle"};
+        enum class Normals { Auto, Uniform, Area, Angle };
+        static constexpr Normals normal_values[] = {Normals::Auto, Normals::Uniform, Normals::Area, Normals::Angle};
+        Normals normals = s.choice("normals", Normals::Auto, normal_modes, normal_values);
+        float crease = s.number("crease", 60.0f, Range{0, 180});
+        Mat4 transform = object_transform(s);
+
+        Mesh mesh;
+        if (primitive) {
+            mesh = make_primitive(s, *mesh_name);
+            uint32_t id = material ? *material : default_material_id();
+            mesh.material_ids.assign(mesh.triangle_count(), id);
+        } else {
+            mesh = load_file_mesh(s, *mesh_name, material);
+        }
+
+        transform_mesh(mesh, transform);
+        for (const Vec3& p : mesh.positions)
+            if (!is_finite(p)) s.fail(s.line(), "the transform of this [[object]] takes its vertices beyond float range");
+        // Normals are computed in world space, so a non-uniform scale reshapes the averages as it does the mesh.
+        if (normals != Normals::Auto || !mesh.has_normals()) {
+            NormalWeighting w = normals == Normals::Uniform ? NormalWeighting::Uniform
+                                : normals == Normals::Area  ? NormalWeighting::Area
+                                                            : NormalWeighting::Angle;
+            compute_vertex_normals(mesh, w, crease);
+        }
+        append_mesh(scene_.mesh, mesh);
+    }
+
+    Mesh load_file_mesh(const Section& s, const std::string& name, std::optional<uint32_t> material) {
+        std::string ext = lowercase_extension(name);
+        if (ext != ".obj") {
+            std::string message = "unknown mesh \"" + name + "\"";
+            if (auto suggestion = nearest_key(name, kPrimitives)) message += "; did you mean \"" + *suggestion + "\"?";
+            else message += " (a built-in primitive: " + keys_text(kPrimitives) + "; or the path of an .obj file)";
+            s.fail("mesh", message);
+        }
+        fs::path resolved = fs::path(path_).parent_path() / name;
+        std::error_code ec;
+        if (!fs::is_regular_file(resolved, ec))
+            s.fail("mesh", "cannot open mesh file '" + name + "' (looked for " + resolved.string() + ")");
+        ObjModel model = load_obj(resolved.string());
+        Mesh mesh = std::move(model.mesh);
+        if (!model.normals_from_file) mesh.normals.clear();
+        if (material) {
+            mesh.material_ids.assign(mesh.triangle_count(), *material);
+        } else {
+            // The file's own materials join the scene's list, renamed where a name is taken.
+            uint32_t base = static_cast<uint32_t>(scene_.materials.size());
+            for (Material m : model.materials) {
+                m.name = unique_material_name(scene_.materials, m.name);
+                scene_.materials.push_back(std::move(m));
+            }
+            for (uint32_t& id : mesh.material_ids) id += base;
+        }
+        return mesh;
+    }
+
+    std::string path_;
+    const toml::table& root_;
+    Scene scene_;
+    size_t file_materials_ = 0;  // the [[material]] tables come first in scene_.materials
+    std::optional<uint32_t> fallback_material_;
+    std::unordered_map<std::string, int> material_lines_;
+};
+
+}  // namespace
+
+Scene load_scene(const std::string& path) {
+    std::string ext = lowercase_extension(path);
+    if (ext == ".toml") return load_scene_file(path);
+    if (ext == ".obj") return load_mesh_as_scene(path);
+    throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene or an .obj mesh)");
+}
+
+Scene load_scene_file(const std::string& path) {
+    std::string text = read_text(path);
+    toml::table root;
+    try {
+        root = toml::parse(text, std::string_view(path));
+    } catch (const toml::parse_error& e) {
+        throw InputError(path, static_cast<int>(e.source().begin.line), "TOML syntax error: " + std::string(e.description()));
+    }
+    return SceneReader(path, root).read();
+}
+
+Scene load_mesh_as_scene(const std::string& path) {
+    ObjModel model = load_obj(path);
+    Scene scene;
+    scene.source = path;
+    scene.mesh = std::move(model.mesh);
+    scene.materials = std::move(model.materials);
+    if (scene.materials.empty()) scene.materials.push_back(default_material());
+    if (!model.normals_from_file) compute_vertex_normals(scene.mesh, NormalWeighting::Angle, 60.0f);
+    scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
+    frame_camera(scene);
+
+    // Three-point lighting placed relative to the camera, so the mesh is lit the same whichever
+    // way the framing looks: offsets are where each light sits as seen from the camera.
+    const Camera& c = scene.camera;
+    Vec3 forward = c.forward();
+    Vec3 right = normalize(cross(forward, c.up));
+    Vec3 up = cross(right, forward);
+    auto light_from = [&](const Vec3& offset, float diffuse, float specular) {
+        Light l;
+        l.type = LightType::Directional;
+        l.direction = normalize(-offset);  // the way the light travels: from where it sits towards the mesh
+        l.diffuse = Color(diffuse);
+        l.specular = Color(specular);
+        scene.lights.push_back(l);
+    };
+    light_from(right + up - forward, 1.0f, 1.0f);                 // key: upper front right, white
+    light_from(-right + up * 0.25f - forward * 0.5f, 0.35f, 0.0f); // fill: from the left, dimmer, no highlight
+    light_from(up + forward, 0.5f, 0.5f);                          // back: rim light from behind, above
+    return scene;
+}
+
+void frame_camera(Scene& scene) {
+    const Mesh& mesh = scene.mesh;
+    if (mesh.positions.empty()) return;
+    Bounds bounds = mesh_bounds(mesh);
+    Vec3 centre = bounds.center();
+    float radius = 0;
+    for (const Vec3& p : mesh.positions) radius = std::max(radius, length(p - centre));
+    if (!(radius > 0) || !std::isfinite(radius)) radius = 1.0f;  // a single point: any scale will do
+
+    Camera& c = scene.camera;
+    const float margin = 1.1f;
+    float aspect = float(scene.output.width) / float(scene.output.height);
+    // The sphere must fit the narrower of the two fields of view.
+    float half_y = radians(c.fov_y_degrees) * 0.5f;
+    float half_x = std::atan(std::tan(half_y) * aspect);
+    float half = std::min(half_y, half_x);
+    float distance = radius * margin / std::sin(half);
+
+    Vec3 direction = normalize(Vec3{0.35f, 0.25f, 1.0f});
+    c.look_at = centre;
+    c.position = centre + direction * distance;
+    c.up = {0, 1, 0};
+    c.ortho_height = 2.0f * radius * margin / std::min(1.0f, aspect);
+    // distance > radius always, so near stays in front of the eye and behind no part of the sphere.
+    c.near = std::max(distance - 1.5f * radius, 0.5f * (distance - radius));
+    c.far = distance + 1.5f * radius;
+}
+
+}  // namespace senca

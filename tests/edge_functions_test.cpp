@@ -1,0 +1,149 @@
+// The fill rule: shared edges are drawn exactly once, with no gaps, for any triangles.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "raster/edge_functions.h"
+
+using namespace senca;
+
+namespace {
+
+struct Grid {
+    int width, height;
+    std::vector<int> count;
+    Grid(int w, int h) : width(w), height(h), count(size_t(w) * h, 0) {}
+    // Rasterizes the triangle as the renderer does: orient to positive area, then cover.
+    void draw(int32_t x[3], int32_t y[3], const SamplePattern& pattern) {
+        if (signed_area(x, y) == 0) return;
+        if (signed_area(x, y) < 0) {
+            std::swap(x[1], x[2]);
+            std::swap(y[1], y[2]);
+        }
+        EdgeFunctions edges(x, y);
+        for_each_covered_sample(edges, pattern, 0, width - 1, 0, height - 1,
+                                [&](int px, int py, int, int64_t, int64_t, int64_t) { ++count[size_t(py) * width + px]; });
+    }
+};
+
+}  // namespace
+
+TEST(EdgeFunctions, AreaAndBarycentricWeights) {
+    int32_t x[3] = {0, 10 * 256, 0}, y[3] = {0, 0, 10 * 256};
+    ASSERT_GT(signed_area(x, y), 0);
+    EdgeFunctions e(x, y);
+    EXPECT_EQ(e.area, int64_t(2560) * 2560);
+    // At each vertex its own weight is the whole area and the others are zero.
+    for (int v = 0; v < 3; ++v)
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(e.at(k, x[v], y[v]), k == v ? e.area : 0);
+}
+
+TEST(EdgeFunctions, TopLeftRuleOnAnAxisAlignedSquare) {
+    // Two triangles splitting the square [2, 6) x [2, 6) pixels, edges through pixel corners:
+    // exactly the 16 pixels whose centres are inside are drawn, each once.
+    Grid grid(8, 8);
+    SamplePattern centre = sample_pattern(1);
+    int32_t ax[3] = {2 * 256, 6 * 256, 6 * 256}, ay[3] = {2 * 256, 2 * 256, 6 * 256};
+    int32_t bx[3] = {2 * 256, 6 * 256, 2 * 256}, by[3] = {2 * 256, 6 * 256, 6 * 256};
+    grid.draw(ax, ay, centre);
+    grid.draw(bx, by, centre);
+    int drawn = 0;
+    for (int py = 0; py < 8; ++py)
+        for (int px = 0; px < 8; ++px) {
+            int c = grid.count[py * 8 + px];
+            bool inside = px >= 2 && px < 6 && py >= 2 && py < 6;
+            EXPECT_EQ(c, inside ? 1 : 0) << px << "," << py;
+            drawn += c;
+        }
+    EXPECT_EQ(drawn, 16);
+}
+
+TEST(EdgeFunctions, SamplesExactlyOnEdgesFollowTopLeft) {
+    // A square whose edges pass through pixel centres (x = 2.5 .. 5.5): the left and top
+    // columns and rows of centres are in, the right and bottom ones out.
+    Grid grid(8, 8);
+    SamplePattern centre = sample_pattern(1);
+    int32_t lo = 2 * 256 + 128, hi = 5 * 256 + 128;
+    int32_t ax[3] = {lo, hi, hi}, ay[3] = {lo, lo, hi};
+    int32_t bx[3] = {lo, hi, lo}, by[3] = {lo, hi, hi};
+    grid.draw(ax, ay, centre);
+    grid.draw(bx, by, centre);
+    for (int py = 0; py < 8; ++py)
+        for (int px = 0; px < 8; ++px) {
+            bool inside = px >= 2 && px < 5 && py >= 2 && py < 5;
+            EXPECT_EQ(grid.count[py * 8 + px], inside ? 1 : 0) << px << "," << py;
+        }
+}
+
+TEST(EdgeFunctions, RandomFansAreWatertight) {
+    // Thousands of triangles in random fans around random centres, vertices at random
+    // 1/256-pixel positions: every pixel is drawn at most once, and every pixel whose
+    // centre is clearly inside the fan is drawn exactly once.
+    std::mt19937 rng(12345);
+    const int size = 64;
+    int triangles = 0;
+    for (int fan = 0; fan < 200; ++fan) {
+        for (int samples : {1, 4, 16}) {
+            SamplePattern pattern = sample_pattern(samples);
+            Grid grid(size, size);
+            std::uniform_int_distribution<int32_t> coord(16 * 256, 48 * 256);
+            int32_t cx = coord(rng), cy = coord(rng);
+            int spokes = 3 + int(rng() % 14);
+            std::vector<double> angles(spokes);
+            std::uniform_real_distribution<double> unit(0.0, 1.0);
+            for (int i = 0; i < spokes; ++i) angles[i] = (i + 0.2 + 0.6 * unit(rng)) * 2 * M_PI / spokes;
+            std::vector<int32_t> ox(spokes), oy(spokes);
+            for (int i = 0; i < spokes; ++i) {
+                double r = (4 + 12 * unit(rng)) * 256;
+                ox[i] = cx + int32_t(std::lround(r * std::cos(angles[i])));
+                oy[i] = cy + int32_t(std::lround(r * std::sin(angles[i])));
+            }
+            std::vector<int> sample_count(size_t(size) * size, 0);
+            for (int i = 0; i < spokes; ++i) {
+                int j = (i + 1) % spokes;
+                int32_t x[3] = {cx, ox[i], ox[j]}, y[3] = {cy, oy[i], oy[j]};
+                if (signed_area(x, y) < 0) {
+                    std::swap(x[1], x[2]);
+                    std::swap(y[1], y[2]);
+                }
+                if (signed_area(x, y) == 0) continue;
+                ++triangles;
+                EdgeFunctions edges(x, y);
+                for_each_covered_sample(edges, pattern, 0, size - 1, 0, size - 1,
+                                        [&](int px, int py, int s, int64_t, int64_t, int64_t) {
+                                            ++sample_count[size_t(py) * size + px];
+                                            (void)s;
+                                        });
+            }
+            // Per-sample uniqueness: a pixel has at most `samples` hits in total.
+            for (int v : sample_count) ASSERT_LE(v, samples);
+            if (samples != 1) continue;
+            // Pixel centres inside the fan's outer polygon (winding number, away from its
+            // boundary) must be drawn exactly once; centres on spokes included.
+            for (int py = 0; py < size; ++py)
+                for (int px = 0; px < size; ++px) {
+                    double qx = px + 0.5, qy = py + 0.5, winding = 0;
+                    bool near_outer = false;
+                    for (int i = 0; i < spokes; ++i) {
+                        int j = (i + 1) % spokes;
+                        double ax = ox[i] / 256.0, ay = oy[i] / 256.0, bx = ox[j] / 256.0, by = oy[j] / 256.0;
+                        double d = std::atan2(by - qy, bx - qx) - std::atan2(ay - qy, ax - qx);
+                        while (d > M_PI) d -= 2 * M_PI;
+                        while (d < -M_PI) d += 2 * M_PI;
+                        winding += d;
+                        double t = std::clamp(((qx - ax) * (bx - ax) + (qy - ay) * (by - ay)) /
+                                                  ((bx - ax) * (bx - ax) + (by - ay) * (by - ay)),
+                                              0.0, 1.0);
+                        if (std::hypot(ax + t * (bx - ax) - qx, ay + t * (by - ay) - qy) < 0.01) near_outer = true;
+                    }
+                    int c = sample_count[size_t(py) * size + px];
+                    if (std::fabs(winding) > M_PI && !near_outer)
+                        ASSERT_EQ(c, 1) << "fan " << fan << " pixel " << px << "," << py;
+                    else if (!near_outer)
+                        ASSERT_EQ(c, 0) << "fan " << fan << " pixel " << px << "," << py;
+                }
+        }
+    }
+    EXPECT_GT(triangles, 2000);
+}

@@ -1,0 +1,64 @@
+#include "test_support.h"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace senca::test {
+
+namespace {
+// Folders handed out by scratch_dir(), removed when the test program exits.
+std::vector<fs::path>& scratch_dirs() {
+    static std::vector<fs::path> dirs;
+    return dirs;
+}
+}  // namespace
+
+std::string scratch_dir() {
+    static int counter = 0;
+    fs::path dir = fs::temp_directory_path() /
+                   ("senca-test-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    if (scratch_dirs().empty())
+        std::atexit([] {
+            std::error_code ec;
+            for (auto& d : scratch_dirs()) fs::remove_all(d, ec);
+        });
+    scratch_dirs().push_back(dir);
+    return dir.string();
+}
+
+std::string write_file(const std::string& dir, const std::string& name, const std::string& text) {
+    fs::path p = fs::path(dir) / name;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+}
+
+bool file_exists(const std::string& path) { return fs::exists(path); }
+
+CommandResult run_senca(const std::string& args) {
+    CommandResult result;
+    std::string command = std::string("'") + SENCA_EXECUTABLE + "' " + args + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buffer;
+    size_t n;
+    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+    int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+std::string source_dir() { return SENCA_SOURCE_DIR; }
+std::string bunny_obj() { return std::string(SENCA_BINARY_DIR) + "/assets/bunny.obj"; }
+
+}  // namespace senca::test

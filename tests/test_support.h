@@ -1,0 +1,24 @@
+// Helpers shared by the tests: scratch folders, files, and running the senca command.
+#pragma once
+
+#include <string>
+
+namespace senca::test {
+
+// A fresh empty folder for this test, removed at exit.
+std::string scratch_dir();
+// Writes text to dir/name and returns the full path.
+std::string write_file(const std::string& dir, const std::string& name, const std::string& text);
+bool file_exists(const std::string& path);
+
+struct CommandResult {
+    int exit_code = -1;
+    std::string output;  // stdout and stderr together
+};
+// Runs the built `senca` with the given arguments (a shell-quoted string).
+CommandResult run_senca(const std::string& args);
+
+std::string source_dir();  // the repository root
+std::string bunny_obj();   // the Stanford bunny OBJ converted at build time
+
+}  // namespace senca::test
