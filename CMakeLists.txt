@@ -62,10 +62,8 @@ if(SENCA_TESTS)
     target_compile_definitions(${test_name} PRIVATE
       SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}"
       SENCA_EXECUTABLE="$<TARGET_FILE:senca>")
-    # Tests of the command itself (cli_*_test.cpp) run the built `senca` and the bunny.
-    if(test_name MATCHES "^cli_")
-      add_dependencies(${test_name} senca bunny)
-    endif()
+    # Tests run the built `senca` and read the bunny converted at build time.
+    add_dependencies(${test_name} senca bunny)
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
   endforeach()
 endif()

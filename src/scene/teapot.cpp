@@ -4,13 +4,14 @@
 // codebases (306 points, 1-based patch indices; checked against two independent copies). It is
 // z-up; make_teapot turns it to y-up by (x, y, z) -> (x, z, -y), a proper rotation, so the spout
 // points along +x, the handle along -x, the bottom sits on y = 0 and the knob tops out at y = 3.15.
-// The data is used unscaled.
+// The data is used unscaled: the body is 4.0 across (radius 2.0 at heights 0.9 to 1.35), the rim
+// 3.0, and x runs from -3.0 (handle) to 3.434 (spout tip).
 //
 // Layout of the result, which the tests rely on: the patches in table order, each as a
 // tessellation x tessellation grid of quads cut into two triangles, except that the quads on the
 // collapsed pole row of the 8 pole patches (lid knob and bottom) keep only their non-degenerate
 // triangle, so there are 32 * 2 n^2 - 8 n triangles.
-#include <array>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
