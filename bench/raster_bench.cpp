@@ -43,11 +43,12 @@ void run_case(const Case& c, int frames, int threads, int fd) {
     Rasterizer rasterizer(scene);
     RenderOptions options;
     options.threads = threads;
-    rasterizer.render(options);  // warm-up: first-touch page faults, thread pool start
+    RenderOutput frame;
+    rasterizer.render(options, frame);  // warm-up: first-touch page faults, thread pool start
     std::vector<double> ms;
     for (int i = 0; i < frames; ++i) {
         auto start = std::chrono::steady_clock::now();
-        rasterizer.render(options);
+        rasterizer.render(options, frame);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     }
     std::sort(ms.begin(), ms.end());

@@ -72,13 +72,14 @@ std::string pass_path(const std::string& output, const std::string& pass) {
     return (p.parent_path() / (p.stem().string() + "-" + pass + p.extension().string())).string();
 }
 
-RenderOutput render_frame(const Rasterizer& rasterizer, const RenderFlags& flags, bool passes, const std::string& label) {
+void render_frame(const Rasterizer& rasterizer, const RenderFlags& flags, bool passes, const std::string& label,
+                  RenderOutput& frame) {
     ProgressBar bar(label, !flags.quiet);
     RenderOptions options;
     options.threads = flags.threads;
     options.passes = passes;
     options.progress = [&bar](float f) { bar.update(f); };
-    return rasterizer.render(options);
+    rasterizer.render(options, frame);
 }
 
 int run_render(const RenderFlags& flags) {
@@ -93,7 +94,7 @@ int run_render(const RenderFlags& flags) {
     std::vector<double> times;
     for (int i = 0; i < std::max(1, flags.repeat); ++i) {
         auto start = Clock::now();
-        frame = render_frame(rasterizer, flags, flags.passes, "render");
+        render_frame(rasterizer, flags, flags.passes, "render", frame);
         times.push_back(ms_since(start));
     }
     if (flags.repeat > 1) {
@@ -128,7 +129,9 @@ int run_compare(const RenderFlags& flags) {
     for (int i = 0; i < 3; ++i) {
         scene.shading.method = panels[i].method;
         Rasterizer rasterizer(scene);
-        Image panel = render_frame(rasterizer, flags, false, panels[i].label).color;
+        RenderOutput frame;
+        render_frame(rasterizer, flags, false, panels[i].label, frame);
+        Image& panel = frame.color;
         draw_label(panel, std::max(4, h / 40), std::max(4, h / 40), panels[i].label, std::max(12.0f, h / 18.0f), {1, 1, 1});
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) sheet.at(i * w + x, y) = panel.at(x, y);

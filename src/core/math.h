@@ -92,7 +92,12 @@ struct Mat4 {
 };
 
 Mat4 operator*(const Mat4& a, const Mat4& b);
-Vec4 operator*(const Mat4& a, const Vec4& v);
+inline Vec4 operator*(const Mat4& a, const Vec4& v) {
+    return {a.m[0][0] * v.x + a.m[0][1] * v.y + a.m[0][2] * v.z + a.m[0][3] * v.w,
+            a.m[1][0] * v.x + a.m[1][1] * v.y + a.m[1][2] * v.z + a.m[1][3] * v.w,
+            a.m[2][0] * v.x + a.m[2][1] * v.y + a.m[2][2] * v.z + a.m[2][3] * v.w,
+            a.m[3][0] * v.x + a.m[3][1] * v.y + a.m[3][2] * v.z + a.m[3][3] * v.w};
+}
 inline Vec3 transform_point(const Mat4& a, const Vec3& p) {
     Vec4 r = a * Vec4(p, 1.0f);
     return r.xyz() * (1.0f / r.w);

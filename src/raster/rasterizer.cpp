@@ -72,7 +72,27 @@ struct TileBuffers {
 
 }  // namespace
 
-Rasterizer::Rasterizer(const Scene& scene) : scene_(scene) {
+// Per-frame buffers, kept between frames so a second frame allocates (and page-faults) nothing.
+struct Rasterizer::Workspace {
+    std::vector<Vec4> clip;
+    std::vector<ScreenVertex> screen;
+    std::vector<uint8_t> outcode;
+    std::vector<uint8_t> needs_clip;  // outside near, far or the guard band
+    // Gouraud: the lit (and in classic mode clamped) colour of each vertex, front and back.
+    std::vector<Color> vertex_color[2];
+    std::vector<LightingTerms> vertex_terms[2];
+    // Flat: one colour per mesh triangle.
+    std::vector<Color> flat_color;
+    std::vector<LightingTerms> flat_terms;
+    std::vector<Chunk> chunks;
+    tbb::enumerable_thread_specific<TileBuffers> tile_buffers;
+};
+
+namespace {
+
+}  // namespace
+
+Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make_unique<Workspace>()) {
     const Mesh& mesh = scene.mesh;
     if (!mesh.has_normals() && mesh.vertex_count() > 0) throw RenderError("mesh has no vertex normals");
     if (mesh.triangle_count() > kMaxTriangles)
@@ -105,6 +125,12 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene) {
 Rasterizer::~Rasterizer() = default;
 
 RenderOutput Rasterizer::render(const RenderOptions& options) const {
+    RenderOutput output;
+    render(options, output);
+    return output;
+}
+
+void Rasterizer::render(const RenderOptions& options, RenderOutput& output) const {
     const Scene& scene = scene_;
     const int width = scene.output.width, height = scene.output.height;
     if (width <= 0 || height <= 0) throw RenderError("image size must be positive");
@@ -134,16 +160,19 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
     const ClipPlane near_plane{0, 0, 1, 1}, far_plane{0, 0, -1, 1};
     const ClipPlane guard_planes[4] = {{1, 0, 0, guard_x}, {-1, 0, 0, guard_x}, {0, 1, 0, guard_y}, {0, -1, 0, guard_y}};
 
-    std::vector<Vec4> clip(vertex_count);
-    std::vector<ScreenVertex> screen(vertex_count);
-    std::vector<uint8_t> outcode(vertex_count);
-    std::vector<uint8_t> needs_clip(vertex_count);  // outside near, far or the guard band
-    // Gouraud: the lit (and in classic mode clamped) colour of each vertex, front and back.
-    std::vector<Color> vertex_color[2];
-    std::vector<LightingTerms> vertex_terms[2];
-    // Flat: one colour per mesh triangle.
-    std::vector<Color> flat_color;
-    std::vector<LightingTerms> flat_terms;
+    Workspace& ws = *workspace_;
+    ws.clip.resize(vertex_count);
+    ws.screen.resize(vertex_count);
+    ws.outcode.resize(vertex_count);
+    ws.needs_clip.resize(vertex_count);
+    auto& clip = ws.clip;
+    auto& screen = ws.screen;
+    auto& outcode = ws.outcode;
+    auto& needs_clip = ws.needs_clip;
+    auto& vertex_color = ws.vertex_color;
+    auto& vertex_terms = ws.vertex_terms;
+    auto& flat_color = ws.flat_color;
+    auto& flat_terms = ws.flat_terms;
     const int sides = two_sided ? 2 : 1;
     if (method == ShadingMethod::Gouraud)
         for (int side = 0; side < sides; ++side) {
@@ -154,11 +183,19 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
         flat_color.resize(triangle_count);
         if (passes) flat_terms.resize(triangle_count);
     }
-    std::vector<Chunk> chunks(chunk_count);
+    ws.chunks.resize(chunk_count);
+    auto& chunks = ws.chunks;
 
-    RenderOutput output;
-    output.color = Image(width, height);
-    if (passes) output.ambient = output.diffuse = output.specular = output.emission = Image(width, height);
+    auto fit = [&](Image& image) {
+        if (image.width != width || image.height != height) image = Image(width, height);
+    };
+    fit(output.color);
+    if (passes) {
+        fit(output.ambient);
+        fit(output.diffuse);
+        fit(output.specular);
+        fit(output.emission);
+    }
 
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     arena.execute([&] {
@@ -201,6 +238,8 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
         tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 Chunk& chunk = chunks[c];
+                chunk.setups.clear();
+                chunk.clipped_bary.clear();
                 size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count, t_begin + kChunkTriangles);
                 std::vector<uint32_t> tile_counts(tile_count + 1, 0);
 
@@ -321,17 +360,14 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
         });
 
         // ---- Raster, shade and resolve stages, one tile at a time ----
-        tbb::enumerable_thread_specific<TileBuffers> buffers([&] {
-            TileBuffers b;
-            b.depth.resize(size_t(kTileSize) * kTileSize * samples);
-            b.triangle.resize(size_t(kTileSize) * kTileSize * samples);
-            return b;
-        });
+        auto& buffers = ws.tile_buffers;
         std::atomic<int> tiles_done{0};
         const Color background = scene.output.background;
 
         tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& r) {
             TileBuffers& buffer = buffers.local();
+            buffer.depth.resize(size_t(kTileSize) * kTileSize * samples);
+            buffer.triangle.resize(size_t(kTileSize) * kTileSize * samples);
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
                 const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
@@ -454,7 +490,6 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
             }
         });
     });
-    return output;
 }
 
 }  // namespace senca

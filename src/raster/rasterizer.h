@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "core/image.h"
@@ -42,9 +43,14 @@ public:
 
     // Renders one frame.
     RenderOutput render(const RenderOptions& options) const;
+    // Renders one frame into output, reusing its images when their size fits. Not re-entrant:
+    // one Rasterizer renders one frame at a time (it keeps its buffers between frames).
+    void render(const RenderOptions& options, RenderOutput& output) const;
 
 private:
+    struct Workspace;
     const Scene& scene_;
+    std::unique_ptr<Workspace> workspace_;
     // The scene's mesh with vertices split where triangles of different materials meet,
     // so a vertex lit once per frame (Gouraud) has exactly one material.
     std::vector<Vec3> positions_;
