@@ -83,7 +83,7 @@ void render_frame(const Rasterizer& rasterizer, const RenderFlags& flags, bool p
 }
 
 int run_render(const RenderFlags& flags) {
-    image_format_for(flags.output);  // a bad output name fails before the work
+    check_output_path(flags.output);  // a bad output name fails before the work
     auto load_start = Clock::now();
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
@@ -115,7 +115,7 @@ int run_render(const RenderFlags& flags) {
 }
 
 int run_compare(const RenderFlags& flags) {
-    image_format_for(flags.output);
+    check_output_path(flags.output);
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
     const int w = scene.output.width, h = scene.output.height;

@@ -39,7 +39,7 @@ std::vector<uint8_t> encode_rgb8(const Image& image, OutputEncoding encoding) {
 void write_png(const std::string& path, const Image& image, OutputEncoding encoding) {
     std::vector<uint8_t> bytes = encode_rgb8(image, encoding);
     if (!stbi_write_png(path.c_str(), image.width, image.height, 3, bytes.data(), image.width * 3))
-        throw RenderError(path + ": cannot write PNG file");
+        throw RenderError("cannot write PNG data");
 }
 
 void write_ppm(const std::string& path, const Image& image, OutputEncoding encoding) {
@@ -47,7 +47,7 @@ void write_ppm(const std::string& path, const Image& image, OutputEncoding encod
     std::ofstream out(path, std::ios::binary);
     out << "P6\n" << image.width << " " << image.height << "\n255\n";
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!out) throw RenderError(path + ": cannot write PPM file");
+    if (!out) throw RenderError("cannot write PPM data");
 }
 
 void write_exr(const std::string& path, const Image& image) {
@@ -64,7 +64,7 @@ void write_exr(const std::string& path, const Image& image) {
         file.setFrameBuffer(frame);
         file.writePixels(image.height);
     } catch (const std::exception& e) {
-        throw RenderError(path + ": cannot write EXR file: " + e.what());
+        throw RenderError(std::string("cannot write EXR data: ") + e.what());
     }
 }
 
@@ -99,8 +99,16 @@ ImageFormat image_format_for(const std::string& path) {
     throw InputError(path, 0, "unknown output format '" + ext + "' (use .png, .ppm or .exr)");
 }
 
-void write_image(const std::string& path, const Image& image, OutputEncoding encoding) {
+ImageFormat check_output_path(const std::string& path) {
     ImageFormat format = image_format_for(path);
+    std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder))
+        throw RenderError(path + ": cannot write file: folder " + folder.string() + " does not exist");
+    return format;
+}
+
+void write_image(const std::string& path, const Image& image, OutputEncoding encoding) {
+    ImageFormat format = check_output_path(path);
     // A unique temporary name in the same folder, so the final rename is atomic.
     static std::atomic<int> counter{0};
     std::string temporary = path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
@@ -113,10 +121,12 @@ void write_image(const std::string& path, const Image& image, OutputEncoding enc
         std::error_code ec;
         std::filesystem::rename(temporary, path, ec);
         if (ec) throw RenderError(path + ": cannot write file: " + ec.message());
-    } catch (...) {
+    } catch (const RenderError& e) {
         std::error_code ec;
         std::filesystem::remove(temporary, ec);
-        throw;
+        std::string what = e.what();
+        if (what.rfind(path, 0) == 0) throw;
+        throw RenderError(path + ": " + what);
     }
 }
 
