@@ -57,6 +57,7 @@ void apply_flags(Scene& scene, const RenderFlags& flags) {
             throw InputError("--size: " + flags.size + " is out of range (1..16384 per side, at most 64 Mpixels)");
         scene.output.width = w;
         scene.output.height = h;
+        if (scene.camera_framed) frame_camera(scene);  // fit the new aspect ratio
     }
     if (flags.shading == "flat") scene.shading.method = ShadingMethod::Flat;
     if (flags.shading == "gouraud") scene.shading.method = ShadingMethod::Gouraud;
@@ -64,6 +65,11 @@ void apply_flags(Scene& scene, const RenderFlags& flags) {
     if (flags.specular == "phong") scene.shading.specular = SpecularModel::Phong;
     if (flags.specular == "blinn") scene.shading.specular = SpecularModel::Blinn;
     if (flags.samples) scene.output.samples = flags.samples;
+}
+
+void print_warnings(const Scene& scene, const RenderFlags& flags) {
+    if (flags.quiet) return;
+    for (const std::string& w : scene.warnings) std::fprintf(stderr, "senca: warning: %s\n", w.c_str());
 }
 
 // "out.png" + "ambient" -> "out-ambient.png"
@@ -87,6 +93,7 @@ int run_render(const RenderFlags& flags) {
     auto load_start = Clock::now();
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
+    print_warnings(scene, flags);
     Rasterizer rasterizer(scene);
     double load_ms = ms_since(load_start);
 
@@ -118,6 +125,7 @@ int run_compare(const RenderFlags& flags) {
     check_output_path(flags.output);
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
+    print_warnings(scene, flags);
     const int w = scene.output.width, h = scene.output.height;
     if (double(w) * 3 > 16384) throw InputError("--size: three panels of width " + std::to_string(w) + " are too wide");
     struct Panel {

@@ -64,6 +64,8 @@ struct Scene {
     std::vector<Light> lights;
     std::vector<Material> materials;  // never empty once loaded
     Mesh mesh;                        // every object, in world space
+    bool camera_framed = false;       // the camera was placed by frame_camera (the file gave none)
+    std::vector<std::string> warnings;  // things the loaders let pass, e.g. a missing MTL file
 };
 
 }  // namespace senca

@@ -672,6 +672,7 @@ private:
         if (!fs::is_regular_file(resolved, ec))
             s.fail("mesh", "cannot open mesh file '" + name + "' (looked for " + resolved.string() + ")");
         ObjModel model = load_obj(resolved.string());
+        for (const std::string& w : model.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
         Mesh mesh = std::move(model.mesh);
         if (!model.normals_from_file) mesh.normals.clear();
         if (material) {
@@ -720,6 +721,7 @@ Scene load_mesh_as_scene(const std::string& path) {
     ObjModel model = load_obj(path);
     Scene scene;
     scene.source = path;
+    for (const std::string& w : model.warnings) scene.warnings.push_back(path + ": " + w);
     scene.mesh = std::move(model.mesh);
     scene.materials = std::move(model.materials);
     if (scene.materials.empty()) scene.materials.push_back(default_material());
@@ -757,6 +759,7 @@ void frame_camera(Scene& scene) {
     if (!(radius > 0) || !std::isfinite(radius)) radius = 1.0f;  // a single point: any scale will do
 
     Camera& c = scene.camera;
+    scene.camera_framed = true;
     const float margin = 1.1f;
     float aspect = float(scene.output.width) / float(scene.output.height);
     // The sphere must fit the narrower of the two fields of view.
