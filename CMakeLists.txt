@@ -79,3 +79,16 @@ if(SENCA_BENCH)
     add_dependencies(${bench_name} bunny)
   endforeach()
 endif()
+
+# The OpenGL reference (bench/reference/): senca's scenes drawn by Mesa's llvmpipe through
+# OSMesa, the peer of the conformance checks and benchmarks. Built where libosmesa6-dev is
+# installed; libOSMesa exports the OpenGL entry points itself, so it needs no libGL.
+find_package(PkgConfig)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+endif()
+if(OSMESA_FOUND)
+  file(GLOB SENCA_GL_REFERENCE_SOURCES CONFIGURE_DEPENDS bench/reference/*.cpp)
+  add_executable(senca_gl_reference ${SENCA_GL_REFERENCE_SOURCES})
+  target_link_libraries(senca_gl_reference PRIVATE senca_lib PkgConfig::OSMESA CLI11::CLI11)
+endif()

@@ -45,17 +45,23 @@ void run_case(const Case& c, int frames, int threads, int fd) {
     options.threads = threads;
     RenderOutput frame;
     rasterizer.render(options, frame);  // warm-up: first-touch page faults, thread pool start
-    std::vector<double> ms;
+    std::vector<double> ms, vertex, setup, tiles;
     for (int i = 0; i < frames; ++i) {
         auto start = std::chrono::steady_clock::now();
         rasterizer.render(options, frame);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        vertex.push_back(frame.stats.vertex_ms);
+        setup.push_back(frame.stats.setup_ms);
+        tiles.push_back(frame.stats.tiles_ms);
     }
-    std::sort(ms.begin(), ms.end());
-    double median = ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    };
     char line[256];
-    int n = std::snprintf(line, sizeof line, "%zu %d %d %.2f %.2f\n", scene.mesh.triangle_count(), scene.output.width,
-                          scene.output.height, median, ms.front());
+    int n = std::snprintf(line, sizeof line, "%zu %d %d %.2f %.2f %.2f %.2f %.2f\n", scene.mesh.triangle_count(),
+                          scene.output.width, scene.output.height, median(ms), *std::min_element(ms.begin(), ms.end()),
+                          median(vertex), median(setup), median(tiles));
     if (write(fd, line, size_t(n)) != n) _exit(3);
 }
 
@@ -85,9 +91,10 @@ int main(int argc, char** argv) {
         cases = {{sphere, "gouraud"}, {sphere, "phong"}, {bunny, "gouraud"}, {bunny, "phong"}};
     }
 
-    std::printf("senca rasterizer, %d threads, median of %d frames (after one warm-up frame)\n", threads, frames);
-    std::printf("%-22s %-8s %10s %11s %10s %10s %12s\n", "scene", "method", "triangles", "size", "median_ms",
-                "min_ms", "peak_rss_mb");
+    std::printf("senca rasterizer, %d threads, median of %d frames after one warm-up frame\n", threads, frames);
+    std::printf("(vertex, setup, tiles: median ms of each stage)\n");
+    std::printf("%-16s %-8s %9s %10s %9s %8s %8s %8s %8s %11s\n", "scene", "method", "triangles", "size",
+                "median_ms", "min_ms", "vertex", "setup", "tiles", "peak_rss_mb");
     int status_all = 0;
     for (const Case& c : cases) {
         int pipe_fd[2];
@@ -118,11 +125,11 @@ int main(int argc, char** argv) {
         }
         size_t triangles = 0;
         int w = 0, h = 0;
-        double median = 0, min = 0;
-        std::sscanf(buffer, "%zu %d %d %lf %lf", &triangles, &w, &h, &median, &min);
+        double median = 0, min = 0, vertex = 0, setup = 0, tiles = 0;
+        std::sscanf(buffer, "%zu %d %d %lf %lf %lf %lf %lf", &triangles, &w, &h, &median, &min, &vertex, &setup, &tiles);
         std::string size = std::to_string(w) + "x" + std::to_string(h);
-        std::printf("%-22s %-8s %10zu %11s %10.2f %10.2f %12.1f\n", name.c_str(), c.method.c_str(), triangles,
-                    size.c_str(), median, min, usage.ru_maxrss / 1024.0);
+        std::printf("%-16s %-8s %9zu %10s %9.2f %8.2f %8.2f %8.2f %8.2f %11.1f\n", name.c_str(), c.method.c_str(),
+                    triangles, size.c_str(), median, min, vertex, setup, tiles, usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
     }
     return status_all;

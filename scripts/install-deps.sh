@@ -12,6 +12,7 @@ packages=(
   libtbb-dev             # threads
   libgtest-dev           # tests
   fonts-dejavu-core      # the font of `senca compare` labels
+  libosmesa6-dev         # OSMesa (Mesa's llvmpipe off-screen): the OpenGL reference, bench/reference/
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

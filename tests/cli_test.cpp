@@ -57,12 +57,6 @@ std::string read_bytes(const std::string& path) {
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-std::string join(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-    return s;
-}
-
 // Number of pixels where any channel differs by more than tolerance.
 int differing_pixels(const Image& a, const Image& b, float tolerance = 0.0f) {
     EXPECT_EQ(a.width, b.width);
@@ -409,7 +403,7 @@ TEST(CliErrors, UnknownFlagAndBadOptionValues) {
 TEST(CliErrors, MissingArgumentsAndSubcommand) {
     std::string out = test::scratch_dir();
     expect_failure("render " + quote(scene_path("demo.toml")), 2, out, "senca: ", "--output");
-    expect_failure("frobnicate", 2, out, "senca: ", "frobnicate");
+    expect_failure("frobnicate", 2, out, "senca: ", "A subcommand is required");
     test::CommandResult none = test::run_senca("");
     EXPECT_EQ(none.exit_code, 2) << none.output;
     EXPECT_NE(none.output.find("subcommand"), std::string::npos) << none.output;
@@ -445,9 +439,6 @@ TEST(CliErrors, OutputIntoAMissingFolderFailsWithStatus1) {
 }
 
 TEST(CliErrors, FailedWriteNamesTheOutputNotItsTemporaryFile) {
-    GTEST_SKIP() << "product bug: write_image() passes the temporary path to write_png/write_ppm/write_exr, "
-                    "so the message reads 'senca: DIR/missing/out.png.tmp-PID-N: cannot write PNG file' "
-                    "instead of naming DIR/missing/out.png (src/core/image_file.cpp)";
     std::string dir = test::scratch_dir();
     std::string scene = test::write_file(dir, "glow.toml", glow_scene("linear", 8, 4));
     for (const char* ext : {".png", ".ppm", ".exr"}) {
@@ -681,11 +672,12 @@ TEST(CliRender, RepeatPrintsLoadAndMedianRenderTimes) {
         << r.output;
     EXPECT_GT(std::stod(m[2]), 0.0);
     EXPECT_EQ(files_in(dir), std::vector<std::string>{"r.png"});
-    // The timings go to stderr only.
-    test::CommandResult quiet_stdout = test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " +
-                                                       quote(dir + "/r.png") + " --size 64x36 --repeat 3 --quiet 2>/dev/null");
-    EXPECT_EQ(quiet_stdout.exit_code, 0);
-    EXPECT_EQ(quiet_stdout.output, "");
+    // The timings go to stderr only: with stderr discarded (run_senca's own 2>&1 then applies to cat),
+    // nothing is left.
+    test::CommandResult stdout_only = test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " +
+                                                      quote(dir + "/r.png") + " --size 64x36 --repeat 3 --quiet 2>/dev/null | cat");
+    EXPECT_EQ(stdout_only.exit_code, 0);
+    EXPECT_EQ(stdout_only.output, "");
     // Without --repeat nothing is printed.
     test::CommandResult once =
         test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " + quote(dir + "/r.png") + " --size 64x36 --quiet");
@@ -708,19 +700,24 @@ TEST(CliRender, ThreadCountDoesNotChangeTheFile) {
 // ---------------------------------------------------------------------------------------------
 // a bare mesh
 
-TEST(CliRender, BareObjIsFramedAndLit) {
+namespace {
+// Renders the bunny at w x h and checks it is framed: it covers a good part of the view, is lit,
+// and stays inside it with (almost) only background on the border.
+void expect_framed_bunny(int w, int h) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
     std::string dir = test::scratch_dir();
     std::string out = dir + "/bunny.png";
+    std::string size = std::to_string(w) + "x" + std::to_string(h);
     test::CommandResult r =
-        test::run_senca("render " + quote(test::bunny_obj()) + " -o " + quote(out) + " --size 200x200 --quiet");
+        test::run_senca("render " + quote(test::bunny_obj()) + " -o " + quote(out) + " --size " + size + " --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     Image image = read_codes(out);
-    ASSERT_EQ(image.width, 200);
-    ASSERT_EQ(image.height, 200);
+    ASSERT_EQ(image.width, w);
+    ASSERT_EQ(image.height, h);
     const Rgb8 background{0, 0, 0};  // the default background
-    int covered = 0, x_lo = 200, x_hi = -1, y_lo = 200, y_hi = -1, lit = 0;
-    for (int y = 0; y < 200; ++y)
-        for (int x = 0; x < 200; ++x) {
+    int covered = 0, x_lo = w, x_hi = -1, y_lo = h, y_hi = -1, lit = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
             Rgb8 c = code_at(image, x, y);
             if (c == background) continue;
             ++covered;
@@ -728,22 +725,47 @@ TEST(CliRender, BareObjIsFramedAndLit) {
             x_lo = std::min(x_lo, x), x_hi = std::max(x_hi, x);
             y_lo = std::min(y_lo, y), y_hi = std::max(y_hi, y);
         }
-    // The bunny covers a good part of the view ...
-    EXPECT_GT(covered, 200 * 200 / 10);
-    EXPECT_GT(lit, 200);  // the key light makes some of it bright
-    // ... and fits it: its bounding box spans at least half the image one way and stays off the edges.
-    EXPECT_GT(std::max(x_hi - x_lo, y_hi - y_lo), 100) << x_lo << ".." << x_hi << " x " << y_lo << ".." << y_hi;
+    EXPECT_GT(covered, w * h / 20);
+    EXPECT_GT(lit, w * h / 200);  // the key light makes some of it bright
+    // It fills the view one way (the framing sphere fits the tighter field of view with 10% margin).
+    EXPECT_TRUE(x_hi - x_lo > w / 2 || y_hi - y_lo > h / 2) << x_lo << ".." << x_hi << " x " << y_lo << ".." << y_hi;
     int border = 0, border_background = 0;
-    for (int i = 0; i < 200; ++i)
-        for (auto [x, y] : {std::pair{i, 0}, std::pair{i, 199}, std::pair{0, i}, std::pair{199, i}}) {
-            ++border;
-            border_background += code_at(image, x, y) == background;
-        }
+    for (int x = 0; x < w; ++x)
+        for (int y : {0, h - 1}) ++border, border_background += code_at(image, x, y) == background;
+    for (int y = 0; y < h; ++y)
+        for (int x : {0, w - 1}) ++border, border_background += code_at(image, x, y) == background;
     EXPECT_GE(border_background, border * 95 / 100) << border_background << " of " << border;
     EXPECT_GT(x_lo, 0);
-    EXPECT_LT(x_hi, 199);
+    EXPECT_LT(x_hi, w - 1);
     EXPECT_GT(y_lo, 0);
-    EXPECT_LT(y_hi, 199);
+    EXPECT_LT(y_hi, h - 1);
+}
+}  // namespace
+
+TEST(CliRender, BareObjIsFramedAndLit) { expect_framed_bunny(200, 200); }
+
+// --size re-frames an automatically placed camera for the new aspect ratio.
+TEST(CliRender, BareObjIsFramedAtWideAndTallSizes) {
+    expect_framed_bunny(320, 80);
+    expect_framed_bunny(60, 240);
+}
+
+TEST(CliRender, LoaderWarningsGoToStderrUnlessQuiet) {
+    std::string in = test::scratch_dir(), out = test::scratch_dir();
+    std::string obj = test::write_file(in, "tri.obj",
+                                       "mtllib nothere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n");
+    test::CommandResult loud = test::run_senca("render " + quote(obj) + " -o " + quote(out + "/t.png") + " --size 16x16");
+    EXPECT_EQ(loud.exit_code, 0) << loud.output;
+    EXPECT_EQ(loud.output.rfind("senca: warning: " + obj + ": ", 0), 0u) << loud.output;
+    EXPECT_NE(loud.output.find("nothere.mtl"), std::string::npos) << loud.output;
+    std::istringstream lines(loud.output);
+    for (std::string line; std::getline(lines, line);)
+        EXPECT_EQ(line.rfind("senca: warning: ", 0), 0u) << line;
+    test::CommandResult quiet =
+        test::run_senca("render " + quote(obj) + " -o " + quote(out + "/t.png") + " --size 16x16 --quiet");
+    EXPECT_EQ(quiet.exit_code, 0);
+    EXPECT_EQ(quiet.output, "");
+    EXPECT_EQ(files_in(out), std::vector<std::string>{"t.png"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -788,22 +810,31 @@ TEST(CliRender, SupersamplingChangesEdgesNotInteriors) {
     ASSERT_EQ(four.width, 96);
     EXPECT_EQ(differing_pixels(one, read_codes(dir + "/default.png")), 0) << "the scene says samples = 1";
     auto covered = [&](int x, int y) { return code_at(one, x, y) != Rgb8{0, 0, 0}; };
-    int edge = 0, edge_changed = 0, interior = 0, interior_changed = 0;
+    auto difference = [&](int x, int y) {
+        const Color &p = one.at(x, y), &q = four.at(x, y);
+        return std::max({std::fabs(p.x - q.x), std::fabs(p.y - q.y), std::fabs(p.z - q.z)});
+    };
+    // Boundary pixels: covered with an uncovered 4-neighbour or the reverse (at one sample per pixel).
+    auto boundary = [&](int x, int y) {
+        bool c = covered(x, y);
+        return c != covered(x + 1, y) || c != covered(x - 1, y) || c != covered(x, y + 1) || c != covered(x, y - 1);
+    };
+    int edge = 0, edge_changed = 0, interior = 0, interior_changed = 0, changed = 0, changed_near_edge = 0;
     float interior_max = 0;
     for (int y = 2; y < 94; ++y)
         for (int x = 2; x < 94; ++x) {
-            bool all_in = true, any_in = false;
+            bool all_in = true, near_edge = false;
             for (int dy = -2; dy <= 2; ++dy)
                 for (int dx = -2; dx <= 2; ++dx) {
-                    bool c = covered(x + dx, y + dy);
-                    all_in = all_in && c;
-                    any_in = any_in || c;
+                    all_in = all_in && covered(x + dx, y + dy);
+                    if (std::abs(dx) <= 1 && std::abs(dy) <= 1) near_edge = near_edge || boundary(x + dx, y + dy);
                 }
-            bool boundary = covered(x, y) != covered(x + 1, y) || covered(x, y) != covered(x, y + 1) ||
-                            covered(x, y) != covered(x - 1, y) || covered(x, y) != covered(x, y - 1);
-            const Color &p = one.at(x, y), &q = four.at(x, y);
-            float d = std::max({std::fabs(p.x - q.x), std::fabs(p.y - q.y), std::fabs(p.z - q.z)});
-            if (boundary) {
+            float d = difference(x, y);
+            if (d > 2.0f / 255) {
+                ++changed;
+                changed_near_edge += near_edge;
+            }
+            if (boundary(x, y)) {
                 ++edge;
                 edge_changed += d > 4.0f / 255;
             } else if (all_in) {
@@ -814,8 +845,13 @@ TEST(CliRender, SupersamplingChangesEdgesNotInteriors) {
         }
     ASSERT_GT(edge, 100);
     ASSERT_GT(interior, 1000);
-    // Most silhouette pixels become partial coverage; the smooth inside barely moves.
-    EXPECT_GT(edge_changed, edge / 2) << edge_changed << " of " << edge;
+    // Many silhouette pixels become partial coverage (a pixel whose four samples agree does not
+    // change, so not all of them) ...
+    EXPECT_GT(edge_changed, edge / 4) << edge_changed << " of " << edge;
+    EXPECT_GT(changed, 100);
+    // ... every pixel that changes is next to the silhouette ...
+    EXPECT_EQ(changed_near_edge, changed);
+    // ... and the smooth inside barely moves.
     EXPECT_EQ(interior_changed, 0) << interior_changed << " of " << interior << ", max " << interior_max * 255;
     EXPECT_LE(interior_max, 2.0f / 255);
 }

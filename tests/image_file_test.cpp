@@ -1,2 +1,401 @@
+// Image files: PNG/PPM/EXR round trips, the 8-bit encodings, format names and atomic writes.
+#include "core/image_file.h"
+
 #include <gtest/gtest.h>
-TEST(Placeholder, Empty) {}
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "core/color.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "test_support.h"
+
+using namespace senca;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> files_in(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A 5x3 image of code values k / 255 with every pixel different.
+Image code_image() {
+    Image image(5, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) {
+            int k = 17 * (y * 5 + x);  // 0, 17, ..., 238
+            image.at(x, y) = Color(k / 255.0f, (255 - k) / 255.0f, ((k * 7) % 256) / 255.0f);
+        }
+    return image;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// encode_8bit and the sRGB transfer function
+
+TEST(Encode8bit, KnownValues) {
+    EXPECT_EQ(encode_8bit(0.5f, OutputEncoding::Srgb), 188);
+    EXPECT_EQ(encode_8bit(0.5f, OutputEncoding::Linear), 128);
+    EXPECT_EQ(encode_8bit(0.0f, OutputEncoding::Srgb), 0);
+    EXPECT_EQ(encode_8bit(0.0f, OutputEncoding::Linear), 0);
+    EXPECT_EQ(encode_8bit(1.0f, OutputEncoding::Srgb), 255);
+    EXPECT_EQ(encode_8bit(1.0f, OutputEncoding::Linear), 255);
+    EXPECT_EQ(encode_8bit(0.25f, OutputEncoding::Linear), 64);   // 63.75
+    EXPECT_EQ(encode_8bit(0.75f, OutputEncoding::Linear), 191);  // 191.25
+    EXPECT_EQ(encode_8bit(0.25f, OutputEncoding::Srgb), 137);    // 255 * 0.5371 = 136.96
+    EXPECT_EQ(encode_8bit(0.75f, OutputEncoding::Srgb), 225);    // 255 * 0.8808 = 224.61
+    // Linear 0.0031308 is where the sRGB curve's linear segment ends: 12.92 * it = 0.04045.
+    EXPECT_EQ(encode_8bit(0.0031308f, OutputEncoding::Srgb), 10);  // 255 * 0.04045 = 10.31
+    EXPECT_EQ(encode_8bit(0.001f, OutputEncoding::Srgb), 3);       // 255 * 0.01292 = 3.29
+}
+
+TEST(Encode8bit, ClampsOutOfRange) {
+    for (OutputEncoding e : {OutputEncoding::Srgb, OutputEncoding::Linear}) {
+        EXPECT_EQ(encode_8bit(1.0001f, e), 255);
+        EXPECT_EQ(encode_8bit(2.0f, e), 255);
+        EXPECT_EQ(encode_8bit(1e30f, e), 255);
+        EXPECT_EQ(encode_8bit(-0.5f, e), 0);
+        EXPECT_EQ(encode_8bit(-1e30f, e), 0);
+    }
+}
+
+TEST(Encode8bit, LinearIsRound255TimesTheValue) {
+    for (int i = 0; i <= 1000; ++i) {
+        float v = i / 1000.0f;
+        double exact = 255.0 * v;  // encode_8bit multiplies in double: exact even near halves (0.7f)
+        EXPECT_EQ(encode_8bit(v, OutputEncoding::Linear), int(std::lround(exact))) << v;
+    }
+    for (int k = 0; k <= 255; ++k) EXPECT_EQ(encode_8bit(k / 255.0f, OutputEncoding::Linear), k);
+}
+
+TEST(Encode8bit, SrgbIsMonotonicAndMatchesTheFormula) {
+    int previous = 0;
+    for (int i = 0; i <= 2000; ++i) {
+        double v = i / 2000.0;
+        double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+        int code = encode_8bit(float(v), OutputEncoding::Srgb);
+        EXPECT_NEAR(code, 255.0 * s, 0.5 + 1e-3) << v;
+        EXPECT_GE(code, previous) << v;
+        previous = code;
+    }
+}
+
+TEST(Srgb, TransferFunctionValues) {
+    EXPECT_FLOAT_EQ(linear_to_srgb(0.0f), 0.0f);
+    EXPECT_FLOAT_EQ(linear_to_srgb(1.0f), 1.0f);
+    EXPECT_NEAR(linear_to_srgb(0.5f), 0.735357f, 1e-5);
+    EXPECT_NEAR(linear_to_srgb(0.002f), 12.92f * 0.002f, 1e-7);
+    EXPECT_NEAR(linear_to_srgb(0.18f), 0.461356f, 1e-5);  // middle grey
+    EXPECT_FLOAT_EQ(srgb_to_linear(0.0f), 0.0f);
+    EXPECT_FLOAT_EQ(srgb_to_linear(1.0f), 1.0f);
+    EXPECT_NEAR(srgb_to_linear(0.5f), 0.214041f, 1e-5);
+    EXPECT_NEAR(srgb_to_linear(0.04f), 0.04f / 12.92f, 1e-7);
+    EXPECT_NEAR(srgb_to_linear(188 / 255.0f), 0.502886f, 1e-5);
+    // Both clamp their input to [0, 1].
+    EXPECT_FLOAT_EQ(linear_to_srgb(3.0f), 1.0f);
+    EXPECT_FLOAT_EQ(linear_to_srgb(-1.0f), 0.0f);
+    EXPECT_FLOAT_EQ(srgb_to_linear(3.0f), 1.0f);
+    EXPECT_FLOAT_EQ(srgb_to_linear(-1.0f), 0.0f);
+}
+
+TEST(Srgb, DecodeInvertsEncode) {
+    for (int i = 0; i <= 1000; ++i) {
+        float v = i / 1000.0f;
+        EXPECT_NEAR(srgb_to_linear(linear_to_srgb(v)), v, 2e-6) << v;
+        EXPECT_NEAR(linear_to_srgb(srgb_to_linear(v)), v, 2e-6) << v;
+    }
+    // The curve is continuous where its two pieces meet.
+    // (the slope there is 12.92, so a step of 1e-7 moves it by 1.3e-6)
+    EXPECT_NEAR(linear_to_srgb(0.0031308f), linear_to_srgb(0.0031309f), 2e-6);
+    EXPECT_NEAR(srgb_to_linear(0.04045f), srgb_to_linear(0.040451f), 2e-7);
+}
+
+// ---------------------------------------------------------------------------------------------
+// image_format_for
+
+TEST(ImageFormat, ByExtensionInAnyCase) {
+    EXPECT_EQ(image_format_for("out.png"), ImageFormat::Png);
+    EXPECT_EQ(image_format_for("out.PNG"), ImageFormat::Png);
+    EXPECT_EQ(image_format_for("a/b.c/out.Png"), ImageFormat::Png);
+    EXPECT_EQ(image_format_for("out.ppm"), ImageFormat::Ppm);
+    EXPECT_EQ(image_format_for("OUT.PPM"), ImageFormat::Ppm);
+    EXPECT_EQ(image_format_for("/tmp/x.exr"), ImageFormat::Exr);
+    EXPECT_EQ(image_format_for("x.ExR"), ImageFormat::Exr);
+    EXPECT_EQ(image_format_for("x.tar.png"), ImageFormat::Png);
+}
+
+TEST(ImageFormat, UnknownExtensionsAreInputErrors) {
+    struct Case {
+        std::string path, ext;
+    };
+    for (const Case& c : {Case{"out.jpg", ".jpg"}, Case{"out.png.jpg", ".jpg"}, Case{"dir/out.tiff", ".tiff"},
+                          Case{"out.", "."}, Case{"out", ""}, Case{"dir.png/out", ""}, Case{"out.pngx", ".pngx"}}) {
+        SCOPED_TRACE(c.path);
+        try {
+            image_format_for(c.path);
+            ADD_FAILURE() << "no error for " << c.path;
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.file(), c.path);
+            EXPECT_EQ(e.line(), 0);
+            EXPECT_EQ(e.message(), "unknown output format '" + c.ext + "' (use .png, .ppm or .exr)");
+            EXPECT_EQ(std::string(e.what()), c.path + ": " + e.message());
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// round trips
+
+TEST(ImageRoundTrip, PngLinearIsExactForCodeValues) {
+    std::string dir = test::scratch_dir();
+    Image image = code_image();
+    write_image(dir + "/a.png", image, OutputEncoding::Linear);
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"a.png"});
+    EXPECT_EQ(read_bytes(dir + "/a.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    Image back = read_image(dir + "/a.png", OutputEncoding::Linear);
+    ASSERT_EQ(back.width, 5);
+    ASSERT_EQ(back.height, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 5; ++x) {
+            EXPECT_EQ(back.at(x, y).x, image.at(x, y).x) << x << "," << y;
+            EXPECT_EQ(back.at(x, y).y, image.at(x, y).y) << x << "," << y;
+            EXPECT_EQ(back.at(x, y).z, image.at(x, y).z) << x << "," << y;
+        }
+}
+
+TEST(ImageRoundTrip, PngSrgbDecodesBackToLinear) {
+    std::string dir = test::scratch_dir();
+    Image image(4, 2);
+    const float values[8] = {0.0f, 0.001f, 0.05f, 0.18f, 0.5f, 0.75f, 0.99f, 1.0f};
+    for (int i = 0; i < 8; ++i) image.pixels[i] = Color(values[i], values[7 - i], 0.5f);
+    write_image(dir + "/s.png", image, OutputEncoding::Srgb);
+    Image back = read_image(dir + "/s.png", OutputEncoding::Srgb);
+    Image raw = read_image(dir + "/s.png", OutputEncoding::Linear);
+    ASSERT_EQ(back.width, 4);
+    ASSERT_EQ(back.height, 2);
+    for (int i = 0; i < 8; ++i) {
+        // The file holds the sRGB code; reading it back with Srgb undoes the curve.
+        EXPECT_EQ(int(std::lround(raw.pixels[i].x * 255)), encode_8bit(values[i], OutputEncoding::Srgb)) << i;
+        EXPECT_FLOAT_EQ(back.pixels[i].x, srgb_to_linear(encode_8bit(values[i], OutputEncoding::Srgb) / 255.0f)) << i;
+        EXPECT_EQ(encode_8bit(back.pixels[i].x, OutputEncoding::Srgb), encode_8bit(values[i], OutputEncoding::Srgb)) << i;
+        EXPECT_NEAR(back.pixels[i].x, values[i], 0.01f) << i;
+    }
+    EXPECT_EQ(int(std::lround(raw.pixels[0].z * 255)), 188);  // linear 0.5
+}
+
+TEST(ImageRoundTrip, PpmHeaderAndBytes) {
+    std::string dir = test::scratch_dir();
+    Image image = code_image();
+    write_image(dir + "/a.ppm", image, OutputEncoding::Linear);
+    std::string bytes = read_bytes(dir + "/a.ppm");
+    const std::string header = "P6\n5 3\n255\n";
+    ASSERT_EQ(bytes.size(), header.size() + 5 * 3 * 3);
+    EXPECT_EQ(bytes.substr(0, header.size()), header);
+    for (int i = 0; i < 15; ++i) {
+        int k = 17 * i;
+        EXPECT_EQ(uint8_t(bytes[header.size() + 3 * i + 0]), k) << i;
+        EXPECT_EQ(uint8_t(bytes[header.size() + 3 * i + 1]), 255 - k) << i;
+        EXPECT_EQ(uint8_t(bytes[header.size() + 3 * i + 2]), (k * 7) % 256) << i;
+    }
+    Image back = read_image(dir + "/a.ppm", OutputEncoding::Linear);
+    ASSERT_EQ(back.width, 5);
+    ASSERT_EQ(back.height, 3);
+    for (size_t i = 0; i < back.pixels.size(); ++i) {
+        EXPECT_EQ(back.pixels[i].x, image.pixels[i].x) << i;
+        EXPECT_EQ(back.pixels[i].y, image.pixels[i].y) << i;
+        EXPECT_EQ(back.pixels[i].z, image.pixels[i].z) << i;
+    }
+}
+
+TEST(ImageRoundTrip, PpmSrgbBytes) {
+    std::string dir = test::scratch_dir();
+    Image image(2, 1);
+    image.at(0, 0) = Color(0.5f, 0.25f, 2.0f);
+    image.at(1, 0) = Color(0.0f, 1.0f, -1.0f);
+    write_image(dir + "/s.ppm", image, OutputEncoding::Srgb);
+    EXPECT_EQ(read_bytes(dir + "/s.ppm"), std::string("P6\n2 1\n255\n\xbc\x89\xff\x00\xff\x00", 17));
+    write_image(dir + "/l.ppm", image, OutputEncoding::Linear);
+    EXPECT_EQ(read_bytes(dir + "/l.ppm"), std::string("P6\n2 1\n255\n\x80\x40\xff\x00\xff\x00", 17));
+}
+
+TEST(ImageRoundTrip, ExrKeepsLinearFloatsExactly) {
+    std::string dir = test::scratch_dir();
+    Image image(7, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 7; ++x)
+            image.at(x, y) = Color(0.1f * x + 0.013f * y, 2.5f * y + 1e-4f, x == 3 ? 1000.0f : 1.0f / (1 + x + y));
+    // Encoding applies to 8-bit files only: EXR is always the linear floats.
+    for (OutputEncoding e : {OutputEncoding::Srgb, OutputEncoding::Linear}) {
+        write_image(dir + "/a.exr", image, e);
+        EXPECT_EQ(files_in(dir), std::vector<std::string>{"a.exr"});
+        for (OutputEncoding read_as : {OutputEncoding::Srgb, OutputEncoding::Linear}) {
+            Image back = read_image(dir + "/a.exr", read_as);
+            ASSERT_EQ(back.width, 7);
+            ASSERT_EQ(back.height, 4);
+            for (int y = 0; y < 4; ++y)
+                for (int x = 0; x < 7; ++x) {
+                    EXPECT_EQ(back.at(x, y).x, image.at(x, y).x) << x << "," << y;
+                    EXPECT_EQ(back.at(x, y).y, image.at(x, y).y) << x << "," << y;
+                    EXPECT_EQ(back.at(x, y).z, image.at(x, y).z) << x << "," << y;
+                }
+        }
+    }
+}
+
+TEST(ImageRoundTrip, OnePixelAndWideImages) {
+    std::string dir = test::scratch_dir();
+    Image dot(1, 1, Color(1, 0, 0.5f));
+    Image wide(300, 1);
+    for (int x = 0; x < 300; ++x) wide.at(x, 0) = Color((x % 256) / 255.0f, 0, 1);
+    for (const char* ext : {".png", ".ppm", ".exr"}) {
+        SCOPED_TRACE(ext);
+        write_image(dir + "/dot" + ext, dot, OutputEncoding::Linear);
+        Image a = read_image(dir + "/dot" + ext, OutputEncoding::Linear);
+        ASSERT_EQ(a.width, 1);
+        ASSERT_EQ(a.height, 1);
+        EXPECT_EQ(a.at(0, 0).x, 1.0f);
+        EXPECT_EQ(a.at(0, 0).y, 0.0f);
+        EXPECT_NEAR(a.at(0, 0).z, 0.5f, 0.51f / 255);  // 128 / 255 for PNG and PPM
+        write_image(dir + "/wide" + ext, wide, OutputEncoding::Linear);
+        Image b = read_image(dir + "/wide" + ext, OutputEncoding::Linear);
+        ASSERT_EQ(b.width, 300);
+        ASSERT_EQ(b.height, 1);
+        for (int x = 0; x < 300; ++x) ASSERT_EQ(b.at(x, 0).x, wide.at(x, 0).x) << x;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// read_image errors
+
+TEST(ReadImage, MissingOrCorruptFilesAreInputErrors) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "junk.png", "this is not a PNG file");
+    test::write_file(dir, "junk.exr", "this is not an EXR file");
+    test::write_file(dir, "junk.ppm", "this is not a PPM file");
+    for (const std::string name : {"missing.png", "missing.ppm", "missing.exr", "junk.png", "junk.exr", "junk.ppm"}) {
+        std::string path = dir + "/" + name;
+        SCOPED_TRACE(path);
+        try {
+            read_image(path, OutputEncoding::Linear);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.file(), path);
+            EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot read", 0), 0u) << e.what();
+        }
+    }
+    EXPECT_THROW(read_image(dir + "/junk.jpg", OutputEncoding::Linear), InputError);
+}
+
+TEST(ReadImage, MalformedPpmIsAnInputError) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "header.ppm", "P6\nwidth height\n");
+    test::write_file(dir, "short.ppm", "P6\n4 4\n255\nxx");
+    EXPECT_THROW(read_image(dir + "/header.ppm", OutputEncoding::Linear), InputError);
+    EXPECT_THROW(read_image(dir + "/short.ppm", OutputEncoding::Linear), InputError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// atomic writes
+
+TEST(WriteImage, ReplacesAnExistingFileAndLeavesNoTemporary) {
+    std::string dir = test::scratch_dir();
+    for (const char* ext : {".png", ".ppm", ".exr"}) {
+        SCOPED_TRACE(ext);
+        std::string path = dir + "/out" + ext;
+        write_image(path, Image(2, 2, Color(1, 1, 1)), OutputEncoding::Linear);
+        write_image(path, Image(3, 1, Color(0, 0.5f, 1)), OutputEncoding::Linear);
+        Image back = read_image(path, OutputEncoding::Linear);
+        EXPECT_EQ(back.width, 3);
+        EXPECT_EQ(back.height, 1);
+        EXPECT_EQ(back.at(2, 0).x, 0.0f);
+        EXPECT_EQ(back.at(2, 0).z, 1.0f);
+    }
+    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"out.exr", "out.png", "out.ppm"}));
+}
+
+TEST(WriteImage, ReplacesAFileOfAnyContent) {
+    std::string dir = test::scratch_dir();
+    std::string path = test::write_file(dir, "x.png", std::string(100000, 'z'));
+    write_image(path, Image(1, 1), OutputEncoding::Srgb);
+    std::string bytes = read_bytes(path);
+    EXPECT_LT(bytes.size(), 1000u);
+    EXPECT_EQ(bytes.substr(0, 4), "\x89PNG");
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"x.png"});
+}
+
+TEST(WriteImage, IntoAMissingFolderThrowsRenderErrorAndLeavesNothing) {
+    std::string dir = test::scratch_dir();
+    for (const char* ext : {".png", ".ppm", ".exr"}) {
+        SCOPED_TRACE(ext);
+        std::string path = dir + "/missing/out" + ext;
+        try {
+            write_image(path, Image(4, 4, Color(0.5f)), OutputEncoding::Srgb);
+            ADD_FAILURE() << "no error";
+        } catch (const RenderError& e) {
+            EXPECT_NE(std::string(e.what()).find("cannot write"), std::string::npos) << e.what();
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << "not a RenderError: " << e.what();
+        }
+        EXPECT_FALSE(fs::exists(dir + "/missing"));
+    }
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{});
+}
+
+TEST(WriteImage, FailedWriteMessageNamesTheOutputFile) {
+    std::string dir = test::scratch_dir();
+    for (const char* ext : {".png", ".ppm", ".exr"}) {
+        std::string path = dir + "/missing/out" + ext;
+        try {
+            write_image(path, Image(4, 4), OutputEncoding::Srgb);
+            ADD_FAILURE() << "no error";
+        } catch (const RenderError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot write", 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).find(".tmp-"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(WriteImage, FailedRenameRemovesTheTemporary) {
+    // The output path is an existing non-empty folder: the temporary file is written, the rename
+    // onto the folder fails, and the temporary is removed again.
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "taken.png/inside", "x");
+    for (const char* name : {"taken.png"}) {
+        std::string path = dir + "/" + name;
+        EXPECT_THROW(write_image(path, Image(2, 2), OutputEncoding::Linear), RenderError);
+    }
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"taken.png"});
+    EXPECT_TRUE(fs::is_directory(dir + "/taken.png"));
+    EXPECT_EQ(files_in(dir + "/taken.png"), std::vector<std::string>{"inside"});
+}
+
+TEST(WriteImage, UnknownExtensionThrowsInputErrorAndWritesNothing) {
+    std::string dir = test::scratch_dir();
+    EXPECT_THROW(write_image(dir + "/out.jpg", Image(2, 2), OutputEncoding::Linear), InputError);
+    EXPECT_THROW(write_image(dir + "/out", Image(2, 2), OutputEncoding::Linear), InputError);
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{});
+}
+
+TEST(WriteImage, RepeatedWritesUseFreshTemporariesAndLeaveOneFile) {
+    std::string dir = test::scratch_dir();
+    std::string path = dir + "/frame.png";
+    for (int i = 0; i < 20; ++i) write_image(path, Image(2, 1, Color(i / 255.0f)), OutputEncoding::Linear);
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"frame.png"});
+    EXPECT_EQ(read_image(path, OutputEncoding::Linear).at(1, 0).x, 19 / 255.0f);
+}

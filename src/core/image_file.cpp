@@ -130,8 +130,35 @@ void write_image(const std::string& path, const Image& image, OutputEncoding enc
     }
 }
 
+// Binary PPM (P6, maxval 255), the format write_ppm writes; checked strictly, since stb's
+// reader accepts truncated files.
+Image read_ppm(const std::string& path, OutputEncoding encoding) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "cannot read image: cannot open file");
+    std::string magic;
+    long long w = 0, h = 0, maxval = 0;
+    in >> magic >> w >> h >> maxval;
+    if (!in || magic != "P6" || w <= 0 || h <= 0 || maxval != 255 || w * h > (1ll << 28))
+        throw InputError(path, 0, "cannot read image: not a binary 8-bit PPM file (expected 'P6 WIDTH HEIGHT 255')");
+    in.get();  // the single white-space character before the pixels
+    std::vector<uint8_t> bytes(size_t(w * h * 3));
+    in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (in.gcount() != std::streamsize(bytes.size()))
+        throw InputError(path, 0, "cannot read image: PPM pixel data is shorter than " + std::to_string(w) + "x" +
+                                      std::to_string(h));
+    Image image(static_cast<int>(w), static_cast<int>(h));
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            float v = bytes[3 * i + c] / 255.0f;
+            image.pixels[i][c] = encoding == OutputEncoding::Srgb ? srgb_to_linear(v) : v;
+        }
+    return image;
+}
+
 Image read_image(const std::string& path, OutputEncoding encoding) {
-    if (image_format_for(path) == ImageFormat::Exr) return read_exr(path);
+    ImageFormat format = image_format_for(path);
+    if (format == ImageFormat::Exr) return read_exr(path);
+    if (format == ImageFormat::Ppm) return read_ppm(path, encoding);
     int w = 0, h = 0, channels = 0;
     uint8_t* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
     if (!data) throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());

@@ -1,6 +1,7 @@
 #include "raster/rasterizer.h"
 
 #include <atomic>
+#include <chrono>
 #include <unordered_map>
 
 #include <tbb/blocked_range.h>
@@ -86,6 +87,10 @@ struct Rasterizer::Workspace {
     std::vector<LightingTerms> flat_terms;
     std::vector<Chunk> chunks;
     tbb::enumerable_thread_specific<TileBuffers> tile_buffers;
+    // One arena for all frames: a fresh arena per frame makes TBB juggle workers between
+    // the dying and the new one.
+    std::unique_ptr<tbb::task_arena> arena;
+    int arena_threads = -1;
 };
 
 namespace {
@@ -197,9 +202,28 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
         fit(output.emission);
     }
 
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
+    // Perspective division and the viewport transform (glViewport over the whole image,
+    // glDepthRange(0, 1)), with y flipped so row 0 is the top; x, y snapped to 1/256 pixel.
+    auto project = [&](const Vec4& c) {
+        float inv_w = 1.0f / c.w;
+        float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
+        float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
+        return ScreenVertex{int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
+                            (c.z * inv_w) * 0.5f + 0.5f, inv_w};
+    };
+
+    if (!ws.arena || ws.arena_threads != options.threads) {
+        int concurrency = options.threads > 0 ? options.threads : int(tbb::task_arena::automatic);
+        ws.arena = std::make_unique<tbb::task_arena>(concurrency);
+        ws.arena_threads = options.threads;
+    }
+    using Clock = std::chrono::steady_clock;
+    auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+    RenderStats& stats = output.stats;
+    stats = {};
+    ws.arena->execute([&] {
         // ---- Vertex stage ----
+        auto stage_start = Clock::now();
         tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
             for (size_t v = r.begin(); v != r.end(); ++v) {
                 Vec4 c = view_projection * Vec4(positions_[v], 1.0f);
@@ -214,14 +238,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 outcode[v] = code;
                 bool outside_band = std::fabs(c.x) > guard_x * c.w || std::fabs(c.y) > guard_y * c.w;
                 needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
-                if (!needs_clip[v]) {
-                    float inv_w = 1.0f / c.w;
-                    // Viewport transform (glViewport over the whole image, y flipped so row 0 is the top).
-                    float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
-                    float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
-                    screen[v] = {int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
-                                 (c.z * inv_w) * 0.5f + 0.5f, inv_w};
-                }
+                if (!needs_clip[v]) screen[v] = project(c);
                 if (method == ShadingMethod::Gouraud) {
                     const Material& material = scene.materials[vertex_material_[v]];
                     for (int side = 0; side < sides; ++side) {
@@ -233,6 +250,9 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 }
             }
         });
+
+        stats.vertex_ms = ms_since(stage_start);
+        stage_start = Clock::now();
 
         // ---- Setup and binning stage ----
         tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
@@ -316,14 +336,6 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     chunk.setups.push_back(s);
                 };
 
-                auto project = [&](const Vec4& c) {
-                    float inv_w = 1.0f / c.w;
-                    float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
-                    float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
-                    return ScreenVertex{int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
-                                        (c.z * inv_w) * 0.5f + 0.5f, inv_w};
-                };
-
                 for (size_t t = t_begin; t < t_end; ++t) {
                     const uint32_t* tri = &indices_[3 * t];
                     if (outcode[tri[0]] & outcode[tri[1]] & outcode[tri[2]]) continue;  // all outside one plane
@@ -358,6 +370,10 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 }
             }
         });
+
+        stats.setup_ms = ms_since(stage_start);
+        stage_start = Clock::now();
+        for (const Chunk& chunk : chunks) stats.screen_triangles += chunk.setups.size();
 
         // ---- Raster, shade and resolve stages, one tile at a time ----
         auto& buffers = ws.tile_buffers;
@@ -489,6 +505,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 if (options.progress) options.progress(float(done) / float(tile_count));
             }
         });
+        stats.tiles_ms = ms_since(stage_start);
     });
 }
 

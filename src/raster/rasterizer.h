@@ -27,10 +27,19 @@ struct RenderOptions {
     std::function<void(float)> progress;
 };
 
+// Where a frame's time went, for benchmarks and profiles.
+struct RenderStats {
+    double vertex_ms = 0;  // transform, outcodes, Gouraud lighting
+    double setup_ms = 0;   // clipping, snapping, culling, flat lighting, binning
+    double tiles_ms = 0;   // coverage, depth, shading, resolve
+    size_t screen_triangles = 0;  // triangles that reached the tiles (after culling and clipping)
+};
+
 struct RenderOutput {
     Image color;  // linear, fogged, the background where nothing was drawn
     // With RenderOptions::passes: the lighting terms alone, unclamped and unfogged.
     Image ambient, diffuse, specular, emission;
+    RenderStats stats;
 };
 
 class Rasterizer {
