@@ -388,8 +388,8 @@ TEST(CliErrors, UnknownFlagAndBadOptionValues) {
     std::string out = test::scratch_dir();
     std::string args = "render " + quote(scene_path("demo.toml")) + " -o " + quote(out + "/x.png") + " --size 16x9 ";
     expect_failure(args + "--bogus", 2, out, "senca: ", "--bogus");
-    expect_failure(args + "--samples 3", 2, out, "senca: --samples: ", "3 not in {1,4,16}");
-    expect_failure(args + "--samples many", 2, out, "senca: ", "--samples");
+    expect_failure(args + "--samples 3", 2, out, "senca: --samples: ", "must be 1, 4 or 16, not '3'");
+    expect_failure(args + "--samples many", 2, out, "senca: ", "must be 1, 4 or 16, not 'many'");
     expect_failure(args + "--shading smooth", 2, out, "senca: --shading: ", "smooth");
     expect_failure(args + "--specular cook", 2, out, "senca: --specular: ", "cook");
     expect_failure(args + "--threads -1", 2, out, "senca: ", "--threads");
@@ -403,7 +403,7 @@ TEST(CliErrors, UnknownFlagAndBadOptionValues) {
 TEST(CliErrors, MissingArgumentsAndSubcommand) {
     std::string out = test::scratch_dir();
     expect_failure("render " + quote(scene_path("demo.toml")), 2, out, "senca: ", "--output");
-    expect_failure("frobnicate", 2, out, "senca: ", "A subcommand is required");
+    expect_failure("frobnicate", 2, out, "senca: ", "unknown command 'frobnicate'");
     test::CommandResult none = test::run_senca("");
     EXPECT_EQ(none.exit_code, 2) << none.output;
     EXPECT_NE(none.output.find("subcommand"), std::string::npos) << none.output;

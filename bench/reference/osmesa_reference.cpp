@@ -14,11 +14,23 @@
 //       reference for method = "phong", either specular term.
 //
 // What cannot be mapped is refused with exit status 2 and a one-line reason, never
-// approximated silently: samples > 1 (OSMesa gives no multisampled buffer, and OpenGL's
-// MSAA shades once per pixel where senca shades every sample), flat = "centroid" (OpenGL
-// has no per-triangle lighting), interpolation = "screen" and specular = "phong" in the
-// fixed-function mode, more than GL_MAX_LIGHTS (8 in Mesa) lights or shininess above 128
-// (GL_SHININESS's range) there, radial fog without GL_NV_fog_distance.
+// approximated silently: samples > 1 (not done: OpenGL's MSAA shades once per pixel unless
+// sample shading is on, and its 4x positions are senca's mirrored in y), flat = "centroid"
+// (OpenGL has no per-triangle lighting); in the fixed-function mode interpolation =
+// "screen", specular = "phong", more than GL_MAX_LIGHTS (8 in Mesa) lights and shininess
+// above 128 (GL_SHININESS's range); fog without GL_NV_fog_distance (see the fog setup).
+//
+// Known differences that remain (measured against senca, 1 sample, linear encoding):
+// - float rounding: about 0.3% of pixels differ by 1/255, rarely 2/255;
+// - fixed-function exp and radial fog in triangles with vertices behind the eye: Mesa
+//   interpolates a per-vertex distance that is not affine there (see the fog setup);
+// - radial fog elsewhere: a chord of the distance inside each triangle, at most 1/255 so far;
+// - --glsl with interpolation = "screen" in clipped triangles: OpenGL clips noperspective
+//   varyings so they stay linear in screen space over the whole triangle, senca gives the
+//   clipped vertices perspective-correct values (it clips at the near plane and beyond an
+//   8192-pixel guard band); and llvmpipe's clipper (draw_pipe_clip.c, interp()) produces
+//   NaN, drawn black, for a polygon clipped at two planes meeting in a corner, because it
+//   divides by the difference of two equal x/w.
 //
 // Output: .png/.ppm are the raw bytes of an RGBA8 framebuffer (GL_UNSIGNED_BYTE), i.e.
 // senca's encoding = "linear" (the scene's encoding is ignored: OpenGL's default
@@ -97,8 +109,8 @@ void check_scene(const Scene& scene, bool glsl) {
     const ShadingSettings& s = scene.shading;
     if (scene.output.samples != 1)
         refuse("samples = " + std::to_string(scene.output.samples) +
-               ": the reference draws 1 sample per pixel (OSMesa has no multisampled framebuffer, and "
-               "OpenGL's MSAA shades once per pixel where senca shades every sample)");
+               ": the reference draws 1 sample per pixel (OpenGL's MSAA shades once per pixel where senca "
+               "shades every sample, at other positions)");
     if (!scene.mesh.has_normals() && scene.mesh.vertex_count() > 0) refuse("the mesh has no vertex normals");
     if (glsl) {
         if (s.method != ShadingMethod::Phong)
@@ -121,9 +133,12 @@ void check_scene(const Scene& scene, bool glsl) {
         refuse("interpolation = \"screen\": fixed-function OpenGL interpolates perspective-correctly only; "
                "use --glsl (noperspective varyings)");
     for (const Material& m : scene.materials)
-        if (m.shininess > 128.0f)
-            refuse("material '" + m.name + "': shininess " + std::to_string(m.shininess) +
-                   " is above GL_SHININESS's range [0, 128]");
+        if (m.shininess > 128.0f) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%g", double(m.shininess));
+            refuse("material '" + m.name + "': shininess " + value +
+                   " is above GL_SHININESS's range [0, 128] (--glsl has no limit)");
+        }
 }
 
 bool has_extension(const char* name) {
@@ -267,28 +282,41 @@ void setup_fixed_function(const Scene& scene, const Mat4& projection, const Mat4
     // when senca's encode_8bit clamps.
     if (!s.clamp) glClampColor(GL_CLAMP_VERTEX_COLOR, GL_FALSE);
 
+    // Fog. Mesa computes the fog distance per vertex (GL_FRAGMENT_DEPTH: from the eye-space
+    // position) and the factor per fragment from the interpolated distance; senca measures
+    // the distance of every sample. Planar: the eye-space z is affine across a triangle, so
+    // interpolating it is exact, but OpenGL's usual |z_eye| (Mesa's default,
+    // GL_EYE_PLANE_ABSOLUTE_NV) is not affine across a triangle with vertices behind the eye
+    // (a large floor through the near plane: |z| of the vertices interpolated is far too
+    // big). So where the formula allows, the signed z_eye (GL_EYE_PLANE; negative in front)
+    // is used instead: exp2 squares it, and linear fog takes it with start and end negated,
+    // f = (-end - z_eye) / (-end + start) = (end - |z_eye|) / (end - start) in front of the
+    // eye. Exp fog needs |z| (exp(-density z_eye) > 1 is clamped to "no fog"), so it keeps
+    // the absolute distance and with it that artifact. Radial fog: the distance is not affine,
+    // OpenGL interpolates the vertices' distances (a chord), senca measures every sample's, so
+    // it differs slightly inside large triangles, and much in triangles through the eye plane.
     const Fog& fog = scene.fog;
     if (fog.mode != FogMode::None) {
+        const bool radial = fog.distance == FogDistance::Radial;
+        const bool signed_plane = !radial && fog.mode != FogMode::Exp;
+        if (!has_extension("GL_NV_fog_distance")) {
+            if (radial) refuse("distance = \"radial\" fog needs GL_NV_fog_distance, which this OpenGL lacks");
+            if (signed_plane)
+                refuse("planar fog needs GL_NV_fog_distance (GL_EYE_PLANE) to be exact, which this OpenGL lacks");
+        } else {
+            glFogi(GL_FOG_DISTANCE_MODE_NV,
+                   radial ? GL_EYE_RADIAL_NV : signed_plane ? GL_EYE_PLANE : GL_EYE_PLANE_ABSOLUTE_NV);
+        }
         glEnable(GL_FOG);
         glFogi(GL_FOG_MODE, fog.mode == FogMode::Linear ? GL_LINEAR : fog.mode == FogMode::Exp ? GL_EXP : GL_EXP2);
-        glFogf(GL_FOG_START, fog.start);
-        glFogf(GL_FOG_END, fog.end);
+        glFogf(GL_FOG_START, signed_plane ? -fog.start : fog.start);
+        glFogf(GL_FOG_END, signed_plane ? -fog.end : fog.end);
         glFogf(GL_FOG_DENSITY, fog.density);
         float color[4];
         rgba(fog.color, color);
         glFogfv(GL_FOG_COLOR, color);
         glFogi(GL_FOG_COORD_SRC, GL_FRAGMENT_DEPTH);
-        // Mesa computes the fog distance per vertex and the fog factor per fragment from the
-        // interpolated distance. |z_eye| is affine across a triangle, so interpolating it is
-        // exact: planar fog is senca's. The radial distance is not affine: OpenGL
-        // interpolates the vertices' distances (a chord), senca measures every sample's, so
-        // radial fog differs slightly inside large triangles.
-        glHint(GL_FOG_HINT, GL_NICEST);
-        if (has_extension("GL_NV_fog_distance"))
-            glFogi(GL_FOG_DISTANCE_MODE_NV,
-                   fog.distance == FogDistance::Radial ? GL_EYE_RADIAL_NV : GL_EYE_PLANE_ABSOLUTE_NV);
-        else if (fog.distance == FogDistance::Radial)
-            refuse("distance = \"radial\" fog needs GL_NV_fog_distance, which this OpenGL lacks");
+        glHint(GL_FOG_HINT, GL_NICEST);  // per-fragment factors (Mesa computes them so anyway)
     }
     check_gl("the fixed-function setup");
 }
@@ -445,6 +473,9 @@ int run(int argc, char** argv) {
     apply_options(scene, options);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "senca_gl_reference: warning: %s\n", w.c_str());
     check_scene(scene, options.glsl);
+    if (scene.output.encoding != OutputEncoding::Linear)
+        std::fprintf(stderr, "senca_gl_reference: note: the scene says encoding = \"srgb\"; the reference writes the "
+                             "framebuffer's linear values (compare with senca's encoding = \"linear\")\n");
     const int width = scene.output.width, height = scene.output.height;
     // The bytes are written through senca's write_image: b / 255 must re-encode to b.
     for (int b = 0; b < 256; ++b)

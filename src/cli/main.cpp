@@ -41,7 +41,13 @@ void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) 
             ->check(CLI::IsMember({"flat", "gouraud", "phong"}));
     command.add_option("--specular", flags.specular, "specular term: phong (r.v) or blinn (n.h)")
         ->check(CLI::IsMember({"phong", "blinn"}));
-    command.add_option("--samples", flags.samples, "supersamples per pixel")->check(CLI::IsMember({1, 4, 16}));
+    command.add_option("--samples", flags.samples, "supersamples per pixel: 1, 4 or 16")
+        ->check(CLI::Validator(
+            [](std::string& value) {
+                return value == "1" || value == "4" || value == "16" ? std::string()
+                                                                       : "must be 1, 4 or 16, not '" + value + "'";
+            },
+            "1|4|16"));
     command.add_option("--threads", flags.threads, "worker threads (0: one per core)")->check(CLI::Range(0, 1024));
     command.add_flag("--quiet", flags.quiet, "no progress bar");
 }
@@ -201,6 +207,14 @@ int run(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "triangles, vertices, materials, lights and bounds of a scene");
     info->add_option("input", info_input, "scene file (.toml) or mesh (.obj)")->required();
 
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string command = argv[1];
+        if (command != "render" && command != "compare" && command != "info") {
+            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare or info; see senca --help)\n",
+                         command.c_str());
+            return 2;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -209,6 +223,9 @@ int run(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
+    } catch (const CLI::ConversionError& e) {
+        std::fprintf(stderr, "senca: %s is not a valid value (see senca --help)\n", e.what());
+        return 2;
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "senca: %s\n", e.what());
         return 2;
