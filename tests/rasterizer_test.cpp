@@ -282,3 +282,24 @@ TEST(Rasterizer, FogUsesTheInterpolatedEyeDistance) {
         EXPECT_NEAR(c.z, 1.0f, 1e-5f);
     }
 }
+
+TEST(Rasterizer, ScreenLinearInterpolationSurvivesGuardBandClipping) {
+    // A triangle reaching far past the guard band (its apex projects 300 NDC units up), so it
+    // is clipped into pieces; screen-linear interpolation across the pieces must still be
+    // linear on the screen over the whole original triangle. With A, B on y_ndc = -1 (colour 0)
+    // and C at y_ndc = 300 (colour 1), the colour at a pixel is (y_ndc + 1) / 301.
+    const int size = 64;
+    Scene scene = empty_scene(size, size);
+    light_by_normal_z(scene);
+    scene.shading.method = ShadingMethod::Gouraud;
+    scene.shading.interpolation = Interpolation::Screen;
+    scene.camera.far = 1000;
+    add_triangle(scene.mesh, {-1, -1, -1}, {1, -1, -1}, {0, 30000, -100}, normal_for(0), normal_for(0), normal_for(1));
+    Image image = render(scene).color;
+    for (int y = 0; y < size; ++y) {
+        float y_ndc = 1.0f - 2.0f * (y + 0.5f) / size;
+        float expected = (y_ndc + 1) / 301;
+        // Tolerance: float rounding of the clipped vertices' screen weights, far below 1/255.
+        EXPECT_NEAR(image.at(size / 2, y).x, expected, 2e-5f) << "row " << y;
+    }
+}

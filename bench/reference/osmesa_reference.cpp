@@ -25,12 +25,16 @@
 // - fixed-function exp and radial fog in triangles with vertices behind the eye: Mesa
 //   interpolates a per-vertex distance that is not affine there (see the fog setup);
 // - radial fog elsewhere: a chord of the distance inside each triangle, at most 1/255 so far;
-// - --glsl with interpolation = "screen" in clipped triangles: OpenGL clips noperspective
-//   varyings so they stay linear in screen space over the whole triangle, senca gives the
-//   clipped vertices perspective-correct values (it clips at the near plane and beyond an
-//   8192-pixel guard band); and llvmpipe's clipper (draw_pipe_clip.c, interp()) produces
-//   NaN, drawn black, for a polygon clipped at two planes meeting in a corner, because it
-//   divides by the difference of two equal x/w.
+// - --glsl with interpolation = "screen" (noperspective varyings) in triangles that are
+//   clipped. OpenGL clips noperspective varyings so that they stay linear in screen space
+//   over the whole triangle; senca gives the vertices it makes by clipping (at the near
+//   plane and beyond its 8192-pixel guard band) perspective-correct values. And llvmpipe's
+//   clipper (draw_pipe_clip.c, interp()) computes the screen-space t from x/w whenever the
+//   clip-space x of the edge's ends differ: 0/0, NaN, drawn black, where both ends lie on
+//   one x plane (a polygon clipped at a corner of the view), and inaccurate where the two
+//   x/w are close; scenes/interpolation.toml's floor comes out wrong by up to 226/255
+//   where a brute-force screen-linear evaluation agrees with senca. So this mode is a
+//   reference only for triangles that stay inside the view (a note says so on stderr).
 //
 // Output: .png/.ppm are the raw bytes of an RGBA8 framebuffer (GL_UNSIGNED_BYTE), i.e.
 // senca's encoding = "linear" (the scene's encoding is ignored: OpenGL's default
@@ -473,6 +477,9 @@ int run(int argc, char** argv) {
     apply_options(scene, options);
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "senca_gl_reference: warning: %s\n", w.c_str());
     check_scene(scene, options.glsl);
+    if (options.glsl && scene.shading.interpolation == Interpolation::Screen)
+        std::fprintf(stderr, "senca_gl_reference: note: noperspective varyings are unreliable in triangles llvmpipe "
+                             "clips (see the comment at the top of osmesa_reference.cpp)\n");
     if (scene.output.encoding != OutputEncoding::Linear)
         std::fprintf(stderr, "senca_gl_reference: note: the scene says encoding = \"srgb\"; the reference writes the "
                              "framebuffer's linear values (compare with senca's encoding = \"linear\")\n");

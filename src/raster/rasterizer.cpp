@@ -97,6 +97,31 @@ namespace {
 
 }  // namespace
 
+namespace {
+
+// Screen-linear interpolation across a clipped triangle: clipping gives the new vertices
+// their clip-space (perspective-correct) weights, but screen-linear shading needs the weights
+// of their screen positions in the projected original triangle, or the pieces of a triangle
+// cut at the guard band would each interpolate differently. Only defined when the whole
+// triangle lies in front of the eye (all w > 0); otherwise the clip-space weights stay.
+void screen_linear_weights(const Vec4& a, const Vec4& b, const Vec4& c, ClipVertex* polygon, int n) {
+    if (!(a.w > 0 && b.w > 0 && c.w > 0)) return;
+    double x0 = double(a.x) / a.w, y0 = double(a.y) / a.w;
+    double x1 = double(b.x) / b.w, y1 = double(b.y) / b.w;
+    double x2 = double(c.x) / c.w, y2 = double(c.y) / c.w;
+    double area = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0);
+    if (area == 0) return;
+    for (int k = 0; k < n; ++k) {
+        double px = double(polygon[k].position.x) / polygon[k].position.w;
+        double py = double(polygon[k].position.y) / polygon[k].position.w;
+        double w1 = ((px - x0) * (y2 - y0) - (py - y0) * (x2 - x0)) / area;
+        double w2 = ((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)) / area;
+        polygon[k].source_bary = {float(1 - w1 - w2), float(w1), float(w2)};
+    }
+}
+
+}  // namespace
+
 Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make_unique<Workspace>()) {
     const Mesh& mesh = scene.mesh;
     if (!mesh.has_normals() && mesh.vertex_count() > 0) throw RenderError("mesh has no vertex normals");
@@ -351,6 +376,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     if (n < 3) continue;
                     ScreenVertex projected[kMaxClipVertices];
                     for (int k = 0; k < n; ++k) projected[k] = project(polygon[k].position);
+                    if (!perspective_correct) screen_linear_weights(clip[tri[0]], clip[tri[1]], clip[tri[2]], polygon, n);
                     for (int k = 1; k + 1 < n; ++k) {
                         Vec3 bary[3] = {polygon[0].source_bary, polygon[k].source_bary, polygon[k + 1].source_bary};
                         emit(t, projected[0], projected[k], projected[k + 1], bary, flat_done);
