@@ -91,4 +91,10 @@ if(OSMESA_FOUND)
   file(GLOB SENCA_GL_REFERENCE_SOURCES CONFIGURE_DEPENDS bench/reference/*.cpp)
   add_executable(senca_gl_reference ${SENCA_GL_REFERENCE_SOURCES})
   target_link_libraries(senca_gl_reference PRIVATE senca_lib PkgConfig::OSMESA CLI11::CLI11)
+  # tests/conformance_test.cpp renders every case with senca and with the reference; without
+  # OSMesa it is still built (by the test loop above) and skips.
+  if(TARGET conformance_test)
+    add_dependencies(conformance_test senca_gl_reference)
+    target_compile_definitions(conformance_test PRIVATE SENCA_GL_REFERENCE="$<TARGET_FILE:senca_gl_reference>")
+  endif()
 endif()

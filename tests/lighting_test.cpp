@@ -219,3 +219,13 @@ TEST(Lighting, ZeroNormalLightsOnlyAmbientAndEmission) {
     expect_color(t.specular, 0, 0, 0);
     expect_color(t.ambient, 0.2f, 0.2f, 0.2f);
 }
+
+TEST(Lighting, PowerMatchesStdPow) {
+    // Whole exponents up to 128 by repeated squaring, within about e ulps of std::pow.
+    for (float e : {0.0f, 1.0f, 2.0f, 7.0f, 10.0f, 40.0f, 128.0f, 1000.0f, 0.5f, 12.7f})
+        for (float x : {0.0f, 0.1f, 0.5f, 0.9f, 0.999f, 1.0f}) {
+            float expected = std::pow(x, e);
+            EXPECT_NEAR(power(x, e), expected, 1e-7f + 1.2e-7f * std::max(1.0f, e) * expected) << x << "^" << e;
+        }
+    EXPECT_EQ(power(0.0f, 0.0f), 1.0f);
+}

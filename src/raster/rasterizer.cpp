@@ -66,9 +66,12 @@ struct Chunk {
     std::vector<uint32_t> tile_items;
 };
 
+// A tile's visibility buffer: per sample the nearest triangle so far, its depth, and its
+// screen-space barycentric weights there (of vertices 1 and 2), kept for the shade stage.
 struct TileBuffers {
     std::vector<float> depth;
     std::vector<uint32_t> triangle;
+    std::vector<float> b1, b2;
 };
 
 }  // namespace
@@ -170,6 +173,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     const ShadingMethod method = shading.method;
     const bool two_sided = shading.two_sided;
     const bool perspective_correct = shading.interpolation == Interpolation::Perspective;
+    const bool needs_position = method == ShadingMethod::Phong || scene.fog.mode != FogMode::None;
     const bool passes = options.passes;
 
     const LightingModel lighting(scene);
@@ -408,8 +412,11 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
 
         tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& r) {
             TileBuffers& buffer = buffers.local();
-            buffer.depth.resize(size_t(kTileSize) * kTileSize * samples);
-            buffer.triangle.resize(size_t(kTileSize) * kTileSize * samples);
+            const size_t tile_samples = size_t(kTileSize) * kTileSize * samples;
+            buffer.depth.resize(tile_samples);
+            buffer.triangle.resize(tile_samples);
+            buffer.b1.resize(tile_samples);
+            buffer.b2.resize(tile_samples);
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
                 const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
@@ -431,10 +438,13 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                         for_each_covered_sample(edges, pattern, x0, x1, y0, y1,
                                                 [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
                                                     size_t at = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples + i;
-                                                    float z = s.z[0] + float(e1) * dz1 + float(e2) * dz2;
+                                                    float w1 = float(e1), w2 = float(e2);
+                                                    float z = s.z[0] + w1 * dz1 + w2 * dz2;
                                                     if (z < buffer.depth[at]) {
                                                         buffer.depth[at] = z;
                                                         buffer.triangle[at] = id;
+                                                        buffer.b1[at] = w1 * s.inv_area;
+                                                        buffer.b2[at] = w2 * s.inv_area;
                                                     }
                                                 });
                     }
@@ -455,12 +465,9 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                             }
                             const Chunk& chunk = chunks[id >> kLocalBits];
                             const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
-                            // Screen-space barycentrics of the sample.
-                            int64_t sx = (int64_t(px) << kSubpixelBits) + pattern.offsets[i].x;
-                            int64_t sy = (int64_t(py) << kSubpixelBits) + pattern.offsets[i].y;
-                            const EdgeFunctions edges(s.x, s.y);
-                            float b[3];
-                            for (int k = 0; k < 3; ++k) b[k] = float(edges.at(k, sx, sy)) * s.inv_area;
+                            // Screen-space barycentrics of the sample, from the raster stage.
+                            float b[3] = {0, buffer.b1[base + i], buffer.b2[base + i]};
+                            b[0] = 1.0f - b[1] - b[2];
                             // Perspective-correct: interpolate b/w and renormalise (attributes are
                             // linear in clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
                             if (perspective_correct) {
@@ -483,8 +490,11 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                             const uint32_t t = s.source;
                             const uint32_t* tri = &indices_[3 * t];
                             const bool back = two_sided && !s.front;
-                            Vec3 p = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
-                                     positions_[tri[2]] * lambda.z;
+                            // The surface point: for Phong's lighting and for fog.
+                            Vec3 p;
+                            if (needs_position)
+                                p = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
+                                    positions_[tri[2]] * lambda.z;
                             Color color;
                             LightingTerms terms;
                             if (method == ShadingMethod::Phong) {

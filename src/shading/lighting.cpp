@@ -12,7 +12,7 @@ float spot_factor(const Light& light, float cos_cutoff, const Vec3& l) {
     if (light.type != LightType::Spot || light.cutoff_degrees >= 180.0f) return 1.0f;
     float cos_angle = dot(-l, light.direction);  // -l is the direction from the light to the point
     if (cos_angle < cos_cutoff) return 0.0f;     // outside the cone
-    return std::pow(std::max(0.0f, cos_angle), light.exponent);
+    return power(std::max(0.0f, cos_angle), light.exponent);
 }
 
 LightingModel::LightingModel(const Scene& scene) : LightingModel(scene.lights, scene.shading, scene.camera) {}
@@ -65,7 +65,7 @@ LightingTerms LightingModel::evaluate(const Vec3& p, const Vec3& n, const Materi
             Vec3 r = n * (2.0f * n_dot_l) - l;
             cos_spec = dot(r, v);
         }
-        float spec = std::pow(std::max(0.0f, cos_spec), m.shininess);
+        float spec = power(std::max(0.0f, cos_spec), m.shininess);
         t.specular += light.specular * m.specular * (scale * spec);
     }
     return t;

@@ -59,6 +59,24 @@ private:
     Vec3 toward_viewer_;  // v for a viewer at infinity: eye space +z, in world space
 };
 
+// x^e for x in [0, 1]: by repeated squaring when e is a whole number up to 128 (OpenGL's
+// range for exponents and shininesses, which are usually whole; the relative error grows to
+// at most about e ulps, 8e-6 at 128, and it is several times faster), otherwise std::pow.
+// power(x, 0) = 1, as pow(0, 0) = 1.
+inline float power(float x, float e) {
+    if (e >= 0.0f && e <= 128.0f && e == float(int(e))) {
+        unsigned n = unsigned(e);
+        float result = 1.0f, base = x;
+        while (n) {
+            if (n & 1u) result *= base;
+            base *= base;
+            n >>= 1;
+        }
+        return result;
+    }
+    return std::pow(x, e);
+}
+
 // Distance attenuation 1 / (k_c + k_l d + k_q d^2) (OpenGL 2.1 spec, eq. 2.5's att_i).
 float attenuation(const Light& light, float distance);
 
