@@ -14,6 +14,10 @@ option(SENCA_TESTS "Build the tests" ON)
 option(SENCA_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra)
+# senca never reads errno, and without it the compiler may vectorise sqrt and friends.
+add_compile_options(-fno-math-errno)
+# Vector types in inline functions only: no ABI crosses a library boundary.
+add_compile_options(-Wno-psabi)
 if(SENCA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -138,10 +138,9 @@ TEST(EdgeFunctions, RandomFansAreWatertight) {
                         if (std::hypot(ax + t * (bx - ax) - qx, ay + t * (by - ay) - qy) < 0.01) near_outer = true;
                     }
                     int c = sample_count[size_t(py) * size + px];
-                    if (std::fabs(winding) > M_PI && !near_outer)
-                        ASSERT_EQ(c, 1) << "fan " << fan << " pixel " << px << "," << py;
-                    else if (!near_outer)
-                        ASSERT_EQ(c, 0) << "fan " << fan << " pixel " << px << "," << py;
+                    if (near_outer) continue;
+                    int expected = std::fabs(winding) > M_PI ? 1 : 0;
+                    ASSERT_EQ(c, expected) << "fan " << fan << " pixel " << px << "," << py;
                 }
         }
     }

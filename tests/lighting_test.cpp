@@ -229,3 +229,47 @@ TEST(Lighting, PowerMatchesStdPow) {
         }
     EXPECT_EQ(power(0.0f, 0.0f), 1.0f);
 }
+
+TEST(Lighting, LanesEqualTheScalarModelBitForBit) {
+    // Eight points at once must give exactly what one point at a time gives (Gouraud lights
+    // vertices in blocks, and the image must not depend on how they were grouped).
+    std::vector<Light> lights(3);
+    lights[0].type = LightType::Directional;
+    lights[0].direction = normalize(Vec3{-1, -2, -0.5f});
+    lights[1].type = LightType::Point;
+    lights[1].position = {1, 2, 3};
+    lights[1].linear_attenuation = 0.3f;
+    lights[1].ambient = {0.1f, 0.2f, 0.3f};
+    lights[2].type = LightType::Spot;
+    lights[2].position = {0, 4, 0};
+    lights[2].direction = {0, -1, 0};
+    lights[2].cutoff_degrees = 40;
+    lights[2].exponent = 7.5f;  // not whole: the pow path
+    Material m;
+    m.specular = {0.7f, 0.6f, 0.5f};
+    m.shininess = 37;
+    for (SpecularModel specular : {SpecularModel::Phong, SpecularModel::Blinn})
+        for (bool local : {false, true}) {
+            ShadingSettings s;
+            s.specular = specular;
+            s.local_viewer = local;
+            LightingModel model(lights, s, test_camera());
+            Vec3Of<FloatLanes> p, n;
+            Vec3 ps[kLanes], ns[kLanes];
+            for (int i = 0; i < kLanes; ++i) {
+                ps[i] = {0.3f * i - 1, 0.1f * i, -0.2f * i};
+                ns[i] = normalize(Vec3{std::sin(1.3f * i), std::cos(0.7f * i), 0.5f - 0.1f * i});
+                if (i == 5) ns[i] = {0, 0, 0};
+                p.x[i] = ps[i].x, p.y[i] = ps[i].y, p.z[i] = ps[i].z;
+                n.x[i] = ns[i].x, n.y[i] = ns[i].y, n.z[i] = ns[i].z;
+            }
+            LightingTermsOf<FloatLanes> batch = model.evaluate(p, n, m);
+            for (int i = 0; i < kLanes; ++i) {
+                LightingTerms one = model.evaluate(ps[i], ns[i], m), from_batch = lane(batch, i);
+                EXPECT_EQ(one.ambient, from_batch.ambient) << i;
+                EXPECT_EQ(one.diffuse, from_batch.diffuse) << i;
+                EXPECT_EQ(one.specular, from_batch.specular) << i;
+                EXPECT_EQ(one.emission, from_batch.emission) << i;
+            }
+        }
+}

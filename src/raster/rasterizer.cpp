@@ -253,28 +253,56 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     ws.arena->execute([&] {
         // ---- Vertex stage ----
         auto stage_start = Clock::now();
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t v = r.begin(); v != r.end(); ++v) {
-                Vec4 c = view_projection * Vec4(positions_[v], 1.0f);
-                clip[v] = c;
-                uint8_t code = 0;
-                if (c.x < -c.w) code |= kLeft;
-                if (c.x > c.w) code |= kRight;
-                if (c.y < -c.w) code |= kBottom;
-                if (c.y > c.w) code |= kTop;
-                if (c.z < -c.w) code |= kNear;
-                if (c.z > c.w) code |= kFar;
-                outcode[v] = code;
-                bool outside_band = std::fabs(c.x) > guard_x * c.w || std::fabs(c.y) > guard_y * c.w;
-                needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
-                if (!needs_clip[v]) screen[v] = project(c);
-                if (method == ShadingMethod::Gouraud) {
-                    const Material& material = scene.materials[vertex_material_[v]];
+        // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
+        // block or alone does not depend on how the work was split (the results are equal anyway).
+        const size_t vertex_blocks = (vertex_count + kLanes - 1) / kLanes;
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
+            for (size_t block = r.begin(); block != r.end(); ++block) {
+                const size_t v_begin = block * kLanes, v_end = std::min(vertex_count, v_begin + kLanes);
+                for (size_t v = v_begin; v < v_end; ++v) {
+                    Vec4 c = view_projection * Vec4(positions_[v], 1.0f);
+                    clip[v] = c;
+                    uint8_t code = 0;
+                    if (c.x < -c.w) code |= kLeft;
+                    if (c.x > c.w) code |= kRight;
+                    if (c.y < -c.w) code |= kBottom;
+                    if (c.y > c.w) code |= kTop;
+                    if (c.z < -c.w) code |= kNear;
+                    if (c.z > c.w) code |= kFar;
+                    outcode[v] = code;
+                    bool outside_band = std::fabs(c.x) > guard_x * c.w || std::fabs(c.y) > guard_y * c.w;
+                    needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
+                    if (!needs_clip[v]) screen[v] = project(c);
+                }
+                if (method != ShadingMethod::Gouraud) continue;
+                // Gouraud: the lighting model at each vertex, clamped there as OpenGL does.
+                bool one_material = v_end - v_begin == size_t(kLanes);
+                for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
+                    one_material = vertex_material_[v] == vertex_material_[v_begin];
+                if (one_material) {
+                    Vec3Of<FloatLanes> p, n;
+                    for (int i = 0; i < kLanes; ++i) {
+                        const Vec3 &pi = positions_[v_begin + i], &ni = normals_[v_begin + i];
+                        p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+                        n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
+                    }
+                    const Material& material = scene.materials[vertex_material_[v_begin]];
                     for (int side = 0; side < sides; ++side) {
-                        Vec3 n = side == 0 ? normals_[v] : -normals_[v];
-                        LightingTerms terms = lighting.evaluate(positions_[v], n, material);
-                        vertex_color[side][v] = lighting.finish(terms);  // clamped at the vertex, as OpenGL
-                        if (passes) vertex_terms[side][v] = terms;
+                        LightingTermsOf<FloatLanes> lanes = lighting.evaluate(p, side == 0 ? n : -n, material);
+                        for (int i = 0; i < kLanes; ++i) {
+                            LightingTerms terms = lane(lanes, i);
+                            vertex_color[side][v_begin + i] = lighting.finish(terms);
+                            if (passes) vertex_terms[side][v_begin + i] = terms;
+                        }
+                    }
+                } else {
+                    for (size_t v = v_begin; v < v_end; ++v) {
+                        const Material& material = scene.materials[vertex_material_[v]];
+                        for (int side = 0; side < sides; ++side) {
+                            LightingTerms terms = lighting.evaluate(positions_[v], side == 0 ? normals_[v] : -normals_[v], material);
+                            vertex_color[side][v] = lighting.finish(terms);
+                            if (passes) vertex_terms[side][v] = terms;
+                        }
                     }
                 }
             }

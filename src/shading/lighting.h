@@ -18,6 +18,7 @@
 
 #include "core/color.h"
 #include "scene/scene.h"
+#include "shading/lanes.h"
 
 namespace senca {
 
@@ -30,6 +31,18 @@ struct LightingTerms {
     Color sum() const { return emission + ambient + diffuse + specular; }
 };
 
+// The same four terms for F = float or for kLanes points at once (F = FloatLanes).
+template <class F>
+struct LightingTermsOf {
+    Vec3Of<F> emission, ambient, diffuse, specular;
+};
+
+// Lane i of a batch, as the scalar terms.
+inline LightingTerms lane(const LightingTermsOf<FloatLanes>& t, int i) {
+    auto at = [i](const Vec3Of<FloatLanes>& v) { return Vec3{v.x[i], v.y[i], v.z[i]}; };
+    return {at(t.emission), at(t.ambient), at(t.diffuse), at(t.specular)};
+}
+
 class LightingModel {
 public:
     // Lights and settings from the scene; the viewer from its camera.
@@ -39,12 +52,20 @@ public:
     // The terms at world-space point p with unit normal n (the zero vector lights nothing but
     // ambient and emission). The normal is used as given: two-sided lighting flips it first.
     LightingTerms evaluate(const Vec3& p, const Vec3& n, const Material& material) const;
+    // The same at kLanes points with one material (unit normals, or zero).
+    LightingTermsOf<FloatLanes> evaluate(const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
+                                         const Material& material) const;
 
     // The colour the pixel gets: the sum, clamped to [0, 1] in the classic mode.
     Color shade(const Vec3& p, const Vec3& n, const Material& material) const { return finish(evaluate(p, n, material)); }
     Color finish(const LightingTerms& terms) const { return clamp_ ? clamp01(terms.sum()) : terms.sum(); }
+    bool clamps() const { return clamp_; }
 
 private:
+    // The lighting equation, written once for both.
+    template <class F>
+    LightingTermsOf<F> evaluate_of(const Vec3Of<F>& p, const Vec3Of<F>& n, const Material& material) const;
+
     struct PreparedLight {
         Light light;
         float cos_cutoff;  // the cone test's threshold; only for spots
@@ -58,24 +79,6 @@ private:
     Vec3 eye_;            // the viewer, for a local viewer
     Vec3 toward_viewer_;  // v for a viewer at infinity: eye space +z, in world space
 };
-
-// x^e for x in [0, 1]: by repeated squaring when e is a whole number up to 128 (OpenGL's
-// range for exponents and shininesses, which are usually whole; the relative error grows to
-// at most about e ulps, 8e-6 at 128, and it is several times faster), otherwise std::pow.
-// power(x, 0) = 1, as pow(0, 0) = 1.
-inline float power(float x, float e) {
-    if (e >= 0.0f && e <= 128.0f && e == float(int(e))) {
-        unsigned n = unsigned(e);
-        float result = 1.0f, base = x;
-        while (n) {
-            if (n & 1u) result *= base;
-            base *= base;
-            n >>= 1;
-        }
-        return result;
-    }
-    return std::pow(x, e);
-}
 
 // Distance attenuation 1 / (k_c + k_l d + k_q d^2) (OpenGL 2.1 spec, eq. 2.5's att_i).
 float attenuation(const Light& light, float distance);

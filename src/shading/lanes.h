@@ -1,0 +1,99 @@
+// Eight shading points at once: the vocabulary the lighting formulas are written in, so the
+// one copy of each formula runs on a single float (tests, flat shading) and on SIMD lanes
+// (Gouraud vertices, Phong samples).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace senca {
+
+constexpr int kLanes = 8;
+// GCC/Clang vector extensions: the compiler maps them onto the target's SIMD registers
+// (two SSE registers each on baseline x86-64, one AVX register where available).
+typedef float FloatLanes __attribute__((vector_size(kLanes * sizeof(float))));
+typedef int32_t MaskLanes __attribute__((vector_size(kLanes * sizeof(int32_t))));
+
+// The mask type of a scalar type: bool for float, MaskLanes for FloatLanes.
+template <class F>
+struct MaskOf;
+template <>
+struct MaskOf<float> {
+    using type = bool;
+};
+template <>
+struct MaskOf<FloatLanes> {
+    using type = MaskLanes;
+};
+template <class F>
+using Mask = typename MaskOf<F>::type;
+
+inline float select(bool m, float a, float b) { return m ? a : b; }
+inline FloatLanes select(MaskLanes m, FloatLanes a, FloatLanes b) { return m ? a : b; }
+inline float max_of(float a, float b) { return std::max(a, b); }
+inline FloatLanes max_of(FloatLanes a, FloatLanes b) { return a > b ? a : b; }
+inline float square_root(float a) { return std::sqrt(a); }
+inline FloatLanes square_root(FloatLanes a) {
+    FloatLanes r;
+    for (int i = 0; i < kLanes; ++i) r[i] = __builtin_sqrtf(a[i]);
+    return r;
+}
+inline bool any(bool m) { return m; }
+inline bool any(MaskLanes m) {
+    for (int i = 0; i < kLanes; ++i)
+        if (m[i]) return true;
+    return false;
+}
+inline float splat(float v, float) { return v; }
+inline FloatLanes splat(float v, FloatLanes) { return FloatLanes{} + v; }
+
+// x^e for x in [0, 1]: by repeated squaring when e is a whole number up to 128 (OpenGL's
+// range for exponents and shininesses, which are usually whole; the relative error grows to
+// at most about e ulps, 8e-6 at 128, and it is several times faster), otherwise pow.
+// power(x, 0) = 1, as pow(0, 0) = 1.
+template <class F>
+inline F power(F x, float e) {
+    if (e >= 0.0f && e <= 128.0f && e == float(int(e))) {
+        unsigned n = unsigned(e);
+        F result = splat(1.0f, x), base = x;
+        while (n) {
+            if (n & 1u) result *= base;
+            base *= base;
+            n >>= 1;
+        }
+        return result;
+    }
+    if constexpr (std::is_same_v<F, float>) {
+        return std::pow(x, e);
+    } else {
+        F r;
+        for (int i = 0; i < kLanes; ++i) r[i] = std::pow(x[i], e);
+        return r;
+    }
+}
+
+// A 3-vector of F: Vec3 for F = float, eight of them for F = FloatLanes.
+template <class F>
+struct Vec3Of {
+    F x, y, z;
+};
+template <class F>
+inline Vec3Of<F> operator+(const Vec3Of<F>& a, const Vec3Of<F>& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class F>
+inline Vec3Of<F> operator-(const Vec3Of<F>& a, const Vec3Of<F>& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class F>
+inline Vec3Of<F> operator-(const Vec3Of<F>& a) { return {-a.x, -a.y, -a.z}; }
+template <class F>
+inline Vec3Of<F> operator*(const Vec3Of<F>& a, F s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class F>
+inline F dot(const Vec3Of<F>& a, const Vec3Of<F>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// Unit vector along a; the zero vector stays zero.
+template <class F>
+inline Vec3Of<F> normalize(const Vec3Of<F>& a) {
+    F len = square_root(dot(a, a));
+    F inv = select(len > 0.0f, 1.0f / len, splat(0.0f, len));
+    return a * inv;
+}
+
+}  // namespace senca
