@@ -72,6 +72,12 @@ struct TileBuffers {
     std::vector<float> depth;
     std::vector<uint32_t> triangle;
     std::vector<float> b1, b2;
+    // The shade stage's per-sample values, and the list of visible samples in tile order.
+    std::vector<uint32_t> visible;
+    std::vector<Vec3> position, normal;
+    std::vector<uint32_t> material;
+    std::vector<Color> color;
+    std::vector<LightingTerms> terms;
 };
 
 }  // namespace
@@ -445,6 +451,14 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
             buffer.triangle.resize(tile_samples);
             buffer.b1.resize(tile_samples);
             buffer.b2.resize(tile_samples);
+            buffer.visible.reserve(tile_samples);
+            buffer.color.resize(tile_samples);
+            if (needs_position) buffer.position.resize(tile_samples);
+            if (method == ShadingMethod::Phong) {
+                buffer.normal.resize(tile_samples);
+                buffer.material.resize(tile_samples);
+            }
+            if (passes) buffer.terms.resize(tile_samples);
             for (int tile = r.begin(); tile != r.end(); ++tile) {
                 const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
                 const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
@@ -478,84 +492,123 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     }
                 }
 
-                // Shade every visible sample and resolve each pixel to the mean of its samples.
+                // Interpolate at every visible sample: the Gouraud or flat colour, or for Phong the
+                // point and normal to light in the next phase; the point also for fog.
+                const int tile_w = tile_x1 - tile_x0 + 1, tile_h = tile_y1 - tile_y0 + 1;
+                buffer.visible.clear();
+                for (int ly = 0; ly < tile_h; ++ly)
+                    for (int lx = 0; lx < tile_w; ++lx) {
+                        const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
+                        for (int i = 0; i < samples; ++i)
+                            if (buffer.triangle[base + i] != kNoTriangle) buffer.visible.push_back(base + uint32_t(i));
+                    }
+                for (uint32_t at : buffer.visible) {
+                    const uint32_t id = buffer.triangle[at];
+                    const Chunk& chunk = chunks[id >> kLocalBits];
+                    const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
+                    // Screen-space barycentrics of the sample, from the raster stage.
+                    float b[3] = {0, buffer.b1[at], buffer.b2[at]};
+                    b[0] = 1.0f - b[1] - b[2];
+                    // Perspective-correct: interpolate b/w and renormalise (attributes are
+                    // linear in clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
+                    if (perspective_correct) {
+                        float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+                        float inv = 1.0f / (q0 + q1 + q2);
+                        b[0] = q0 * inv;
+                        b[1] = q1 * inv;
+                        b[2] = q2 * inv;
+                    }
+                    // Weights of the mesh triangle's own vertices.
+                    Vec3 lambda;
+                    if (s.clipped >= 0) {
+                        const auto& cb = chunk.clipped_bary[s.clipped];
+                        lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
+                    } else if (s.swapped) {
+                        lambda = {b[0], b[2], b[1]};
+                    } else {
+                        lambda = {b[0], b[1], b[2]};
+                    }
+                    const uint32_t t = s.source;
+                    const uint32_t* tri = &indices_[3 * t];
+                    const bool back = two_sided && !s.front;
+                    if (needs_position)
+                        buffer.position[at] = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
+                                              positions_[tri[2]] * lambda.z;
+                    if (method == ShadingMethod::Phong) {
+                        Vec3 n = normalize(normals_[tri[0]] * lambda.x + normals_[tri[1]] * lambda.y +
+                                           normals_[tri[2]] * lambda.z);
+                        buffer.normal[at] = back ? -n : n;
+                        buffer.material[at] = scene.mesh.material_ids[t];
+                    } else if (method == ShadingMethod::Gouraud) {
+                        int side = back ? 1 : 0;
+                        const auto& vc = vertex_color[side];
+                        buffer.color[at] = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
+                        if (passes) {
+                            const auto& vt = vertex_terms[side];
+                            auto mix = [&](Color LightingTerms::*part) {
+                                return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y +
+                                       vt[tri[2]].*part * lambda.z;
+                            };
+                            buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
+                                                mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
+                        }
+                    } else {
+                        buffer.color[at] = flat_color[t];
+                        if (passes) buffer.terms[at] = flat_terms[t];
+                    }
+                }
+
+                // Phong: the lighting model at kLanes samples of one material at a time (a short
+                // run is padded with copies of its last sample, whose results are dropped).
+                if (method == ShadingMethod::Phong) {
+                    const size_t count = buffer.visible.size();
+                    for (size_t first = 0; first < count;) {
+                        const uint32_t material_id = buffer.material[buffer.visible[first]];
+                        size_t last = first + 1;
+                        while (last < count && last - first < size_t(kLanes) &&
+                               buffer.material[buffer.visible[last]] == material_id)
+                            ++last;
+                        Vec3Of<FloatLanes> p, n;
+                        for (int i = 0; i < kLanes; ++i) {
+                            uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
+                            const Vec3 &pi = buffer.position[at], &ni = buffer.normal[at];
+                            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+                            n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
+                        }
+                        LightingTermsOf<FloatLanes> lanes = lighting.evaluate(p, n, scene.materials[material_id]);
+                        for (size_t i = 0; i < last - first; ++i) {
+                            uint32_t at = buffer.visible[first + i];
+                            LightingTerms terms = lane(lanes, int(i));
+                            buffer.color[at] = lighting.finish(terms);
+                            if (passes) buffer.terms[at] = terms;
+                        }
+                        first = last;
+                    }
+                }
+
+                // Fog, and each pixel the mean of its samples.
                 const float inv_samples = 1.0f / float(samples);
-                for (int py = tile_y0; py <= tile_y1; ++py) {
-                    for (int px = tile_x0; px <= tile_x1; ++px) {
-                        size_t base = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples;
+                for (int ly = 0; ly < tile_h; ++ly) {
+                    for (int lx = 0; lx < tile_w; ++lx) {
+                        const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
                         Color sum;
                         LightingTerms terms_sum;
                         for (int i = 0; i < samples; ++i) {
-                            uint32_t id = buffer.triangle[base + i];
-                            if (id == kNoTriangle) {
+                            const uint32_t at = base + uint32_t(i);
+                            if (buffer.triangle[at] == kNoTriangle) {
                                 sum += background;
                                 continue;
                             }
-                            const Chunk& chunk = chunks[id >> kLocalBits];
-                            const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
-                            // Screen-space barycentrics of the sample, from the raster stage.
-                            float b[3] = {0, buffer.b1[base + i], buffer.b2[base + i]};
-                            b[0] = 1.0f - b[1] - b[2];
-                            // Perspective-correct: interpolate b/w and renormalise (attributes are
-                            // linear in clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
-                            if (perspective_correct) {
-                                float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-                                float inv = 1.0f / (q0 + q1 + q2);
-                                b[0] = q0 * inv;
-                                b[1] = q1 * inv;
-                                b[2] = q2 * inv;
-                            }
-                            // Weights of the mesh triangle's own vertices.
-                            Vec3 lambda;
-                            if (s.clipped >= 0) {
-                                const auto& cb = chunk.clipped_bary[s.clipped];
-                                lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
-                            } else if (s.swapped) {
-                                lambda = {b[0], b[2], b[1]};
-                            } else {
-                                lambda = {b[0], b[1], b[2]};
-                            }
-                            const uint32_t t = s.source;
-                            const uint32_t* tri = &indices_[3 * t];
-                            const bool back = two_sided && !s.front;
-                            // The surface point: for Phong's lighting and for fog.
-                            Vec3 p;
-                            if (needs_position)
-                                p = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
-                                    positions_[tri[2]] * lambda.z;
-                            Color color;
-                            LightingTerms terms;
-                            if (method == ShadingMethod::Phong) {
-                                Vec3 n = normalize(normals_[tri[0]] * lambda.x + normals_[tri[1]] * lambda.y +
-                                                   normals_[tri[2]] * lambda.z);
-                                if (back) n = -n;
-                                terms = lighting.evaluate(p, n, scene.materials[scene.mesh.material_ids[t]]);
-                                color = lighting.finish(terms);
-                            } else if (method == ShadingMethod::Gouraud) {
-                                int side = back ? 1 : 0;
-                                const auto& vc = vertex_color[side];
-                                color = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
-                                if (passes) {
-                                    const auto& vt = vertex_terms[side];
-                                    auto mix = [&](Color LightingTerms::*part) {
-                                        return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y +
-                                               vt[tri[2]].*part * lambda.z;
-                                    };
-                                    terms = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
-                                             mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
-                                }
-                            } else {
-                                color = flat_color[t];
-                                if (passes) terms = flat_terms[t];
-                            }
-                            sum += fog.apply(color, p);
+                            sum += needs_position ? fog.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
                             if (passes) {
+                                const LightingTerms& terms = buffer.terms[at];
                                 terms_sum.emission += terms.emission;
                                 terms_sum.ambient += terms.ambient;
                                 terms_sum.diffuse += terms.diffuse;
                                 terms_sum.specular += terms.specular;
                             }
                         }
+                        const int px = tile_x0 + lx, py = tile_y0 + ly;
                         output.color.at(px, py) = sum * inv_samples;
                         if (passes) {
                             output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
