@@ -43,26 +43,38 @@ inline int64_t signed_area(const int32_t x[3], const int32_t y[3]) {
 
 // Calls covered(px, py, sample, e0, e1, e2) for every sample of pixels [x0, x1] x [y0, y1]
 // inside the triangle, with the unbiased edge values (the barycentric weights times area).
-template <class Covered>
-inline void for_each_covered_sample(const EdgeFunctions& edges, const SamplePattern& pattern, int x0, int x1, int y0,
-                                    int y1, Covered&& covered) {
-    const int samples = pattern.count;
-    int64_t offset[3][16];  // edge value of sample i relative to its pixel's corner, bias included
+// kSamples is the pattern's sample count, fixed at compile time so the sample loop unrolls.
+template <int kSamples, class Covered>
+inline void for_each_covered_sample_of(const EdgeFunctions& edges, const SamplePattern& pattern, int x0, int x1,
+                                       int y0, int y1, Covered&& covered) {
+    int64_t offset[3][kSamples];  // edge value of sample i relative to its pixel's corner, bias included
     for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < samples; ++i)
+        for (int i = 0; i < kSamples; ++i)
             offset[k][i] = edges.A[k] * pattern.offsets[i].x + edges.B[k] * pattern.offsets[i].y + edges.bias[k];
+    const int64_t step[3] = {edges.A[0] << kSubpixelBits, edges.A[1] << kSubpixelBits, edges.A[2] << kSubpixelBits};
+    int64_t row[3];
+    for (int k = 0; k < 3; ++k) row[k] = edges.at(k, int64_t(x0) << kSubpixelBits, int64_t(y0) << kSubpixelBits);
     for (int py = y0; py <= y1; ++py) {
-        int64_t row[3];
-        for (int k = 0; k < 3; ++k)
-            row[k] = edges.at(k, int64_t(x0) << kSubpixelBits, int64_t(py) << kSubpixelBits);
+        int64_t e[3] = {row[0], row[1], row[2]};
         for (int px = x0; px <= x1; ++px) {
-            for (int i = 0; i < samples; ++i) {
-                int64_t e0 = row[0] + offset[0][i], e1 = row[1] + offset[1][i], e2 = row[2] + offset[2][i];
+            for (int i = 0; i < kSamples; ++i) {
+                int64_t e0 = e[0] + offset[0][i], e1 = e[1] + offset[1][i], e2 = e[2] + offset[2][i];
                 if ((e0 | e1 | e2) < 0) continue;  // outside some edge
                 covered(px, py, i, e0 - edges.bias[0], e1 - edges.bias[1], e2 - edges.bias[2]);
             }
-            for (int k = 0; k < 3; ++k) row[k] += edges.A[k] << kSubpixelBits;
+            for (int k = 0; k < 3; ++k) e[k] += step[k];
         }
+        for (int k = 0; k < 3; ++k) row[k] += edges.B[k] << kSubpixelBits;
+    }
+}
+
+template <class Covered>
+inline void for_each_covered_sample(const EdgeFunctions& edges, const SamplePattern& pattern, int x0, int x1, int y0,
+                                    int y1, Covered&& covered) {
+    switch (pattern.count) {
+        case 1: for_each_covered_sample_of<1>(edges, pattern, x0, x1, y0, y1, covered); break;
+        case 4: for_each_covered_sample_of<4>(edges, pattern, x0, x1, y0, y1, covered); break;
+        default: for_each_covered_sample_of<16>(edges, pattern, x0, x1, y0, y1, covered); break;
     }
 }
 

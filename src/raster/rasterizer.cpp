@@ -20,7 +20,8 @@ namespace senca {
 
 namespace {
 
-constexpr int kTileSize = 64;
+constexpr int kTileBits = 6;
+constexpr int kTileSize = 1 << kTileBits;  // 64x64-pixel tiles
 constexpr uint32_t kNoTriangle = 0xffffffffu;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.
@@ -179,6 +180,12 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     const ShadingMethod method = shading.method;
     const bool two_sided = shading.two_sided;
     const bool perspective_correct = shading.interpolation == Interpolation::Perspective;
+    // The extent of the sample points within a pixel, for tight bounding boxes.
+    SampleOffset sample_offset_min{kSubpixelScale, kSubpixelScale}, sample_offset_max{0, 0};
+    for (int i = 0; i < samples; ++i) {
+        sample_offset_min = {std::min(sample_offset_min.x, pattern.offsets[i].x), std::min(sample_offset_min.y, pattern.offsets[i].y)};
+        sample_offset_max = {std::max(sample_offset_max.x, pattern.offsets[i].x), std::max(sample_offset_max.y, pattern.offsets[i].y)};
+    }
     const bool needs_position = method == ShadingMethod::Phong || scene.fog.mode != FogMode::None;
     const bool passes = options.passes;
 
@@ -243,7 +250,8 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
         float inv_w = 1.0f / c.w;
         float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
         float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
-        return ScreenVertex{int32_t(std::lround(sx * kSubpixelScale)), int32_t(std::lround(sy * kSubpixelScale)),
+        // lrint (round to nearest even) compiles to one instruction; the guard band keeps it in range.
+        return ScreenVertex{int32_t(std::lrint(sx * kSubpixelScale)), int32_t(std::lrint(sy * kSubpixelScale)),
                             (c.z * inv_w) * 0.5f + 0.5f, inv_w};
     };
 
@@ -375,13 +383,15 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                         min_y = std::min(min_y, s.y[k]);
                         max_y = std::max(max_y, s.y[k]);
                     }
-                    // Pixels whose sample points the triangle can cover (arithmetic shift = floor).
-                    s.px0 = std::max(0, min_x >> kSubpixelBits);
-                    s.py0 = std::max(0, min_y >> kSubpixelBits);
-                    s.px1 = std::min(width - 1, max_x >> kSubpixelBits);
-                    s.py1 = std::min(height - 1, max_y >> kSubpixelBits);
+                    // Pixels with a sample point inside the bounding box: px*256 + offset in
+                    // [min_x, max_x] (arithmetic shift = floor). A sliver between sample points
+                    // covers none and stops here.
+                    s.px0 = std::max(0, -((sample_offset_max.x - min_x) >> kSubpixelBits));
+                    s.py0 = std::max(0, -((sample_offset_max.y - min_y) >> kSubpixelBits));
+                    s.px1 = std::min(width - 1, (max_x - sample_offset_min.x) >> kSubpixelBits);
+                    s.py1 = std::min(height - 1, (max_y - sample_offset_min.y) >> kSubpixelBits);
                     if (s.px0 > s.px1 || s.py0 > s.py1) return;
-                    s.inv_area = float(1.0 / double(area));
+                    s.inv_area = 1.0f / float(area);
                     s.source = uint32_t(t);
                     s.swapped = swapped;
                     s.front = front;
@@ -394,8 +404,8 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                         flat_shade(t, front);
                         flat_done = true;
                     }
-                    for (int ty = s.py0 / kTileSize; ty <= s.py1 / kTileSize; ++ty)
-                        for (int tx = s.px0 / kTileSize; tx <= s.px1 / kTileSize; ++tx) ++tile_counts[ty * tiles_x + tx];
+                    for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
+                        for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx) ++tile_counts[ty * tiles_x + tx];
                     chunk.setups.push_back(s);
                 };
 
@@ -428,8 +438,8 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 std::vector<uint32_t> cursor(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1);
                 for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
                     const TriangleSetup& s = chunk.setups[i];
-                    for (int ty = s.py0 / kTileSize; ty <= s.py1 / kTileSize; ++ty)
-                        for (int tx = s.px0 / kTileSize; tx <= s.px1 / kTileSize; ++tx)
+                    for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
+                        for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx)
                             chunk.tile_items[cursor[ty * tiles_x + tx]++] = i;
                 }
             }
@@ -592,7 +602,6 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     for (int lx = 0; lx < tile_w; ++lx) {
                         const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
                         Color sum;
-                        LightingTerms terms_sum;
                         for (int i = 0; i < samples; ++i) {
                             const uint32_t at = base + uint32_t(i);
                             if (buffer.triangle[at] == kNoTriangle) {
@@ -600,17 +609,20 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                                 continue;
                             }
                             sum += needs_position ? fog.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
-                            if (passes) {
+                        }
+                        const int px = tile_x0 + lx, py = tile_y0 + ly;
+                        output.color.at(px, py) = sum * inv_samples;
+                        if (passes) {
+                            LightingTerms terms_sum;
+                            for (int i = 0; i < samples; ++i) {
+                                const uint32_t at = base + uint32_t(i);
+                                if (buffer.triangle[at] == kNoTriangle) continue;
                                 const LightingTerms& terms = buffer.terms[at];
                                 terms_sum.emission += terms.emission;
                                 terms_sum.ambient += terms.ambient;
                                 terms_sum.diffuse += terms.diffuse;
                                 terms_sum.specular += terms.specular;
                             }
-                        }
-                        const int px = tile_x0 + lx, py = tile_y0 + ly;
-                        output.color.at(px, py) = sum * inv_samples;
-                        if (passes) {
                             output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
                             output.diffuse.at(px, py) = terms_sum.diffuse * inv_samples;
                             output.specular.at(px, py) = terms_sum.specular * inv_samples;
