@@ -12,12 +12,20 @@ endif()
 option(SENCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENCA_TESTS "Build the tests" ON)
 option(SENCA_BENCH "Build the benchmarks" ON)
+option(SENCA_NATIVE "Compile for this machine's processor (-march=native): wider SIMD lanes" ON)
 
 add_compile_options(-Wall -Wextra)
 # senca never reads errno, and without it the compiler may vectorise sqrt and friends.
 add_compile_options(-fno-math-errno)
 # Vector types in inline functions only: no ABI crosses a library boundary.
 add_compile_options(-Wno-psabi)
+if(SENCA_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native SENCA_HAS_MARCH_NATIVE)
+  if(SENCA_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 if(SENCA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -101,4 +109,12 @@ if(OSMESA_FOUND)
     add_dependencies(conformance_test senca_gl_reference)
     target_compile_definitions(conformance_test PRIVATE SENCA_GL_REFERENCE="$<TARGET_FILE:senca_gl_reference>")
   endif()
+  # bench/versus_llvmpipe.cpp: senca and the reference timed side by side, each run as a child
+  # process (not a *_bench.cpp: it needs the reference, so it lives here, not in the loop above).
+  add_executable(versus_llvmpipe bench/versus_llvmpipe.cpp)
+  target_link_libraries(versus_llvmpipe PRIVATE senca_lib)
+  target_compile_definitions(versus_llvmpipe PRIVATE
+    SENCA_EXECUTABLE="$<TARGET_FILE:senca>" SENCA_GL_REFERENCE="$<TARGET_FILE:senca_gl_reference>"
+    SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(versus_llvmpipe senca senca_gl_reference bunny)
 endif()

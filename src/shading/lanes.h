@@ -41,9 +41,11 @@ inline FloatLanes square_root(FloatLanes a) {
 }
 inline bool any(bool m) { return m; }
 inline bool any(MaskLanes m) {
-    for (int i = 0; i < kLanes; ++i)
-        if (m[i]) return true;
-    return false;
+    uint64_t words[kLanes / 2];
+    __builtin_memcpy(words, &m, sizeof m);  // OR-reduce the lanes without a branch per lane
+    uint64_t all = 0;
+    for (uint64_t w : words) all |= w;
+    return all != 0;
 }
 inline float splat(float v, float) { return v; }
 inline FloatLanes splat(float v, FloatLanes) { return FloatLanes{} + v; }
