@@ -56,11 +56,20 @@ inline void for_each_covered_sample_of(const EdgeFunctions& edges, const SampleP
     for (int k = 0; k < 3; ++k) row[k] = edges.at(k, int64_t(x0) << kSubpixelBits, int64_t(y0) << kSubpixelBits);
     for (int py = y0; py <= y1; ++py) {
         int64_t e[3] = {row[0], row[1], row[2]};
+        bool entered = false;
         for (int px = x0; px <= x1; ++px) {
+            bool any_inside = false;
             for (int i = 0; i < kSamples; ++i) {
                 int64_t e0 = e[0] + offset[0][i], e1 = e[1] + offset[1][i], e2 = e[2] + offset[2][i];
                 if ((e0 | e1 | e2) < 0) continue;  // outside some edge
+                any_inside = true;
                 covered(px, py, i, e0 - edges.bias[0], e1 - edges.bias[1], e2 - edges.bias[2]);
+            }
+            // One sample per pixel: a row crosses a convex triangle once, so after leaving it
+            // the rest of the row is outside.
+            if (kSamples == 1) {
+                if (any_inside) entered = true;
+                else if (entered) break;
             }
             for (int k = 0; k < 3; ++k) e[k] += step[k];
         }

@@ -79,6 +79,9 @@ struct TileBuffers {
     std::vector<uint32_t> material;
     std::vector<Color> color;
     std::vector<LightingTerms> terms;
+    // The tile-local pixel rectangle the last tile's triangles touched: only it needs clearing
+    // before the next tile, and only it holds samples to shade. Starts as the whole tile.
+    int touched_x0 = 0, touched_y0 = 0, touched_x1 = kTileSize - 1, touched_y1 = kTileSize - 1;
 };
 
 }  // namespace
@@ -457,6 +460,10 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
         tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& r) {
             TileBuffers& buffer = buffers.local();
             const size_t tile_samples = size_t(kTileSize) * kTileSize * samples;
+            if (buffer.depth.size() != tile_samples) {
+                buffer.touched_x0 = buffer.touched_y0 = 0;
+                buffer.touched_x1 = buffer.touched_y1 = kTileSize - 1;
+            }
             buffer.depth.resize(tile_samples);
             buffer.triangle.resize(tile_samples);
             buffer.b1.resize(tile_samples);
@@ -473,8 +480,14 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
                 const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
                 const int tile_y1 = std::min(height, tile_y0 + kTileSize) - 1;
-                std::fill(buffer.depth.begin(), buffer.depth.end(), 1.0f);  // glClearDepth(1), GL_LESS
-                std::fill(buffer.triangle.begin(), buffer.triangle.end(), kNoTriangle);
+                // Clear what the previous tile touched: glClearDepth(1) (with GL_LESS), no triangle.
+                for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
+                    const size_t from = (size_t(ly) * kTileSize + size_t(buffer.touched_x0)) * samples;
+                    const size_t count = size_t(buffer.touched_x1 - buffer.touched_x0 + 1) * samples;
+                    std::fill_n(buffer.depth.begin() + from, count, 1.0f);
+                    std::fill_n(buffer.triangle.begin() + from, count, kNoTriangle);
+                }
+                int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
 
                 // Raster: coverage and depth of every triangle binned here, in submission order.
                 for (size_t c = 0; c < chunk_count; ++c) {
@@ -487,6 +500,10 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                         const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
                         const int x0 = std::max(s.px0, tile_x0), x1 = std::min(s.px1, tile_x1);
                         const int y0 = std::max(s.py0, tile_y0), y1 = std::min(s.py1, tile_y1);
+                        touched_x0 = std::min(touched_x0, x0 - tile_x0);
+                        touched_x1 = std::max(touched_x1, x1 - tile_x0);
+                        touched_y0 = std::min(touched_y0, y0 - tile_y0);
+                        touched_y1 = std::max(touched_y1, y1 - tile_y0);
                         for_each_covered_sample(edges, pattern, x0, x1, y0, y1,
                                                 [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
                                                     size_t at = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples + i;
@@ -505,9 +522,11 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 // Interpolate at every visible sample: the Gouraud or flat colour, or for Phong the
                 // point and normal to light in the next phase; the point also for fog.
                 const int tile_w = tile_x1 - tile_x0 + 1, tile_h = tile_y1 - tile_y0 + 1;
+                buffer.touched_x0 = touched_x0, buffer.touched_x1 = touched_x1;
+                buffer.touched_y0 = touched_y0, buffer.touched_y1 = touched_y1;
                 buffer.visible.clear();
-                for (int ly = 0; ly < tile_h; ++ly)
-                    for (int lx = 0; lx < tile_w; ++lx) {
+                for (int ly = touched_y0; ly <= touched_y1; ++ly)
+                    for (int lx = touched_x0; lx <= touched_x1; ++lx) {
                         const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
                         for (int i = 0; i < samples; ++i)
                             if (buffer.triangle[base + i] != kNoTriangle) buffer.visible.push_back(base + uint32_t(i));
@@ -596,10 +615,25 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     }
                 }
 
-                // Fog, and each pixel the mean of its samples.
+                // Fog, and each pixel the mean of its samples; outside the touched rectangle, the background.
                 const float inv_samples = 1.0f / float(samples);
+                auto fill_background = [&](int py, int lx_begin, int lx_end) {
+                    if (lx_begin >= lx_end) return;
+                    std::fill_n(&output.color.at(tile_x0 + lx_begin, py), lx_end - lx_begin, background);
+                    if (passes)
+                        for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission})
+                            std::fill_n(&pass->at(tile_x0 + lx_begin, py), lx_end - lx_begin, Color{});
+                };
                 for (int ly = 0; ly < tile_h; ++ly) {
-                    for (int lx = 0; lx < tile_w; ++lx) {
+                    const int py = tile_y0 + ly;
+                    if (ly < touched_y0 || ly > touched_y1) {
+                        fill_background(py, 0, tile_w);
+                        continue;
+                    }
+                    fill_background(py, 0, touched_x0);
+                    fill_background(py, touched_x1 + 1, tile_w);
+                    for (int lx = touched_x0; lx <= touched_x1; ++lx) {
+                        const int px = tile_x0 + lx;
                         const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
                         Color sum;
                         for (int i = 0; i < samples; ++i) {
@@ -610,7 +644,6 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                             }
                             sum += needs_position ? fog.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
                         }
-                        const int px = tile_x0 + lx, py = tile_y0 + ly;
                         output.color.at(px, py) = sum * inv_samples;
                         if (passes) {
                             LightingTerms terms_sum;
