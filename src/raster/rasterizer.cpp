@@ -333,6 +333,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
             for (size_t c = r.begin(); c != r.end(); ++c) {
                 Chunk& chunk = chunks[c];
                 chunk.setups.clear();
+                chunk.setups.reserve(kChunkTriangles);  // most triangles make one setup; no regrowth
                 chunk.clipped_bary.clear();
                 size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count, t_begin + kChunkTriangles);
                 std::vector<uint32_t> tile_counts(tile_count + 1, 0);
@@ -373,7 +374,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                         area = -area;
                         swapped = true;
                     }
-                    TriangleSetup s;
+                    TriangleSetup& s = chunk.setups.emplace_back();  // built in place; dropped if it covers nothing
                     const ScreenVertex* v[3] = {&a, &b, &d};
                     int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
                     for (int k = 0; k < 3; ++k) {
@@ -393,7 +394,10 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     s.py0 = std::max(0, -((sample_offset_max.y - min_y) >> kSubpixelBits));
                     s.px1 = std::min(width - 1, (max_x - sample_offset_min.x) >> kSubpixelBits);
                     s.py1 = std::min(height - 1, (max_y - sample_offset_min.y) >> kSubpixelBits);
-                    if (s.px0 > s.px1 || s.py0 > s.py1) return;
+                    if (s.px0 > s.px1 || s.py0 > s.py1) {
+                        chunk.setups.pop_back();
+                        return;
+                    }
                     s.inv_area = 1.0f / float(area);
                     s.source = uint32_t(t);
                     s.swapped = swapped;
@@ -409,7 +413,6 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     }
                     for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
                         for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx) ++tile_counts[ty * tiles_x + tx];
-                    chunk.setups.push_back(s);
                 };
 
                 for (size_t t = t_begin; t < t_end; ++t) {
