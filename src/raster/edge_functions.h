@@ -1,6 +1,7 @@
 // Triangle coverage by edge functions (Pineda 1988) on a 1/256-pixel grid, with the top-left rule.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #include "raster/sample_pattern.h"
@@ -57,7 +58,26 @@ inline void for_each_covered_sample_of(const EdgeFunctions& edges, const SampleP
     for (int py = y0; py <= y1; ++py) {
         int64_t e[3] = {row[0], row[1], row[2]};
         bool entered = false;
-        for (int px = x0; px <= x1; ++px) {
+        int px_begin = x0;
+        if (kSamples == 1 && x1 - x0 >= 8) {
+            // A wide row: jump to where it enters the triangle. An edge the centre is outside of
+            // is entered after ceil(-e / step) pixels when e grows along x, and never otherwise.
+            int64_t skip = 0;
+            bool never = false;
+            for (int k = 0; k < 3; ++k) {
+                int64_t value = e[k] + offset[k][0];
+                if (value >= 0) continue;
+                if (step[k] <= 0) never = true;
+                else skip = std::max(skip, (-value + step[k] - 1) / step[k]);
+            }
+            if (never || skip > x1 - x0) {
+                for (int k = 0; k < 3; ++k) row[k] += edges.B[k] << kSubpixelBits;
+                continue;
+            }
+            px_begin = x0 + int(skip);
+            for (int k = 0; k < 3; ++k) e[k] += skip * step[k];
+        }
+        for (int px = px_begin; px <= x1; ++px) {
             bool any_inside = false;
             for (int i = 0; i < kSamples; ++i) {
                 int64_t e0 = e[0] + offset[0][i], e1 = e[1] + offset[1][i], e2 = e[2] + offset[2][i];
