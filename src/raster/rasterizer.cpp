@@ -57,6 +57,7 @@ struct TriangleSetup {
     bool swapped;     // vertices 1 and 2 were exchanged to make the area positive
     bool front;       // counter-clockwise in normalised device coordinates (OpenGL's GL_CCW)
     int32_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
+    int32_t tile;                // the one tile it lies in, or -1 when it spans several
 };
 
 // The triangles that one chunk of the mesh produced, sorted by tile.
@@ -357,20 +358,18 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 };
 
                 // Emits one screen triangle; bary is null for an unclipped triangle.
-                auto emit = [&](size_t t, const ScreenVertex& a, ScreenVertex b, ScreenVertex d,
-                                const Vec3* bary, bool& flat_done) {
+                // Inlined: it runs once per triangle, and most calls have no clipped weights.
+                auto emit = [&](size_t t, const ScreenVertex& a, ScreenVertex b, ScreenVertex d, const Vec3* bary,
+                                bool& flat_done) __attribute__((always_inline)) {
                     const int32_t xs[3] = {a.x, b.x, d.x}, ys[3] = {a.y, b.y, d.y};
                     int64_t area = signed_area(xs, ys);
                     if (area == 0) return;  // degenerate on screen: covers no sample
                     bool front = area < 0;  // counter-clockwise with y up is clockwise with y down
                     if (shading.cull == Culling::Back && !front) return;
                     if (shading.cull == Culling::Front && front) return;
-                    std::array<Vec3, 3> b3;
-                    if (bary) b3 = {bary[0], bary[1], bary[2]};
                     bool swapped = false;
                     if (area < 0) {
                         std::swap(b, d);
-                        if (bary) std::swap(b3[1], b3[2]);
                         area = -area;
                         swapped = true;
                     }
@@ -405,14 +404,22 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                     s.clipped = -1;
                     if (bary) {
                         s.clipped = int32_t(chunk.clipped_bary.size());
-                        chunk.clipped_bary.push_back(b3);
+                        if (swapped) chunk.clipped_bary.push_back({bary[0], bary[2], bary[1]});
+                        else chunk.clipped_bary.push_back({bary[0], bary[1], bary[2]});
                     }
                     if (method == ShadingMethod::Flat && !flat_done) {
                         flat_shade(t, front);
                         flat_done = true;
                     }
-                    for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
-                        for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx) ++tile_counts[ty * tiles_x + tx];
+                    const int tx0 = s.px0 >> kTileBits, tx1 = s.px1 >> kTileBits;
+                    const int ty0 = s.py0 >> kTileBits, ty1 = s.py1 >> kTileBits;
+                    s.tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * tiles_x + tx0 : -1;
+                    if (s.tile >= 0) {
+                        ++tile_counts[s.tile];
+                    } else {
+                        for (int ty = ty0; ty <= ty1; ++ty)
+                            for (int tx = tx0; tx <= tx1; ++tx) ++tile_counts[ty * tiles_x + tx];
+                    }
                 };
 
                 for (size_t t = t_begin; t < t_end; ++t) {
@@ -444,6 +451,10 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
                 std::vector<uint32_t> cursor(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1);
                 for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
                     const TriangleSetup& s = chunk.setups[i];
+                    if (s.tile >= 0) {
+                        chunk.tile_items[cursor[s.tile]++] = i;
+                        continue;
+                    }
                     for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
                         for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx)
                             chunk.tile_items[cursor[ty * tiles_x + tx]++] = i;
