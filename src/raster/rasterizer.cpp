@@ -109,10 +109,6 @@ struct Rasterizer::Workspace {
 
 namespace {
 
-}  // namespace
-
-namespace {
-
 // Screen-linear interpolation across a clipped triangle: clipping gives the new vertices
 // their clip-space (perspective-correct) weights, but screen-linear shading needs the weights
 // of their screen positions in the projected original triangle, or the pieces of a triangle
@@ -174,515 +170,569 @@ RenderOutput Rasterizer::render(const RenderOptions& options) const {
     return output;
 }
 
-void Rasterizer::render(const RenderOptions& options, RenderOutput& output) const {
-    const Scene& scene = scene_;
-    const int width = scene.output.width, height = scene.output.height;
-    if (width <= 0 || height <= 0) throw RenderError("image size must be positive");
-    const SamplePattern pattern = sample_pattern(scene.output.samples);
-    const int samples = pattern.count;
-    const ShadingSettings& shading = scene.shading;
-    const ShadingMethod method = shading.method;
-    const bool two_sided = shading.two_sided;
-    const bool perspective_correct = shading.interpolation == Interpolation::Perspective;
-    // The extent of the sample points within a pixel, for tight bounding boxes.
-    SampleOffset sample_offset_min{kSubpixelScale, kSubpixelScale}, sample_offset_max{0, 0};
-    for (int i = 0; i < samples; ++i) {
-        sample_offset_min = {std::min(sample_offset_min.x, pattern.offsets[i].x), std::min(sample_offset_min.y, pattern.offsets[i].y)};
-        sample_offset_max = {std::max(sample_offset_max.x, pattern.offsets[i].x), std::max(sample_offset_max.y, pattern.offsets[i].y)};
-    }
-    const bool needs_position = method == ShadingMethod::Phong || scene.fog.mode != FogMode::None;
-    const bool passes = options.passes;
-
-    const LightingModel lighting(scene);
-    const FogModel fog(scene.fog, scene.camera);
-    const Mat4 view_projection =
-        scene.camera.projection_matrix(float(width) / float(height)) * scene.camera.view();
-
-    const size_t vertex_count = positions_.size();
-    const size_t triangle_count = indices_.size() / 3;
-    const int tiles_x = (width + kTileSize - 1) / kTileSize;
-    const int tiles_y = (height + kTileSize - 1) / kTileSize;
-    const int tile_count = tiles_x * tiles_y;
-    const size_t chunk_count = (triangle_count + kChunkTriangles - 1) / kChunkTriangles;
-
-    // Guard-band planes: x/w within +-guard_x keeps screen x within the band.
-    const float guard_x = 1.0f + 2.0f * kGuardBandPixels / float(width);
-    const float guard_y = 1.0f + 2.0f * kGuardBandPixels / float(height);
-    const ClipPlane near_plane{0, 0, 1, 1}, far_plane{0, 0, -1, 1};
-    const ClipPlane guard_planes[4] = {{1, 0, 0, guard_x}, {-1, 0, 0, guard_x}, {0, 1, 0, guard_y}, {0, -1, 0, guard_y}};
-
-    Workspace& ws = *workspace_;
-    ws.clip.resize(vertex_count);
-    ws.screen.resize(vertex_count);
-    ws.outcode.resize(vertex_count);
-    ws.needs_clip.resize(vertex_count);
-    auto& clip = ws.clip;
-    auto& screen = ws.screen;
-    auto& outcode = ws.outcode;
-    auto& needs_clip = ws.needs_clip;
-    auto& vertex_color = ws.vertex_color;
-    auto& vertex_terms = ws.vertex_terms;
-    auto& flat_color = ws.flat_color;
-    auto& flat_terms = ws.flat_terms;
-    const int sides = two_sided ? 2 : 1;
-    if (method == ShadingMethod::Gouraud)
-        for (int side = 0; side < sides; ++side) {
-            vertex_color[side].resize(vertex_count);
-            if (passes) vertex_terms[side].resize(vertex_count);
+// One frame: the constants every stage reads, and the stages as member functions.
+class Rasterizer::FrameRenderer {
+public:
+    FrameRenderer(const Rasterizer& r, const RenderOptions& options, RenderOutput& output)
+        : r_(r),
+          scene_(r.scene_),
+          options_(options),
+          output_(output),
+          ws_(*r.workspace_),
+          width_(scene_.output.width),
+          height_(scene_.output.height),
+          pattern_(sample_pattern(scene_.output.samples)),
+          samples_(pattern_.count),
+          shading_(scene_.shading),
+          method_(shading_.method),
+          two_sided_(shading_.two_sided),
+          perspective_correct_(shading_.interpolation == Interpolation::Perspective),
+          needs_position_(method_ == ShadingMethod::Phong || scene_.fog.mode != FogMode::None),
+          passes_(options.passes),
+          sides_(two_sided_ ? 2 : 1),
+          lighting_(scene_),
+          fog_(scene_.fog, scene_.camera),
+          view_projection_(scene_.camera.projection_matrix(float(width_) / float(height_)) * scene_.camera.view()),
+          vertex_count_(r.positions_.size()),
+          triangle_count_(r.indices_.size() / 3),
+          tiles_x_((width_ + kTileSize - 1) / kTileSize),
+          tile_count_(tiles_x_ * ((height_ + kTileSize - 1) / kTileSize)),
+          chunk_count_((triangle_count_ + kChunkTriangles - 1) / kChunkTriangles),
+          // Guard-band planes: x/w within +-guard_x keeps screen x within the band.
+          guard_x_(1.0f + 2.0f * kGuardBandPixels / float(width_)),
+          guard_y_(1.0f + 2.0f * kGuardBandPixels / float(height_)) {
+        // The extent of the sample points within a pixel, for tight bounding boxes.
+        for (int i = 0; i < samples_; ++i) {
+            const SampleOffset& o = pattern_.offsets[i];
+            sample_offset_min_ = {std::min(sample_offset_min_.x, o.x), std::min(sample_offset_min_.y, o.y)};
+            sample_offset_max_ = {std::max(sample_offset_max_.x, o.x), std::max(sample_offset_max_.y, o.y)};
         }
-    if (method == ShadingMethod::Flat) {
-        flat_color.resize(triangle_count);
-        if (passes) flat_terms.resize(triangle_count);
+        ws_.clip.resize(vertex_count_);
+        ws_.screen.resize(vertex_count_);
+        ws_.outcode.resize(vertex_count_);
+        ws_.needs_clip.resize(vertex_count_);
+        if (method_ == ShadingMethod::Gouraud)
+            for (int side = 0; side < sides_; ++side) {
+                ws_.vertex_color[side].resize(vertex_count_);
+                if (passes_) ws_.vertex_terms[side].resize(vertex_count_);
+            }
+        if (method_ == ShadingMethod::Flat) {
+            ws_.flat_color.resize(triangle_count_);
+            if (passes_) ws_.flat_terms.resize(triangle_count_);
+        }
+        ws_.chunks.resize(chunk_count_);
+        for (Image* image : {&output.color, &output.ambient, &output.diffuse, &output.specular, &output.emission}) {
+            if (image != &output.color && !passes_) continue;
+            if (image->width != width_ || image->height != height_) *image = Image(width_, height_);
+        }
     }
-    ws.chunks.resize(chunk_count);
-    auto& chunks = ws.chunks;
 
-    auto fit = [&](Image& image) {
-        if (image.width != width || image.height != height) image = Image(width, height);
-    };
-    fit(output.color);
-    if (passes) {
-        fit(output.ambient);
-        fit(output.diffuse);
-        fit(output.specular);
-        fit(output.emission);
+    void run() {
+        if (!ws_.arena || ws_.arena_threads != options_.threads) {
+            int concurrency = options_.threads > 0 ? options_.threads : int(tbb::task_arena::automatic);
+            ws_.arena = std::make_unique<tbb::task_arena>(concurrency);
+            ws_.arena_threads = options_.threads;
+        }
+        using Clock = std::chrono::steady_clock;
+        auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+        RenderStats& stats = output_.stats;
+        stats = {};
+        ws_.arena->execute([&] {
+            // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
+            // block or alone does not depend on how the work was split (the results are equal anyway).
+            auto start = Clock::now();
+            const size_t vertex_blocks = (vertex_count_ + kLanes - 1) / kLanes;
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t block = r.begin(); block != r.end(); ++block) process_vertex_block(block);
+            });
+            stats.vertex_ms = ms_since(start);
+
+            start = Clock::now();
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk_count_, 1), [&](const tbb::blocked_range<size_t>& r) {
+                for (size_t c = r.begin(); c != r.end(); ++c) set_up_chunk(c);
+            });
+            stats.setup_ms = ms_since(start);
+            for (const Chunk& chunk : ws_.chunks) stats.screen_triangles += chunk.setups.size();
+
+            start = Clock::now();
+            std::atomic<int> tiles_done{0};
+            tbb::parallel_for(tbb::blocked_range<int>(0, tile_count_, 1), [&](const tbb::blocked_range<int>& r) {
+                TileBuffers& buffer = ws_.tile_buffers.local();
+                prepare(buffer);
+                for (int tile = r.begin(); tile != r.end(); ++tile) {
+                    render_tile(tile, buffer);
+                    int done = ++tiles_done;
+                    if (options_.progress) options_.progress(float(done) / float(tile_count_));
+                }
+            });
+            stats.tiles_ms = ms_since(start);
+        });
     }
+
+private:
+    // ---- Vertex stage: clip coordinates, outcodes, screen positions; Gouraud lighting ----
 
     // Perspective division and the viewport transform (glViewport over the whole image,
     // glDepthRange(0, 1)), with y flipped so row 0 is the top; x, y snapped to 1/256 pixel.
-    auto project = [&](const Vec4& c) {
+    ScreenVertex project(const Vec4& c) const {
         float inv_w = 1.0f / c.w;
-        float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width);
-        float sy = (1.0f - c.y * inv_w) * 0.5f * float(height);
+        float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width_);
+        float sy = (1.0f - c.y * inv_w) * 0.5f * float(height_);
         // lrint (round to nearest even) compiles to one instruction; the guard band keeps it in range.
         return ScreenVertex{int32_t(std::lrint(sx * kSubpixelScale)), int32_t(std::lrint(sy * kSubpixelScale)),
                             (c.z * inv_w) * 0.5f + 0.5f, inv_w};
+    }
+
+    void process_vertex_block(size_t block) {
+        const size_t v_begin = block * kLanes, v_end = std::min(vertex_count_, v_begin + kLanes);
+        for (size_t v = v_begin; v < v_end; ++v) {
+            Vec4 c = view_projection_ * Vec4(r_.positions_[v], 1.0f);
+            ws_.clip[v] = c;
+            uint8_t code = 0;
+            if (c.x < -c.w) code |= kLeft;
+            if (c.x > c.w) code |= kRight;
+            if (c.y < -c.w) code |= kBottom;
+            if (c.y > c.w) code |= kTop;
+            if (c.z < -c.w) code |= kNear;
+            if (c.z > c.w) code |= kFar;
+            ws_.outcode[v] = code;
+            bool outside_band = std::fabs(c.x) > guard_x_ * c.w || std::fabs(c.y) > guard_y_ * c.w;
+            ws_.needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
+            if (!ws_.needs_clip[v]) ws_.screen[v] = project(c);
+        }
+        if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end);
+    }
+
+    // Gouraud: the lighting model at each vertex, clamped there as OpenGL does; eight at a
+    // time when the block has one material.
+    void light_vertices(size_t v_begin, size_t v_end) {
+        const auto& positions = r_.positions_;
+        const auto& normals = r_.normals_;
+        const auto& vertex_material = r_.vertex_material_;
+        bool one_material = v_end - v_begin == size_t(kLanes);
+        for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
+            one_material = vertex_material[v] == vertex_material[v_begin];
+        if (one_material) {
+            Vec3Of<FloatLanes> p, n;
+            for (int i = 0; i < kLanes; ++i) {
+                const Vec3 &pi = positions[v_begin + i], &ni = normals[v_begin + i];
+                p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+                n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
+            }
+            const Material& material = scene_.materials[vertex_material[v_begin]];
+            for (int side = 0; side < sides_; ++side) {
+                LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, side == 0 ? n : -n, material);
+                for (int i = 0; i < kLanes; ++i) {
+                    LightingTerms terms = lane(lanes, i);
+                    ws_.vertex_color[side][v_begin + i] = lighting_.finish(terms);
+                    if (passes_) ws_.vertex_terms[side][v_begin + i] = terms;
+                }
+            }
+            return;
+        }
+        for (size_t v = v_begin; v < v_end; ++v) {
+            const Material& material = scene_.materials[vertex_material[v]];
+            for (int side = 0; side < sides_; ++side) {
+                LightingTerms terms = lighting_.evaluate(positions[v], side == 0 ? normals[v] : -normals[v], material);
+                ws_.vertex_color[side][v] = lighting_.finish(terms);
+                if (passes_) ws_.vertex_terms[side][v] = terms;
+            }
+        }
+    }
+
+    // ---- Setup stage: reject, clip, snap, cull; flat lighting; binning into tiles ----
+
+    void set_up_chunk(size_t c) {
+        Chunk& chunk = ws_.chunks[c];
+        chunk.setups.clear();
+        chunk.setups.reserve(kChunkTriangles);  // most triangles make one setup; no regrowth
+        chunk.clipped_bary.clear();
+        tile_counts_.assign(size_t(tile_count_) + 1, 0);
+        const size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count_, t_begin + kChunkTriangles);
+        const ClipPlane planes[kMaxClipPlanes] = {{0, 0, 1, 1},  {0, 0, -1, 1},  {1, 0, 0, guard_x_},
+                                                  {-1, 0, 0, guard_x_}, {0, 1, 0, guard_y_}, {0, -1, 0, guard_y_}};
+        for (size_t t = t_begin; t < t_end; ++t) {
+            const uint32_t* tri = &r_.indices_[3 * t];
+            if (ws_.outcode[tri[0]] & ws_.outcode[tri[1]] & ws_.outcode[tri[2]]) continue;  // all outside one plane
+            bool flat_done = false;
+            if (!(ws_.needs_clip[tri[0]] | ws_.needs_clip[tri[1]] | ws_.needs_clip[tri[2]])) {
+                emit(chunk, t, ws_.screen[tri[0]], ws_.screen[tri[1]], ws_.screen[tri[2]], nullptr, flat_done);
+                continue;
+            }
+            ClipVertex polygon[kMaxClipVertices];
+            const Vec4 &a = ws_.clip[tri[0]], &b = ws_.clip[tri[1]], &d = ws_.clip[tri[2]];
+            int n = clip_triangle(a, b, d, planes, kMaxClipPlanes, polygon);
+            if (n < 3) continue;
+            ScreenVertex projected[kMaxClipVertices];
+            for (int k = 0; k < n; ++k) projected[k] = project(polygon[k].position);
+            if (!perspective_correct_) screen_linear_weights(a, b, d, polygon, n);
+            for (int k = 1; k + 1 < n; ++k) {
+                Vec3 bary[3] = {polygon[0].source_bary, polygon[k].source_bary, polygon[k + 1].source_bary};
+                emit(chunk, t, projected[0], projected[k], projected[k + 1], bary, flat_done);
+            }
+        }
+
+        // Counting sort of the setups by tile, keeping submission order within a tile.
+        chunk.tile_offsets.assign(size_t(tile_count_) + 1, 0);
+        for (int i = 0; i < tile_count_; ++i) chunk.tile_offsets[i + 1] = chunk.tile_offsets[i] + tile_counts_[i];
+        chunk.tile_items.resize(chunk.tile_offsets[tile_count_]);
+        std::vector<uint32_t>& cursor = tile_counts_;
+        std::copy(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1, cursor.begin());
+        for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
+            const TriangleSetup& s = chunk.setups[i];
+            if (s.tile >= 0) {
+                chunk.tile_items[cursor[s.tile]++] = i;
+                continue;
+            }
+            for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
+                for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx)
+                    chunk.tile_items[cursor[ty * tiles_x_ + tx]++] = i;
+        }
+    }
+
+    // Emits one screen triangle of mesh triangle t; bary is null for an unclipped triangle.
+    // Inlined: it runs once per triangle, and most calls have no clipped weights.
+    __attribute__((always_inline)) void emit(Chunk& chunk, size_t t, const ScreenVertex& a, ScreenVertex b,
+                                             ScreenVertex d, const Vec3* bary, bool& flat_done) {
+        const int32_t xs[3] = {a.x, b.x, d.x}, ys[3] = {a.y, b.y, d.y};
+        int64_t area = signed_area(xs, ys);
+        if (area == 0) return;  // degenerate on screen: covers no sample
+        bool front = area < 0;  // counter-clockwise with y up is clockwise with y down
+        if (shading_.cull == Culling::Back && !front) return;
+        if (shading_.cull == Culling::Front && front) return;
+        bool swapped = false;
+        if (area < 0) {
+            std::swap(b, d);
+            area = -area;
+            swapped = true;
+        }
+        TriangleSetup& s = chunk.setups.emplace_back();  // built in place; dropped if it covers nothing
+        const ScreenVertex* v[3] = {&a, &b, &d};
+        int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
+        for (int k = 0; k < 3; ++k) {
+            s.x[k] = v[k]->x;
+            s.y[k] = v[k]->y;
+            s.z[k] = v[k]->z;
+            s.inv_w[k] = v[k]->inv_w;
+            min_x = std::min(min_x, s.x[k]);
+            max_x = std::max(max_x, s.x[k]);
+            min_y = std::min(min_y, s.y[k]);
+            max_y = std::max(max_y, s.y[k]);
+        }
+        // Pixels with a sample point inside the bounding box: px*256 + offset in
+        // [min_x, max_x] (arithmetic shift = floor). A sliver between sample points
+        // covers none and stops here.
+        s.px0 = std::max(0, -((sample_offset_max_.x - min_x) >> kSubpixelBits));
+        s.py0 = std::max(0, -((sample_offset_max_.y - min_y) >> kSubpixelBits));
+        s.px1 = std::min(width_ - 1, (max_x - sample_offset_min_.x) >> kSubpixelBits);
+        s.py1 = std::min(height_ - 1, (max_y - sample_offset_min_.y) >> kSubpixelBits);
+        if (s.px0 > s.px1 || s.py0 > s.py1) {
+            chunk.setups.pop_back();
+            return;
+        }
+        s.inv_area = 1.0f / float(area);
+        s.source = uint32_t(t);
+        s.swapped = swapped;
+        s.front = front;
+        s.clipped = -1;
+        if (bary) {
+            s.clipped = int32_t(chunk.clipped_bary.size());
+            if (swapped) chunk.clipped_bary.push_back({bary[0], bary[2], bary[1]});
+            else chunk.clipped_bary.push_back({bary[0], bary[1], bary[2]});
+        }
+        if (method_ == ShadingMethod::Flat && !flat_done) {
+            light_flat(t, front);
+            flat_done = true;
+        }
+        const int tx0 = s.px0 >> kTileBits, tx1 = s.px1 >> kTileBits;
+        const int ty0 = s.py0 >> kTileBits, ty1 = s.py1 >> kTileBits;
+        s.tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * tiles_x_ + tx0 : -1;
+        if (s.tile >= 0) {
+            ++tile_counts_[s.tile];
+        } else {
+            for (int ty = ty0; ty <= ty1; ++ty)
+                for (int tx = tx0; tx <= tx1; ++tx) ++tile_counts_[ty * tiles_x_ + tx];
+        }
+    }
+
+    // Flat: the lighting model once per triangle, at the centroid with the face normal, or at
+    // OpenGL's provoking vertex (the last one) with its normal.
+    void light_flat(size_t t, bool front) {
+        const Material& material = scene_.materials[scene_.mesh.material_ids[t]];
+        const uint32_t* tri = &r_.indices_[3 * t];
+        const auto& positions = r_.positions_;
+        Vec3 p, n;
+        if (shading_.flat == FlatSource::ProvokingVertex) {
+            p = positions[tri[2]];
+            n = r_.normals_[tri[2]];
+        } else {
+            const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &d = positions[tri[2]];
+            p = (a + b + d) * (1.0f / 3.0f);
+            n = normalize(cross(b - a, d - a));
+        }
+        if (two_sided_ && !front) n = -n;
+        LightingTerms terms = lighting_.evaluate(p, n, material);
+        ws_.flat_color[t] = lighting_.finish(terms);
+        if (passes_) ws_.flat_terms[t] = terms;
+    }
+
+    // ---- Tile stage: raster, interpolate, light (Phong), fog and resolve ----
+
+    void prepare(TileBuffers& buffer) const {
+        const size_t tile_samples = size_t(kTileSize) * kTileSize * samples_;
+        if (buffer.depth.size() != tile_samples) {
+            buffer.touched_x0 = buffer.touched_y0 = 0;
+            buffer.touched_x1 = buffer.touched_y1 = kTileSize - 1;
+        }
+        buffer.depth.resize(tile_samples);
+        buffer.triangle.resize(tile_samples);
+        buffer.b1.resize(tile_samples);
+        buffer.b2.resize(tile_samples);
+        buffer.visible.reserve(tile_samples);
+        buffer.color.resize(tile_samples);
+        if (needs_position_) buffer.position.resize(tile_samples);
+        if (method_ == ShadingMethod::Phong) {
+            buffer.normal.resize(tile_samples);
+            buffer.material.resize(tile_samples);
+        }
+        if (passes_) buffer.terms.resize(tile_samples);
+    }
+
+    struct TileRect {
+        int x0, y0, x1, y1;  // the tile's pixels, inclusive
     };
 
-    if (!ws.arena || ws.arena_threads != options.threads) {
-        int concurrency = options.threads > 0 ? options.threads : int(tbb::task_arena::automatic);
-        ws.arena = std::make_unique<tbb::task_arena>(concurrency);
-        ws.arena_threads = options.threads;
+    void render_tile(int tile, TileBuffers& buffer) const {
+        TileRect rect;
+        rect.x0 = (tile % tiles_x_) * kTileSize;
+        rect.y0 = (tile / tiles_x_) * kTileSize;
+        rect.x1 = std::min(width_, rect.x0 + kTileSize) - 1;
+        rect.y1 = std::min(height_, rect.y0 + kTileSize) - 1;
+        raster_tile(tile, rect, buffer);
+        interpolate_samples(rect, buffer);
+        if (method_ == ShadingMethod::Phong) light_samples(buffer);
+        resolve_tile(rect, buffer);
     }
-    using Clock = std::chrono::steady_clock;
-    auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
-    RenderStats& stats = output.stats;
-    stats = {};
-    ws.arena->execute([&] {
-        // ---- Vertex stage ----
-        auto stage_start = Clock::now();
-        // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
-        // block or alone does not depend on how the work was split (the results are equal anyway).
-        const size_t vertex_blocks = (vertex_count + kLanes - 1) / kLanes;
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t block = r.begin(); block != r.end(); ++block) {
-                const size_t v_begin = block * kLanes, v_end = std::min(vertex_count, v_begin + kLanes);
-                for (size_t v = v_begin; v < v_end; ++v) {
-                    Vec4 c = view_projection * Vec4(positions_[v], 1.0f);
-                    clip[v] = c;
-                    uint8_t code = 0;
-                    if (c.x < -c.w) code |= kLeft;
-                    if (c.x > c.w) code |= kRight;
-                    if (c.y < -c.w) code |= kBottom;
-                    if (c.y > c.w) code |= kTop;
-                    if (c.z < -c.w) code |= kNear;
-                    if (c.z > c.w) code |= kFar;
-                    outcode[v] = code;
-                    bool outside_band = std::fabs(c.x) > guard_x * c.w || std::fabs(c.y) > guard_y * c.w;
-                    needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
-                    if (!needs_clip[v]) screen[v] = project(c);
-                }
-                if (method != ShadingMethod::Gouraud) continue;
-                // Gouraud: the lighting model at each vertex, clamped there as OpenGL does.
-                bool one_material = v_end - v_begin == size_t(kLanes);
-                for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
-                    one_material = vertex_material_[v] == vertex_material_[v_begin];
-                if (one_material) {
-                    Vec3Of<FloatLanes> p, n;
-                    for (int i = 0; i < kLanes; ++i) {
-                        const Vec3 &pi = positions_[v_begin + i], &ni = normals_[v_begin + i];
-                        p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
-                        n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
-                    }
-                    const Material& material = scene.materials[vertex_material_[v_begin]];
-                    for (int side = 0; side < sides; ++side) {
-                        LightingTermsOf<FloatLanes> lanes = lighting.evaluate(p, side == 0 ? n : -n, material);
-                        for (int i = 0; i < kLanes; ++i) {
-                            LightingTerms terms = lane(lanes, i);
-                            vertex_color[side][v_begin + i] = lighting.finish(terms);
-                            if (passes) vertex_terms[side][v_begin + i] = terms;
-                        }
-                    }
-                } else {
-                    for (size_t v = v_begin; v < v_end; ++v) {
-                        const Material& material = scene.materials[vertex_material_[v]];
-                        for (int side = 0; side < sides; ++side) {
-                            LightingTerms terms = lighting.evaluate(positions_[v], side == 0 ? normals_[v] : -normals_[v], material);
-                            vertex_color[side][v] = lighting.finish(terms);
-                            if (passes) vertex_terms[side][v] = terms;
-                        }
-                    }
-                }
+
+    // Coverage and depth of every triangle binned here, in submission order; each sample keeps
+    // its nearest triangle and that triangle's screen-space barycentrics there.
+    void raster_tile(int tile, const TileRect& rect, TileBuffers& buffer) const {
+        // Clear what the previous tile touched: glClearDepth(1) (with GL_LESS), no triangle.
+        for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
+            const size_t from = (size_t(ly) * kTileSize + size_t(buffer.touched_x0)) * samples_;
+            const size_t count = size_t(buffer.touched_x1 - buffer.touched_x0 + 1) * samples_;
+            std::fill_n(buffer.depth.begin() + from, count, 1.0f);
+            std::fill_n(buffer.triangle.begin() + from, count, kNoTriangle);
+        }
+        int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
+        for (size_t c = 0; c < chunk_count_; ++c) {
+            const Chunk& chunk = ws_.chunks[c];
+            for (uint32_t item = chunk.tile_offsets[tile]; item < chunk.tile_offsets[tile + 1]; ++item) {
+                uint32_t local = chunk.tile_items[item];
+                const TriangleSetup& s = chunk.setups[local];
+                const uint32_t id = uint32_t(c << kLocalBits) | local;
+                const EdgeFunctions edges(s.x, s.y);
+                const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
+                const int x0 = std::max(s.px0, rect.x0), x1 = std::min(s.px1, rect.x1);
+                const int y0 = std::max(s.py0, rect.y0), y1 = std::min(s.py1, rect.y1);
+                touched_x0 = std::min(touched_x0, x0 - rect.x0);
+                touched_x1 = std::max(touched_x1, x1 - rect.x0);
+                touched_y0 = std::min(touched_y0, y0 - rect.y0);
+                touched_y1 = std::max(touched_y1, y1 - rect.y0);
+                for_each_covered_sample(edges, pattern_, x0, x1, y0, y1,
+                                        [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
+                                            size_t at = (size_t(py - rect.y0) * kTileSize + size_t(px - rect.x0)) * samples_ + i;
+                                            float w1 = float(e1), w2 = float(e2);
+                                            float z = s.z[0] + w1 * dz1 + w2 * dz2;
+                                            if (z < buffer.depth[at]) {
+                                                buffer.depth[at] = z;
+                                                buffer.triangle[at] = id;
+                                                buffer.b1[at] = w1 * s.inv_area;
+                                                buffer.b2[at] = w2 * s.inv_area;
+                                            }
+                                        });
             }
-        });
+        }
+        buffer.touched_x0 = touched_x0, buffer.touched_x1 = touched_x1;
+        buffer.touched_y0 = touched_y0, buffer.touched_y1 = touched_y1;
+    }
 
-        stats.vertex_ms = ms_since(stage_start);
-        stage_start = Clock::now();
+    // Interpolates at every visible sample: the Gouraud or flat colour, or for Phong the point
+    // and normal to light next; the point also for fog.
+    void interpolate_samples(const TileRect&, TileBuffers& buffer) const {
+        buffer.visible.clear();
+        for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly)
+            for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+                const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples_);
+                for (int i = 0; i < samples_; ++i)
+                    if (buffer.triangle[base + i] != kNoTriangle) buffer.visible.push_back(base + uint32_t(i));
+            }
+        const auto& positions = r_.positions_;
+        const auto& normals = r_.normals_;
+        for (uint32_t at : buffer.visible) {
+            const uint32_t id = buffer.triangle[at];
+            const Chunk& chunk = ws_.chunks[id >> kLocalBits];
+            const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
+            // Screen-space barycentrics of the sample, from the raster stage.
+            float b[3] = {0, buffer.b1[at], buffer.b2[at]};
+            b[0] = 1.0f - b[1] - b[2];
+            // Perspective-correct: interpolate b/w and renormalise (attributes are linear in
+            // clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
+            if (perspective_correct_) {
+                float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+                float inv = 1.0f / (q0 + q1 + q2);
+                b[0] = q0 * inv;
+                b[1] = q1 * inv;
+                b[2] = q2 * inv;
+            }
+            // Weights of the mesh triangle's own vertices.
+            Vec3 lambda;
+            if (s.clipped >= 0) {
+                const auto& cb = chunk.clipped_bary[s.clipped];
+                lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
+            } else if (s.swapped) {
+                lambda = {b[0], b[2], b[1]};
+            } else {
+                lambda = {b[0], b[1], b[2]};
+            }
+            const uint32_t t = s.source;
+            const uint32_t* tri = &r_.indices_[3 * t];
+            const bool back = two_sided_ && !s.front;
+            if (needs_position_)
+                buffer.position[at] = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y +
+                                      positions[tri[2]] * lambda.z;
+            if (method_ == ShadingMethod::Phong) {
+                Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
+                buffer.normal[at] = back ? -n : n;
+                buffer.material[at] = scene_.mesh.material_ids[t];
+            } else if (method_ == ShadingMethod::Gouraud) {
+                const int side = back ? 1 : 0;
+                const auto& vc = ws_.vertex_color[side];
+                buffer.color[at] = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
+                if (passes_) {
+                    const auto& vt = ws_.vertex_terms[side];
+                    auto mix = [&](Color LightingTerms::*part) {
+                        return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y + vt[tri[2]].*part * lambda.z;
+                    };
+                    buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
+                                        mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
+                }
+            } else {
+                buffer.color[at] = ws_.flat_color[t];
+                if (passes_) buffer.terms[at] = ws_.flat_terms[t];
+            }
+        }
+    }
 
-        // ---- Setup and binning stage ----
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
-            for (size_t c = r.begin(); c != r.end(); ++c) {
-                Chunk& chunk = chunks[c];
-                chunk.setups.clear();
-                chunk.setups.reserve(kChunkTriangles);  // most triangles make one setup; no regrowth
-                chunk.clipped_bary.clear();
-                size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count, t_begin + kChunkTriangles);
-                std::vector<uint32_t> tile_counts(tile_count + 1, 0);
+    // Phong: the lighting model at kLanes samples of one material at a time (a short run is
+    // padded with copies of its last sample, whose results are dropped).
+    void light_samples(TileBuffers& buffer) const {
+        const size_t count = buffer.visible.size();
+        for (size_t first = 0; first < count;) {
+            const uint32_t material_id = buffer.material[buffer.visible[first]];
+            size_t last = first + 1;
+            while (last < count && last - first < size_t(kLanes) && buffer.material[buffer.visible[last]] == material_id)
+                ++last;
+            Vec3Of<FloatLanes> p, n;
+            for (int i = 0; i < kLanes; ++i) {
+                uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
+                const Vec3 &pi = buffer.position[at], &ni = buffer.normal[at];
+                p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+                n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
+            }
+            LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, n, scene_.materials[material_id]);
+            for (size_t i = 0; i < last - first; ++i) {
+                uint32_t at = buffer.visible[first + i];
+                LightingTerms terms = lane(lanes, int(i));
+                buffer.color[at] = lighting_.finish(terms);
+                if (passes_) buffer.terms[at] = terms;
+            }
+            first = last;
+        }
+    }
 
-                auto flat_shade = [&](size_t t, bool front) {
-                    const Material& material = scene.materials[scene.mesh.material_ids[t]];
-                    const uint32_t* tri = &indices_[3 * t];
-                    Vec3 p, n;
-                    if (shading.flat == FlatSource::ProvokingVertex) {
-                        p = positions_[tri[2]];  // OpenGL's provoking vertex: the last one
-                        n = normals_[tri[2]];
-                    } else {
-                        const Vec3 &a = positions_[tri[0]], &b = positions_[tri[1]], &d = positions_[tri[2]];
-                        p = (a + b + d) * (1.0f / 3.0f);
-                        n = normalize(cross(b - a, d - a));
-                    }
-                    if (two_sided && !front) n = -n;
-                    LightingTerms terms = lighting.evaluate(p, n, material);
-                    flat_color[t] = lighting.finish(terms);
-                    if (passes) flat_terms[t] = terms;
-                };
-
-                // Emits one screen triangle; bary is null for an unclipped triangle.
-                // Inlined: it runs once per triangle, and most calls have no clipped weights.
-                auto emit = [&](size_t t, const ScreenVertex& a, ScreenVertex b, ScreenVertex d, const Vec3* bary,
-                                bool& flat_done) __attribute__((always_inline)) {
-                    const int32_t xs[3] = {a.x, b.x, d.x}, ys[3] = {a.y, b.y, d.y};
-                    int64_t area = signed_area(xs, ys);
-                    if (area == 0) return;  // degenerate on screen: covers no sample
-                    bool front = area < 0;  // counter-clockwise with y up is clockwise with y down
-                    if (shading.cull == Culling::Back && !front) return;
-                    if (shading.cull == Culling::Front && front) return;
-                    bool swapped = false;
-                    if (area < 0) {
-                        std::swap(b, d);
-                        area = -area;
-                        swapped = true;
-                    }
-                    TriangleSetup& s = chunk.setups.emplace_back();  // built in place; dropped if it covers nothing
-                    const ScreenVertex* v[3] = {&a, &b, &d};
-                    int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
-                    for (int k = 0; k < 3; ++k) {
-                        s.x[k] = v[k]->x;
-                        s.y[k] = v[k]->y;
-                        s.z[k] = v[k]->z;
-                        s.inv_w[k] = v[k]->inv_w;
-                        min_x = std::min(min_x, s.x[k]);
-                        max_x = std::max(max_x, s.x[k]);
-                        min_y = std::min(min_y, s.y[k]);
-                        max_y = std::max(max_y, s.y[k]);
-                    }
-                    // Pixels with a sample point inside the bounding box: px*256 + offset in
-                    // [min_x, max_x] (arithmetic shift = floor). A sliver between sample points
-                    // covers none and stops here.
-                    s.px0 = std::max(0, -((sample_offset_max.x - min_x) >> kSubpixelBits));
-                    s.py0 = std::max(0, -((sample_offset_max.y - min_y) >> kSubpixelBits));
-                    s.px1 = std::min(width - 1, (max_x - sample_offset_min.x) >> kSubpixelBits);
-                    s.py1 = std::min(height - 1, (max_y - sample_offset_min.y) >> kSubpixelBits);
-                    if (s.px0 > s.px1 || s.py0 > s.py1) {
-                        chunk.setups.pop_back();
-                        return;
-                    }
-                    s.inv_area = 1.0f / float(area);
-                    s.source = uint32_t(t);
-                    s.swapped = swapped;
-                    s.front = front;
-                    s.clipped = -1;
-                    if (bary) {
-                        s.clipped = int32_t(chunk.clipped_bary.size());
-                        if (swapped) chunk.clipped_bary.push_back({bary[0], bary[2], bary[1]});
-                        else chunk.clipped_bary.push_back({bary[0], bary[1], bary[2]});
-                    }
-                    if (method == ShadingMethod::Flat && !flat_done) {
-                        flat_shade(t, front);
-                        flat_done = true;
-                    }
-                    const int tx0 = s.px0 >> kTileBits, tx1 = s.px1 >> kTileBits;
-                    const int ty0 = s.py0 >> kTileBits, ty1 = s.py1 >> kTileBits;
-                    s.tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * tiles_x + tx0 : -1;
-                    if (s.tile >= 0) {
-                        ++tile_counts[s.tile];
-                    } else {
-                        for (int ty = ty0; ty <= ty1; ++ty)
-                            for (int tx = tx0; tx <= tx1; ++tx) ++tile_counts[ty * tiles_x + tx];
-                    }
-                };
-
-                for (size_t t = t_begin; t < t_end; ++t) {
-                    const uint32_t* tri = &indices_[3 * t];
-                    if (outcode[tri[0]] & outcode[tri[1]] & outcode[tri[2]]) continue;  // all outside one plane
-                    bool flat_done = false;
-                    if (!(needs_clip[tri[0]] | needs_clip[tri[1]] | needs_clip[tri[2]])) {
-                        emit(t, screen[tri[0]], screen[tri[1]], screen[tri[2]], nullptr, flat_done);
+    // Fog, and each pixel the mean of its samples; outside the touched rectangle, the background.
+    void resolve_tile(const TileRect& rect, const TileBuffers& buffer) const {
+        RenderOutput& output = output_;
+        const Color background = scene_.output.background;
+        const float inv_samples = 1.0f / float(samples_);
+        const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
+        auto fill_background = [&](int py, int lx_begin, int lx_end) {
+            if (lx_begin >= lx_end) return;
+            std::fill_n(&output.color.at(rect.x0 + lx_begin, py), lx_end - lx_begin, background);
+            if (passes_)
+                for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission})
+                    std::fill_n(&pass->at(rect.x0 + lx_begin, py), lx_end - lx_begin, Color{});
+        };
+        for (int ly = 0; ly < tile_h; ++ly) {
+            const int py = rect.y0 + ly;
+            if (ly < buffer.touched_y0 || ly > buffer.touched_y1) {
+                fill_background(py, 0, tile_w);
+                continue;
+            }
+            fill_background(py, 0, buffer.touched_x0);
+            fill_background(py, buffer.touched_x1 + 1, tile_w);
+            for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+                const int px = rect.x0 + lx;
+                const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples_);
+                Color sum;
+                for (int i = 0; i < samples_; ++i) {
+                    const uint32_t at = base + uint32_t(i);
+                    if (buffer.triangle[at] == kNoTriangle) {
+                        sum += background;
                         continue;
                     }
-                    ClipPlane planes[kMaxClipPlanes] = {near_plane, far_plane, guard_planes[0], guard_planes[1],
-                                                        guard_planes[2], guard_planes[3]};
-                    ClipVertex polygon[kMaxClipVertices];
-                    int n = clip_triangle(clip[tri[0]], clip[tri[1]], clip[tri[2]], planes, kMaxClipPlanes, polygon);
-                    if (n < 3) continue;
-                    ScreenVertex projected[kMaxClipVertices];
-                    for (int k = 0; k < n; ++k) projected[k] = project(polygon[k].position);
-                    if (!perspective_correct) screen_linear_weights(clip[tri[0]], clip[tri[1]], clip[tri[2]], polygon, n);
-                    for (int k = 1; k + 1 < n; ++k) {
-                        Vec3 bary[3] = {polygon[0].source_bary, polygon[k].source_bary, polygon[k + 1].source_bary};
-                        emit(t, projected[0], projected[k], projected[k + 1], bary, flat_done);
-                    }
+                    sum += needs_position_ ? fog_.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
                 }
-
-                // Counting sort of the setups by tile, keeping submission order within a tile.
-                chunk.tile_offsets.assign(tile_count + 1, 0);
-                for (int i = 0; i < tile_count; ++i) chunk.tile_offsets[i + 1] = chunk.tile_offsets[i] + tile_counts[i];
-                chunk.tile_items.resize(chunk.tile_offsets[tile_count]);
-                std::vector<uint32_t> cursor(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1);
-                for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
-                    const TriangleSetup& s = chunk.setups[i];
-                    if (s.tile >= 0) {
-                        chunk.tile_items[cursor[s.tile]++] = i;
-                        continue;
-                    }
-                    for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
-                        for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx)
-                            chunk.tile_items[cursor[ty * tiles_x + tx]++] = i;
+                output.color.at(px, py) = sum * inv_samples;
+                if (!passes_) continue;
+                LightingTerms terms_sum;
+                for (int i = 0; i < samples_; ++i) {
+                    const uint32_t at = base + uint32_t(i);
+                    if (buffer.triangle[at] == kNoTriangle) continue;
+                    const LightingTerms& terms = buffer.terms[at];
+                    terms_sum.emission += terms.emission;
+                    terms_sum.ambient += terms.ambient;
+                    terms_sum.diffuse += terms.diffuse;
+                    terms_sum.specular += terms.specular;
                 }
+                output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
+                output.diffuse.at(px, py) = terms_sum.diffuse * inv_samples;
+                output.specular.at(px, py) = terms_sum.specular * inv_samples;
+                output.emission.at(px, py) = terms_sum.emission * inv_samples;
             }
-        });
+        }
+    }
 
-        stats.setup_ms = ms_since(stage_start);
-        stage_start = Clock::now();
-        for (const Chunk& chunk : chunks) stats.screen_triangles += chunk.setups.size();
+    const Rasterizer& r_;
+    const Scene& scene_;
+    const RenderOptions& options_;
+    RenderOutput& output_;
+    Workspace& ws_;
+    const int width_, height_;
+    const SamplePattern pattern_;
+    const int samples_;
+    const ShadingSettings& shading_;
+    const ShadingMethod method_;
+    const bool two_sided_, perspective_correct_, needs_position_, passes_;
+    const int sides_;
+    const LightingModel lighting_;
+    const FogModel fog_;
+    const Mat4 view_projection_;
+    const size_t vertex_count_, triangle_count_;
+    const int tiles_x_, tile_count_;
+    const size_t chunk_count_;
+    const float guard_x_, guard_y_;
+    SampleOffset sample_offset_min_{kSubpixelScale, kSubpixelScale}, sample_offset_max_{0, 0};
+    // Per setup thread: triangles per tile while a chunk is set up, then the sort's cursors.
+    static thread_local std::vector<uint32_t> tile_counts_;
+};
 
-        // ---- Raster, shade and resolve stages, one tile at a time ----
-        auto& buffers = ws.tile_buffers;
-        std::atomic<int> tiles_done{0};
-        const Color background = scene.output.background;
+thread_local std::vector<uint32_t> Rasterizer::FrameRenderer::tile_counts_;
 
-        tbb::parallel_for(tbb::blocked_range<int>(0, tile_count, 1), [&](const tbb::blocked_range<int>& r) {
-            TileBuffers& buffer = buffers.local();
-            const size_t tile_samples = size_t(kTileSize) * kTileSize * samples;
-            if (buffer.depth.size() != tile_samples) {
-                buffer.touched_x0 = buffer.touched_y0 = 0;
-                buffer.touched_x1 = buffer.touched_y1 = kTileSize - 1;
-            }
-            buffer.depth.resize(tile_samples);
-            buffer.triangle.resize(tile_samples);
-            buffer.b1.resize(tile_samples);
-            buffer.b2.resize(tile_samples);
-            buffer.visible.reserve(tile_samples);
-            buffer.color.resize(tile_samples);
-            if (needs_position) buffer.position.resize(tile_samples);
-            if (method == ShadingMethod::Phong) {
-                buffer.normal.resize(tile_samples);
-                buffer.material.resize(tile_samples);
-            }
-            if (passes) buffer.terms.resize(tile_samples);
-            for (int tile = r.begin(); tile != r.end(); ++tile) {
-                const int tile_x0 = (tile % tiles_x) * kTileSize, tile_y0 = (tile / tiles_x) * kTileSize;
-                const int tile_x1 = std::min(width, tile_x0 + kTileSize) - 1;
-                const int tile_y1 = std::min(height, tile_y0 + kTileSize) - 1;
-                // Clear what the previous tile touched: glClearDepth(1) (with GL_LESS), no triangle.
-                for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
-                    const size_t from = (size_t(ly) * kTileSize + size_t(buffer.touched_x0)) * samples;
-                    const size_t count = size_t(buffer.touched_x1 - buffer.touched_x0 + 1) * samples;
-                    std::fill_n(buffer.depth.begin() + from, count, 1.0f);
-                    std::fill_n(buffer.triangle.begin() + from, count, kNoTriangle);
-                }
-                int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
-
-                // Raster: coverage and depth of every triangle binned here, in submission order.
-                for (size_t c = 0; c < chunk_count; ++c) {
-                    const Chunk& chunk = chunks[c];
-                    for (uint32_t item = chunk.tile_offsets[tile]; item < chunk.tile_offsets[tile + 1]; ++item) {
-                        uint32_t local = chunk.tile_items[item];
-                        const TriangleSetup& s = chunk.setups[local];
-                        const uint32_t id = uint32_t(c << kLocalBits) | local;
-                        const EdgeFunctions edges(s.x, s.y);
-                        const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
-                        const int x0 = std::max(s.px0, tile_x0), x1 = std::min(s.px1, tile_x1);
-                        const int y0 = std::max(s.py0, tile_y0), y1 = std::min(s.py1, tile_y1);
-                        touched_x0 = std::min(touched_x0, x0 - tile_x0);
-                        touched_x1 = std::max(touched_x1, x1 - tile_x0);
-                        touched_y0 = std::min(touched_y0, y0 - tile_y0);
-                        touched_y1 = std::max(touched_y1, y1 - tile_y0);
-                        for_each_covered_sample(edges, pattern, x0, x1, y0, y1,
-                                                [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
-                                                    size_t at = (size_t(py - tile_y0) * kTileSize + size_t(px - tile_x0)) * samples + i;
-                                                    float w1 = float(e1), w2 = float(e2);
-                                                    float z = s.z[0] + w1 * dz1 + w2 * dz2;
-                                                    if (z < buffer.depth[at]) {
-                                                        buffer.depth[at] = z;
-                                                        buffer.triangle[at] = id;
-                                                        buffer.b1[at] = w1 * s.inv_area;
-                                                        buffer.b2[at] = w2 * s.inv_area;
-                                                    }
-                                                });
-                    }
-                }
-
-                // Interpolate at every visible sample: the Gouraud or flat colour, or for Phong the
-                // point and normal to light in the next phase; the point also for fog.
-                const int tile_w = tile_x1 - tile_x0 + 1, tile_h = tile_y1 - tile_y0 + 1;
-                buffer.touched_x0 = touched_x0, buffer.touched_x1 = touched_x1;
-                buffer.touched_y0 = touched_y0, buffer.touched_y1 = touched_y1;
-                buffer.visible.clear();
-                for (int ly = touched_y0; ly <= touched_y1; ++ly)
-                    for (int lx = touched_x0; lx <= touched_x1; ++lx) {
-                        const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
-                        for (int i = 0; i < samples; ++i)
-                            if (buffer.triangle[base + i] != kNoTriangle) buffer.visible.push_back(base + uint32_t(i));
-                    }
-                for (uint32_t at : buffer.visible) {
-                    const uint32_t id = buffer.triangle[at];
-                    const Chunk& chunk = chunks[id >> kLocalBits];
-                    const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
-                    // Screen-space barycentrics of the sample, from the raster stage.
-                    float b[3] = {0, buffer.b1[at], buffer.b2[at]};
-                    b[0] = 1.0f - b[1] - b[2];
-                    // Perspective-correct: interpolate b/w and renormalise (attributes are
-                    // linear in clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
-                    if (perspective_correct) {
-                        float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-                        float inv = 1.0f / (q0 + q1 + q2);
-                        b[0] = q0 * inv;
-                        b[1] = q1 * inv;
-                        b[2] = q2 * inv;
-                    }
-                    // Weights of the mesh triangle's own vertices.
-                    Vec3 lambda;
-                    if (s.clipped >= 0) {
-                        const auto& cb = chunk.clipped_bary[s.clipped];
-                        lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
-                    } else if (s.swapped) {
-                        lambda = {b[0], b[2], b[1]};
-                    } else {
-                        lambda = {b[0], b[1], b[2]};
-                    }
-                    const uint32_t t = s.source;
-                    const uint32_t* tri = &indices_[3 * t];
-                    const bool back = two_sided && !s.front;
-                    if (needs_position)
-                        buffer.position[at] = positions_[tri[0]] * lambda.x + positions_[tri[1]] * lambda.y +
-                                              positions_[tri[2]] * lambda.z;
-                    if (method == ShadingMethod::Phong) {
-                        Vec3 n = normalize(normals_[tri[0]] * lambda.x + normals_[tri[1]] * lambda.y +
-                                           normals_[tri[2]] * lambda.z);
-                        buffer.normal[at] = back ? -n : n;
-                        buffer.material[at] = scene.mesh.material_ids[t];
-                    } else if (method == ShadingMethod::Gouraud) {
-                        int side = back ? 1 : 0;
-                        const auto& vc = vertex_color[side];
-                        buffer.color[at] = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
-                        if (passes) {
-                            const auto& vt = vertex_terms[side];
-                            auto mix = [&](Color LightingTerms::*part) {
-                                return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y +
-                                       vt[tri[2]].*part * lambda.z;
-                            };
-                            buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
-                                                mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
-                        }
-                    } else {
-                        buffer.color[at] = flat_color[t];
-                        if (passes) buffer.terms[at] = flat_terms[t];
-                    }
-                }
-
-                // Phong: the lighting model at kLanes samples of one material at a time (a short
-                // run is padded with copies of its last sample, whose results are dropped).
-                if (method == ShadingMethod::Phong) {
-                    const size_t count = buffer.visible.size();
-                    for (size_t first = 0; first < count;) {
-                        const uint32_t material_id = buffer.material[buffer.visible[first]];
-                        size_t last = first + 1;
-                        while (last < count && last - first < size_t(kLanes) &&
-                               buffer.material[buffer.visible[last]] == material_id)
-                            ++last;
-                        Vec3Of<FloatLanes> p, n;
-                        for (int i = 0; i < kLanes; ++i) {
-                            uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
-                            const Vec3 &pi = buffer.position[at], &ni = buffer.normal[at];
-                            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
-                            n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
-                        }
-                        LightingTermsOf<FloatLanes> lanes = lighting.evaluate(p, n, scene.materials[material_id]);
-                        for (size_t i = 0; i < last - first; ++i) {
-                            uint32_t at = buffer.visible[first + i];
-                            LightingTerms terms = lane(lanes, int(i));
-                            buffer.color[at] = lighting.finish(terms);
-                            if (passes) buffer.terms[at] = terms;
-                        }
-                        first = last;
-                    }
-                }
-
-                // Fog, and each pixel the mean of its samples; outside the touched rectangle, the background.
-                const float inv_samples = 1.0f / float(samples);
-                auto fill_background = [&](int py, int lx_begin, int lx_end) {
-                    if (lx_begin >= lx_end) return;
-                    std::fill_n(&output.color.at(tile_x0 + lx_begin, py), lx_end - lx_begin, background);
-                    if (passes)
-                        for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission})
-                            std::fill_n(&pass->at(tile_x0 + lx_begin, py), lx_end - lx_begin, Color{});
-                };
-                for (int ly = 0; ly < tile_h; ++ly) {
-                    const int py = tile_y0 + ly;
-                    if (ly < touched_y0 || ly > touched_y1) {
-                        fill_background(py, 0, tile_w);
-                        continue;
-                    }
-                    fill_background(py, 0, touched_x0);
-                    fill_background(py, touched_x1 + 1, tile_w);
-                    for (int lx = touched_x0; lx <= touched_x1; ++lx) {
-                        const int px = tile_x0 + lx;
-                        const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples);
-                        Color sum;
-                        for (int i = 0; i < samples; ++i) {
-                            const uint32_t at = base + uint32_t(i);
-                            if (buffer.triangle[at] == kNoTriangle) {
-                                sum += background;
-                                continue;
-                            }
-                            sum += needs_position ? fog.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
-                        }
-                        output.color.at(px, py) = sum * inv_samples;
-                        if (passes) {
-                            LightingTerms terms_sum;
-                            for (int i = 0; i < samples; ++i) {
-                                const uint32_t at = base + uint32_t(i);
-                                if (buffer.triangle[at] == kNoTriangle) continue;
-                                const LightingTerms& terms = buffer.terms[at];
-                                terms_sum.emission += terms.emission;
-                                terms_sum.ambient += terms.ambient;
-                                terms_sum.diffuse += terms.diffuse;
-                                terms_sum.specular += terms.specular;
-                            }
-                            output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
-                            output.diffuse.at(px, py) = terms_sum.diffuse * inv_samples;
-                            output.specular.at(px, py) = terms_sum.specular * inv_samples;
-                            output.emission.at(px, py) = terms_sum.emission * inv_samples;
-                        }
-                    }
-                }
-                int done = ++tiles_done;
-                if (options.progress) options.progress(float(done) / float(tile_count));
-            }
-        });
-        stats.tiles_ms = ms_since(stage_start);
-    });
+void Rasterizer::render(const RenderOptions& options, RenderOutput& output) const {
+    if (scene_.output.width <= 0 || scene_.output.height <= 0) throw RenderError("image size must be positive");
+    FrameRenderer(*this, options, output).run();
 }
 
 }  // namespace senca

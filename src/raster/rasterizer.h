@@ -58,6 +58,7 @@ public:
 
 private:
     struct Workspace;
+    class FrameRenderer;
     const Scene& scene_;
     std::unique_ptr<Workspace> workspace_;
     // The scene's mesh with vertices split where triangles of different materials meet,
