@@ -37,15 +37,17 @@ find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(TBB REQUIRED)
+# Embree 3 (Debian libembree-dev 3.13): ray tracing kernels for the path tracer, src/trace/.
+find_package(embree 3 REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # The library: every concept in its own file under src/<area>/.
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp)
+  src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp)
 add_library(senca_lib STATIC ${SENCA_SOURCES})
 target_include_directories(senca_lib PUBLIC src)
 target_link_libraries(senca_lib PUBLIC
-  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB)
+  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

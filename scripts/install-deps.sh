@@ -10,6 +10,7 @@ packages=(
   libstb-dev             # PNG writing, TrueType text for labels
   libopenexr-dev         # EXR output
   libtbb-dev             # threads
+  libembree-dev          # Embree 3: ray/triangle intersection for the path tracer (src/trace/)
   libgtest-dev           # tests
   fonts-dejavu-core      # the font of `senca compare` labels
   libosmesa6-dev         # OSMesa (Mesa's llvmpipe off-screen): the OpenGL reference, bench/reference/

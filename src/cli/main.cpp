@@ -4,10 +4,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <new>
 #include <optional>
 #include <regex>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +20,7 @@
 #include "core/text.h"
 #include "raster/rasterizer.h"
 #include "scene/scene_loader.h"
+#include "trace/path_tracer.h"
 
 namespace senca {
 namespace {
@@ -30,6 +33,10 @@ struct RenderFlags {
     std::string input, output, size, shading, specular;
     int samples = 0, threads = 0, repeat = 1;
     bool quiet = false, passes = false;
+    // `render` only: the backend and the path tracer's settings.
+    std::string backend = "raster";
+    int spp = 64, max_depth = 8;
+    uint32_t seed = 0;
 };
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
@@ -84,14 +91,18 @@ std::string pass_path(const std::string& output, const std::string& pass) {
     return (p.parent_path() / (p.stem().string() + "-" + pass + p.extension().string())).string();
 }
 
-void render_frame(const Rasterizer& rasterizer, const RenderFlags& flags, bool passes, const std::string& label,
+template <class Renderer>
+void render_frame(const Renderer& rasterizer, const RenderFlags& flags, bool passes, const std::string& label,
                   RenderOutput& frame) {
     ProgressBar bar(label, !flags.quiet);
     RenderOptions options;
     options.threads = flags.threads;
     options.passes = passes;
     options.progress = [&bar](float f) { bar.update(f); };
-    rasterizer.render(options, frame);
+    if constexpr (std::is_same_v<Renderer, Rasterizer>)
+        rasterizer.render(options, frame);  // reuses the frame's images
+    else
+        frame = rasterizer.render(options);
 }
 
 int run_render(const RenderFlags& flags) {
@@ -100,14 +111,29 @@ int run_render(const RenderFlags& flags) {
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
     print_warnings(scene, flags);
-    Rasterizer rasterizer(scene);
+    const bool trace = flags.backend == "trace";
+    if (trace && flags.passes) throw InputError("--passes: the lighting-term images come from --backend raster only");
+    std::unique_ptr<Rasterizer> rasterizer;
+    std::unique_ptr<trace::PathTracer> tracer;
+    if (trace) {
+        trace::TraceSettings settings;
+        settings.samples_per_pixel = flags.spp;
+        settings.max_depth = flags.max_depth;
+        settings.seed = flags.seed;
+        tracer = std::make_unique<trace::PathTracer>(scene, settings);
+    } else {
+        rasterizer = std::make_unique<Rasterizer>(scene);
+    }
     double load_ms = ms_since(load_start);
 
     RenderOutput frame;
     std::vector<double> times;
     for (int i = 0; i < std::max(1, flags.repeat); ++i) {
         auto start = Clock::now();
-        render_frame(rasterizer, flags, flags.passes, "render", frame);
+        if (trace)
+            render_frame(*tracer, flags, false, "trace", frame);
+        else
+            render_frame(*rasterizer, flags, flags.passes, "render", frame);
         times.push_back(ms_since(start));
     }
     if (flags.repeat > 1) {
@@ -198,6 +224,12 @@ int run(int argc, char** argv) {
                      "also write OUT-ambient, OUT-diffuse, OUT-specular and OUT-emission images");
     render->add_option("--repeat", render_flags.repeat, "render N times; print load_ms and render_ms_median on stderr")
         ->check(CLI::Range(1, 100000));
+    render->add_option("--backend", render_flags.backend, "raster (scan conversion, the classic model) or trace (path tracing)")
+        ->check(CLI::IsMember({"raster", "trace"}));
+    render->add_option("--spp", render_flags.spp, "trace: samples per pixel (default 64)")->check(CLI::Range(1, 1 << 20));
+    render->add_option("--max-depth", render_flags.max_depth, "trace: most bounces of a path (default 8)")
+        ->check(CLI::Range(0, 1024));
+    render->add_option("--seed", render_flags.seed, "trace: seed of the random numbers (default 0)");
 
     RenderFlags compare_flags;
     CLI::App* compare = app.add_subcommand("compare", "flat | Gouraud | Phong side by side, labelled");

@@ -1,0 +1,122 @@
+#include "trace/accelerator.h"
+
+#include <embree3/rtcore.h>
+
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "core/error.h"
+
+namespace senca::trace {
+namespace {
+
+const char* error_name(RTCError e) {
+    switch (e) {
+        case RTC_ERROR_NONE: return "no error";
+        case RTC_ERROR_UNKNOWN: return "unknown error";
+        case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+        case RTC_ERROR_CANCELLED: return "cancelled";
+    }
+    return "error";
+}
+
+}  // namespace
+
+void Accelerator::check(const char* what) const {
+    RTCError e = rtcGetDeviceError(device_);
+    if (e != RTC_ERROR_NONE) throw RenderError(std::string("Embree: ") + what + ": " + error_name(e));
+}
+
+Accelerator::Accelerator(const Mesh& mesh) {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw RenderError(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
+    try {
+        scene_ = rtcNewScene(device_);
+        check("creating the scene");
+        const size_t triangles = mesh.triangle_count();
+        if (triangles > 0) {
+            RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+            check("creating the triangle geometry");
+            auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+                geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertex_count()));
+            auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+                geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangles));
+            if (!vertices || !indices) {
+                rtcReleaseGeometry(geometry);
+                check("allocating the geometry buffers");
+                throw RenderError("Embree: cannot allocate the geometry buffers");
+            }
+            for (size_t i = 0; i < mesh.vertex_count(); ++i) {
+                vertices[3 * i] = mesh.positions[i].x;
+                vertices[3 * i + 1] = mesh.positions[i].y;
+                vertices[3 * i + 2] = mesh.positions[i].z;
+            }
+            std::memcpy(indices, mesh.indices.data(), triangles * 3 * sizeof(uint32_t));
+            rtcCommitGeometry(geometry);
+            rtcAttachGeometry(scene_, geometry);
+            rtcReleaseGeometry(geometry);
+            check("committing the triangle geometry");
+        }
+        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        rtcCommitScene(scene_);
+        check("building the BVH");
+    } catch (...) {
+        if (scene_) rtcReleaseScene(scene_);
+        rtcReleaseDevice(device_);
+        throw;
+    }
+}
+
+Accelerator::~Accelerator() {
+    if (scene_) rtcReleaseScene(scene_);
+    if (device_) rtcReleaseDevice(device_);
+}
+
+std::optional<Hit> Accelerator::intersect(const Vec3& o, const Vec3& d, float t_min, float t_max) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    rh.ray.org_x = o.x;
+    rh.ray.org_y = o.y;
+    rh.ray.org_z = o.z;
+    rh.ray.dir_x = d.x;
+    rh.ray.dir_y = d.y;
+    rh.ray.dir_z = d.z;
+    rh.ray.tnear = t_min;
+    rh.ray.tfar = t_max;
+    rh.ray.time = 0;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return Hit{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+}
+
+bool Accelerator::occluded(const Vec3& o, const Vec3& d, float t_min, float t_max) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay ray;
+    ray.org_x = o.x;
+    ray.org_y = o.y;
+    ray.org_z = o.z;
+    ray.dir_x = d.x;
+    ray.dir_y = d.y;
+    ray.dir_z = d.z;
+    ray.tnear = t_min;
+    ray.tfar = t_max;
+    ray.time = 0;
+    ray.mask = 0xffffffffu;
+    ray.id = 0;
+    ray.flags = 0;
+    rtcOccluded1(scene_, &context, &ray);
+    return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace senca::trace

@@ -1,0 +1,295 @@
+#include "trace/path_tracer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "shading/lighting.h"
+#include "trace/accelerator.h"
+#include "trace/pixel_sampler.h"
+
+namespace senca::trace {
+namespace {
+
+constexpr int kTile = 16;
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// An orthonormal frame around unit n (Duff et al., "Building an Orthonormal Basis, Revisited", 2017).
+struct Frame {
+    Vec3 s, t, n;
+    explicit Frame(const Vec3& n_) : n(n_) {
+        const float sign = std::copysign(1.0f, n.z);
+        const float a = -1.0f / (sign + n.z);
+        const float b = n.x * n.y * a;
+        s = {1.0f + sign * n.x * n.x * a, sign * b, -sign * n.x};
+        t = {b, sign + n.y * n.y * a, -n.y};
+    }
+    Vec3 to_local(const Vec3& v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
+    Vec3 to_world(const Vec3& v) const { return s * v.x + t * v.y + n * v.z; }
+};
+
+bool is_black(const Color& c) { return c.x <= 0 && c.y <= 0 && c.z <= 0; }
+float max_component(const Color& c) { return std::max(c.x, std::max(c.y, c.z)); }
+
+float power_heuristic(float a, float b) {
+    const float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
+}
+
+// A ray origin off the surface on the side of unit normal n, scaled to the magnitude of p.
+Vec3 offset(const Vec3& p, const Vec3& n) {
+    const float scale = std::max({1.0f, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    return p + n * (2e-5f * scale);
+}
+
+}  // namespace
+
+Bsdf bsdf_for(const Material& m) {
+    Bsdf b;
+    if (is_black(m.specular)) {
+        b.type = BsdfType::Lambert;
+        b.diffuse = m.diffuse;
+    } else {
+        b.type = BsdfType::Phong;
+        b.diffuse = m.diffuse;
+        b.specular = m.specular;
+        b.exponent = m.shininess;
+    }
+    return b;
+}
+
+PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
+    : scene_(scene), settings_(settings), accelerator_(std::make_unique<Accelerator>(scene.mesh)) {
+    for (const Material& m : scene.materials) bsdfs_.push_back(bsdf_for(m));
+    const Mesh& mesh = scene.mesh;
+    const size_t n = mesh.triangle_count();
+    triangle_pmf_.assign(n, 0.0f);
+    triangle_area_.resize(n);
+    double total = 0;
+    std::vector<double> weights;
+    for (size_t t = 0; t < n; ++t) {
+        const Vec3& a = mesh.positions[mesh.indices[3 * t]];
+        const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
+        const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
+        triangle_area_[t] = 0.5f * length(cross(b - a, c - a));
+        const Color& le = scene.materials[mesh.material_ids[t]].emission;
+        const double w = double(triangle_area_[t]) * (double(le.x) + le.y + le.z) / 3.0;
+        if (w > 0) {
+            emitters_.push_back(uint32_t(t));
+            weights.push_back(w);
+            total += w;
+        }
+    }
+    double running = 0;
+    for (size_t i = 0; i < emitters_.size(); ++i) {
+        running += weights[i];
+        emitter_cdf_.push_back(float(running / total));
+        triangle_pmf_[emitters_[i]] = float(weights[i] / total);
+    }
+    if (!emitter_cdf_.empty()) emitter_cdf_.back() = 1.0f;
+    for (const Light& l : scene.lights) spot_cos_cutoff_.push_back(std::cos(radians(l.cutoff_degrees)));
+
+    const Camera& cam = scene.camera;
+    forward_ = cam.forward();
+    right_ = normalize(cross(forward_, cam.up));
+    up_ = cross(right_, forward_);
+    const float aspect = float(scene.output.width) / float(scene.output.height);
+    half_height_ = cam.projection == Projection::Orthographic ? 0.5f * cam.ortho_height
+                                                              : std::tan(0.5f * radians(cam.fov_y_degrees));
+    half_width_ = half_height_ * aspect;
+}
+
+PathTracer::~PathTracer() = default;
+
+PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
+    const Camera& cam = scene_.camera;
+    const float ndc_x = 2.0f * px / float(scene_.output.width) - 1.0f;
+    const float ndc_y = 1.0f - 2.0f * py / float(scene_.output.height);
+    if (cam.projection == Projection::Orthographic) {
+        Vec3 origin = cam.position + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
+        return {origin, forward_, cam.near, cam.far};
+    }
+    Vec3 d = normalize(forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_));
+    const float c = dot(d, forward_);  // the planes z = -near and z = -far in eye space
+    return {cam.position, d, cam.near / c, cam.far / c};
+}
+
+Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
+    const Mesh& mesh = scene_.mesh;
+    const Vec2 film = sampler.next_2d();
+    Ray ray = camera_ray(float(x) + film.x, float(y) + film.y);
+
+    Color radiance{0, 0, 0};
+    Color beta{1, 1, 1};
+    float previous_pdf = 0;  // solid-angle density of the BSDF sample that led here
+    bool previous_delta = true;
+    for (int depth = 0;; ++depth) {
+        const std::optional<Hit> hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
+        if (!hit) {
+            if (depth == 0) radiance = scene_.output.background;
+            break;
+        }
+        const uint32_t tri = hit->triangle;
+        const uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
+        const Vec3 &p0 = mesh.positions[i0], &p1 = mesh.positions[i1], &p2 = mesh.positions[i2];
+        const float w0 = 1.0f - hit->u - hit->v;
+        const Vec3 p = p0 * w0 + p1 * hit->u + p2 * hit->v;
+        Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+        Vec3 ns = ng;
+        if (mesh.has_normals()) {
+            ns = normalize(mesh.normals[i0] * w0 + mesh.normals[i1] * hit->u + mesh.normals[i2] * hit->v);
+            if (dot(ns, ng) < 0) ns = -ns;
+            if (dot(ns, ns) == 0) ns = ng;
+        }
+        const Vec3 wo = -ray.direction;
+        const bool front = dot(ng, wo) > 0;
+        if (!front) {
+            ng = -ng;
+            ns = -ns;
+        }
+        const Material& material = scene_.materials[mesh.material_ids[tri]];
+
+        // Emission seen by this ray: whole after the camera or a delta bounce, else MIS-weighted
+        // against having sampled this triangle as a light from the previous vertex.
+        if (front && !is_black(material.emission)) {
+            if (previous_delta) {
+                radiance += beta * material.emission;
+            } else {
+                const float cos_light = dot(ng, wo);
+                const float light_pdf = triangle_pmf_[tri] / triangle_area_[tri] * hit->t * hit->t / cos_light;
+                radiance += beta * material.emission * power_heuristic(previous_pdf, light_pdf);
+            }
+        }
+        // max_depth bounces: vertices 0..max_depth gather direct light; the BSDF ray from the
+        // last of them only collects the MIS-weighted emission it hits (the companion of that
+        // vertex's light sample), never more light.
+        if (depth > settings_.max_depth) break;
+
+        const Bsdf& bsdf = bsdfs_[mesh.material_ids[tri]];
+        const Frame frame(ns);
+        const Vec3 wo_local = frame.to_local(wo);
+        const Vec3 origin = offset(p, ng);
+        const Vec2 u_light = sampler.next_2d();
+        const Vec2 u_choice = sampler.next_2d();  // x: which emitter, y: the BSDF's lobe
+        const Vec2 u_bsdf = sampler.next_2d();
+        const float u_roulette = sampler.next_1d();
+
+        if (!bsdf.is_delta()) {
+            // Point, spot and directional lights.
+            for (size_t li = 0; li < scene_.lights.size(); ++li) {
+                const Light& light = scene_.lights[li];
+                Vec3 wi;
+                float distance = kInfinity;
+                float scale = 1.0f;
+                if (light.type == LightType::Directional) {
+                    wi = normalize(-light.direction);
+                } else {
+                    const Vec3 to_light = light.position - p;
+                    distance = length(to_light);
+                    if (distance <= 0) continue;
+                    wi = to_light / distance;
+                    scale = attenuation(light, distance) * spot_factor(light, spot_cos_cutoff_[li], wi);
+                }
+                const float cos_i = dot(ns, wi);
+                if (scale <= 0 || cos_i <= 0 || dot(ng, wi) <= 0 || is_black(light.diffuse)) continue;
+                const Color f = bsdf.f(wo_local, frame.to_local(wi));
+                if (is_black(f)) continue;
+                const float t_max = std::isinf(distance) ? kInfinity : distance * (1.0f - 1e-4f);
+                if (accelerator_->occluded(origin, wi, 0.0f, t_max)) continue;
+                radiance += beta * f * light.diffuse * (scale * cos_i);
+            }
+            // One emissive triangle, chosen by power, a point on it uniformly by area.
+            if (!emitters_.empty()) {
+                const size_t k = size_t(std::lower_bound(emitter_cdf_.begin(), emitter_cdf_.end(), u_choice.x) -
+                                        emitter_cdf_.begin());
+                const uint32_t lt = emitters_[std::min(k, emitters_.size() - 1)];
+                const Vec3& a = mesh.positions[mesh.indices[3 * lt]];
+                const Vec3& b = mesh.positions[mesh.indices[3 * lt + 1]];
+                const Vec3& c = mesh.positions[mesh.indices[3 * lt + 2]];
+                float su = u_light.x, sv = u_light.y;
+                if (su + sv > 1.0f) {
+                    su = 1.0f - su;
+                    sv = 1.0f - sv;
+                }
+                const Vec3 q = a + (b - a) * su + (c - a) * sv;
+                const Vec3 nl = normalize(cross(b - a, c - a));
+                const Vec3 to_light = q - p;
+                const float d2 = dot(to_light, to_light);
+                const float distance = std::sqrt(d2);
+                if (distance > 0) {
+                    const Vec3 wi = to_light / distance;
+                    const float cos_light = -dot(nl, wi);
+                    const float cos_i = dot(ns, wi);
+                    if (cos_light > 0 && cos_i > 0 && dot(ng, wi) > 0) {
+                        const float light_pdf = triangle_pmf_[lt] / triangle_area_[lt] * d2 / cos_light;
+                        const Vec3 wi_local = frame.to_local(wi);
+                        const Color f = bsdf.f(wo_local, wi_local);
+                        if (!is_black(f) && light_pdf > 0 &&
+                            !accelerator_->occluded(origin, wi, 0.0f, distance * (1.0f - 1e-4f))) {
+                            const float weight = power_heuristic(light_pdf, bsdf.pdf(wo_local, wi_local));
+                            const Color le = scene_.materials[mesh.material_ids[lt]].emission;
+                            radiance += beta * f * le * (cos_i * weight / light_pdf);
+                        }
+                    }
+                }
+            }
+        }
+
+        // Continue the path by sampling the BSDF.
+        const std::optional<BsdfSample> s = bsdf.sample(wo_local, u_bsdf, u_choice.y);
+        if (!s || s->pdf <= 0 || is_black(s->f)) break;
+        const Vec3 wi = frame.to_world(s->wi);
+        if (dot(ng, wi) <= 0) break;  // reflection only in this milestone
+        beta = beta * s->f * (std::abs(s->wi.z) / s->pdf);
+        previous_pdf = s->pdf;
+        previous_delta = s->delta;
+        if (depth + 1 >= settings_.roulette_depth) {
+            const float q = std::min(0.95f, max_component(beta));
+            if (!(u_roulette < q)) break;
+            beta = beta / q;
+        }
+        ray = {origin, wi, 0.0f, kInfinity};
+    }
+    return radiance;
+}
+
+Color PathTracer::render_pixel(int x, int y) const {
+    PixelSampler sampler(x, y, settings_.seed);
+    Color sum{0, 0, 0};
+    const int n = std::max(1, settings_.samples_per_pixel);
+    for (int i = 0; i < n; ++i) {
+        sampler.start(uint32_t(i));
+        const Color c = trace_sample(x, y, sampler);
+        if (is_finite(c)) sum += c;
+    }
+    return sum / float(n);
+}
+
+RenderOutput PathTracer::render(const RenderOptions& options) const {
+    const int w = scene_.output.width, h = scene_.output.height;
+    RenderOutput out;
+    out.color = Image(w, h);
+    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+    const int tiles = tiles_x * tiles_y;
+    std::atomic<int> done{0};
+    tbb::task_arena arena(options.threads > 0 ? options.threads : int(tbb::task_arena::automatic));
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+            for (int tile = range.begin(); tile != range.end(); ++tile) {
+                const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+                for (int y = y0; y < std::min(h, y0 + kTile); ++y)
+                    for (int x = x0; x < std::min(w, x0 + kTile); ++x) out.color.at(x, y) = render_pixel(x, y);
+                const int finished = ++done;
+                if (options.progress) options.progress(float(finished) / float(tiles));
+            }
+        });
+    });
+    return out;
+}
+
+}  // namespace senca::trace
