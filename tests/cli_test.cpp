@@ -23,6 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test::files_in;
+using test::read_bytes;
+
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
 std::string scene_path(const std::string& name) { return test::source_dir() + "/scenes/" + name; }
@@ -44,18 +47,6 @@ std::ostream& operator<<(std::ostream& os, const Rgb8& c) {
 
 // An 8-bit image file read back as its code values (linear decoding: value = code / 255).
 Image read_codes(const std::string& path) { return read_image(path, OutputEncoding::Linear); }
-
-std::vector<std::string> files_in(const std::string& dir) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 // Number of pixels where any channel differs by more than tolerance.
 int differing_pixels(const Image& a, const Image& b, float tolerance = 0.0f) {

@@ -54,16 +54,7 @@ constexpr int kWidth = 200, kHeight = 150;
 #ifdef SENCA_GL_REFERENCE
 // Runs the built senca_gl_reference with the given arguments (shell-quoted), as run_senca.
 test::CommandResult run_reference(const std::string& args) {
-    test::CommandResult result;
-    std::string command = std::string("'") + SENCA_GL_REFERENCE + "' " + args + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return result;
-    std::array<char, 4096> buffer;
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-    int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return result;
+    return test::run_command(std::string("'") + SENCA_GL_REFERENCE + "' " + args);
 }
 #endif
 

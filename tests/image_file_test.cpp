@@ -21,17 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> files_in(const std::string& dir) {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-std::string read_bytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test::files_in;
+using test::read_bytes;
 
 // A 5x3 image of code values k / 255 with every pixel different.
 Image code_image() {

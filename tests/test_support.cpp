@@ -1,6 +1,8 @@
 #include "test_support.h"
 
+#include <algorithm>
 #include <array>
+#include <iterator>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -45,10 +47,9 @@ std::string write_file(const std::string& dir, const std::string& name, const st
 
 bool file_exists(const std::string& path) { return fs::exists(path); }
 
-CommandResult run_senca(const std::string& args) {
+CommandResult run_command(const std::string& command) {
     CommandResult result;
-    std::string command = std::string("'") + SENCA_EXECUTABLE + "' " + args + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
+    FILE* pipe = popen((command + " 2>&1").c_str(), "r");
     if (!pipe) return result;
     std::array<char, 4096> buffer;
     size_t n;
@@ -56,6 +57,20 @@ CommandResult run_senca(const std::string& args) {
     int status = pclose(pipe);
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return result;
+}
+
+CommandResult run_senca(const std::string& args) { return run_command(std::string("'") + SENCA_EXECUTABLE + "' " + args); }
+
+std::vector<std::string> files_in(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 std::string source_dir() { return SENCA_SOURCE_DIR; }

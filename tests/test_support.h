@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace senca::test {
 
@@ -15,8 +16,15 @@ struct CommandResult {
     int exit_code = -1;
     std::string output;  // stdout and stderr together
 };
+// Runs a shell command line, capturing stdout and stderr together.
+CommandResult run_command(const std::string& command);
 // Runs the built `senca` with the given arguments (a shell-quoted string).
 CommandResult run_senca(const std::string& args);
+
+// The names of the files in a folder, sorted.
+std::vector<std::string> files_in(const std::string& dir);
+// A file's whole content.
+std::string read_bytes(const std::string& path);
 
 std::string source_dir();  // the repository root
 std::string bunny_obj();   // the Stanford bunny OBJ converted at build time
