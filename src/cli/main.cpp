@@ -1,9 +1,10 @@
-// The `senca` command: render, compare and info.
+// The `senca` command: render, compare, info and merge.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <new>
 #include <optional>
@@ -37,7 +38,62 @@ struct RenderFlags {
     std::string backend = "raster";
     int spp = 64, max_depth = 8;
     uint32_t seed = 0;
+    std::string sample_range;  // "A:B": only samples A..B-1 of every pixel, an EXR part for `merge`
 };
+
+// A half-open range of sample indices [begin, end).
+struct SampleRange {
+    int begin = 0, end = 0;
+    int count() const { return end - begin; }
+};
+
+// The header attributes of a sample part (an EXR from --sample-range or `senca merge`).
+constexpr const char* kSamplesKey = "senca.samples";          // int: how many samples each pixel holds
+constexpr const char* kSampleRangeKey = "senca.sampleRange";  // string: "A:B", or "A:B,C:D" if not contiguous
+constexpr const char* kSppKey = "senca.spp";                  // int: the samples per pixel of the whole render
+constexpr const char* kSeedKey = "senca.seed";                // int: the seed (its 32 bits)
+constexpr const char* kMaxDepthKey = "senca.maxDepth";        // int: the most bounces
+
+// "A:B[,C:D...]", each 0 <= begin < end; nullopt if malformed.
+std::optional<std::vector<SampleRange>> parse_sample_ranges(const std::string& text) {
+    std::vector<SampleRange> ranges;
+    const std::regex one(R"((\d{1,9}):(\d{1,9}))");
+    size_t start = 0;
+    while (true) {
+        const size_t comma = text.find(',', start);
+        const std::string piece = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        std::smatch m;
+        if (!std::regex_match(piece, m, one)) return std::nullopt;
+        SampleRange r{std::stoi(m[1]), std::stoi(m[2])};
+        if (r.begin >= r.end) return std::nullopt;
+        ranges.push_back(r);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return ranges;
+}
+
+std::string format_sample_ranges(const std::vector<SampleRange>& ranges) {
+    std::string s;
+    for (const SampleRange& r : ranges) {
+        if (!s.empty()) s += ",";
+        s += std::to_string(r.begin) + ":" + std::to_string(r.end);
+    }
+    return s;
+}
+
+// --sample-range A:B for a render of `spp` samples per pixel: 0 <= A < B <= spp.
+SampleRange parse_sample_range_flag(const std::string& text, int spp) {
+    const std::regex pattern(R"((\d{1,9}):(\d{1,9}))");
+    std::smatch m;
+    if (!std::regex_match(text, m, pattern))
+        throw InputError("--sample-range: expected A:B (samples A..B-1 of every pixel), e.g. 0:16, got '" + text + "'");
+    const SampleRange r{std::stoi(m[1]), std::stoi(m[2])};
+    if (r.begin >= r.end || r.end > spp)
+        throw InputError("--sample-range: " + text + " is out of range (need 0 <= A < B <= --spp " + std::to_string(spp) +
+                         ")");
+    return r;
+}
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
     command.add_option("input", flags.input, "scene file (.toml) or mesh (.obj)")->required();
@@ -106,7 +162,15 @@ void render_frame(const Renderer& rasterizer, const RenderFlags& flags, bool pas
 }
 
 int run_render(const RenderFlags& flags) {
-    check_output_path(flags.output);  // a bad output name fails before the work
+    const ImageFormat format = check_output_path(flags.output);  // a bad output name fails before the work
+    std::optional<SampleRange> range;
+    if (!flags.sample_range.empty()) {
+        if (flags.backend != "trace") throw InputError("--sample-range: splits the samples of --backend trace only");
+        range = parse_sample_range_flag(flags.sample_range, flags.spp);
+        if (format != ImageFormat::Exr)
+            throw InputError(flags.output, 0,
+                             "--sample-range writes a part for senca merge, which must be .exr (linear floats)");
+    }
     auto load_start = Clock::now();
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
@@ -120,6 +184,10 @@ int run_render(const RenderFlags& flags) {
         settings.samples_per_pixel = flags.spp;
         settings.max_depth = flags.max_depth;
         settings.seed = flags.seed;
+        if (range) {
+            settings.sample_begin = range->begin;
+            settings.sample_end = range->end;
+        }
         tracer = std::make_unique<trace::PathTracer>(scene, settings);
     } else {
         rasterizer = std::make_unique<Rasterizer>(scene);
@@ -143,7 +211,15 @@ int run_render(const RenderFlags& flags) {
         std::fprintf(stderr, "load_ms=%.3f\nrender_ms_median=%.3f\n", load_ms, median);
     }
     OutputEncoding encoding = scene.output.encoding;
-    write_image(flags.output, frame.color, encoding);
+    ImageMetadata metadata;
+    if (range) {
+        metadata.ints[kSamplesKey] = range->count();
+        metadata.strings[kSampleRangeKey] = format_sample_ranges({*range});
+        metadata.ints[kSppKey] = flags.spp;
+        metadata.ints[kSeedKey] = static_cast<int>(flags.seed);
+        metadata.ints[kMaxDepthKey] = flags.max_depth;
+    }
+    write_image(flags.output, frame.color, encoding, metadata);
     if (flags.passes) {
         write_image(pass_path(flags.output, "ambient"), frame.ambient, encoding);
         write_image(pass_path(flags.output, "diffuse"), frame.diffuse, encoding);
@@ -177,6 +253,126 @@ int run_compare(const RenderFlags& flags) {
             for (int x = 0; x < w; ++x) sheet.at(i * w + x, y) = panel.at(x, y);
     }
     write_image(flags.output, sheet, scene.output.encoding);
+    return 0;
+}
+
+struct MergeFlags {
+    std::vector<std::string> parts;
+    std::string output;
+};
+
+// `senca merge`: the sample-count-weighted mean of parts rendered with --sample-range.
+int run_merge(const MergeFlags& flags) {
+    if (check_output_path(flags.output) != ImageFormat::Exr)
+        throw InputError(flags.output, 0, "senca merge writes an .exr file (the parts' linear mean)");
+    struct Part {
+        std::string path;
+        Image image;
+        int samples = 0, spp = 0, seed = 0, max_depth = 0;
+        std::vector<SampleRange> ranges;
+    };
+    std::vector<Part> parts;
+    for (const std::string& path : flags.parts) {
+        if (image_format_for(path) != ImageFormat::Exr)
+            throw InputError(path, 0, "not a senca sample part (not an .exr file)");
+        ImageMetadata metadata;
+        Part part;
+        part.path = path;
+        part.image = read_image(path, OutputEncoding::Linear, &metadata);
+        const auto int_of = [&](const char* key) {
+            auto it = metadata.ints.find(key);
+            if (it == metadata.ints.end())
+                throw InputError(path, 0,
+                                 std::string("not a senca sample part (no ") + key +
+                                     " attribute; render parts with --sample-range)");
+            return it->second;
+        };
+        part.samples = int_of(kSamplesKey);
+        part.spp = int_of(kSppKey);
+        part.seed = int_of(kSeedKey);
+        part.max_depth = int_of(kMaxDepthKey);
+        auto text = metadata.strings.find(kSampleRangeKey);
+        if (text == metadata.strings.end())
+            throw InputError(path, 0, std::string("not a senca sample part (no ") + kSampleRangeKey + " attribute)");
+        std::optional<std::vector<SampleRange>> ranges = parse_sample_ranges(text->second);
+        int count = 0;
+        if (ranges)
+            for (const SampleRange& r : *ranges) count += r.end <= part.spp ? r.count() : -(1 << 30);
+        if (!ranges || count != part.samples)
+            throw InputError(path, 0,
+                             std::string("not a senca sample part (") + kSampleRangeKey + " '" + text->second +
+                                 "' does not match " + kSamplesKey + " " + std::to_string(part.samples) + " and " +
+                                 kSppKey + " " + std::to_string(part.spp) + ")");
+        part.ranges = *ranges;
+        if (!parts.empty()) {
+            const Part& first = parts.front();
+            const auto mismatch = [&](const std::string& what, const std::string& mine, const std::string& theirs) {
+                throw InputError(path, 0, what + " " + mine + " differs from " + theirs + " in " + first.path);
+            };
+            if (part.image.width != first.image.width || part.image.height != first.image.height)
+                mismatch("size", std::to_string(part.image.width) + "x" + std::to_string(part.image.height),
+                         std::to_string(first.image.width) + "x" + std::to_string(first.image.height));
+            if (part.spp != first.spp) mismatch("spp", std::to_string(part.spp), std::to_string(first.spp));
+            if (part.seed != first.seed)
+                mismatch("seed", std::to_string(uint32_t(part.seed)), std::to_string(uint32_t(first.seed)));
+            if (part.max_depth != first.max_depth)
+                mismatch("max-depth", std::to_string(part.max_depth), std::to_string(first.max_depth));
+        }
+        parts.push_back(std::move(part));
+    }
+
+    // No sample twice: every range against its neighbour in order of their starts.
+    struct Owned {
+        SampleRange range;
+        size_t part;
+    };
+    std::vector<Owned> all;
+    for (size_t i = 0; i < parts.size(); ++i)
+        for (const SampleRange& r : parts[i].ranges) all.push_back({r, i});
+    std::sort(all.begin(), all.end(), [](const Owned& a, const Owned& b) { return a.range.begin < b.range.begin; });
+    for (size_t k = 1; k < all.size(); ++k)
+        if (all[k].range.begin < all[k - 1].range.end) {
+            const Owned& a = all[k - 1];
+            const Owned& b = all[k];
+            const Owned& later = a.part > b.part ? a : b;  // name the file listed later
+            const Owned& earlier = a.part > b.part ? b : a;
+            throw InputError(parts[later.part].path, 0,
+                             "samples " + format_sample_ranges({later.range}) + " overlap samples " +
+                                 format_sample_ranges({earlier.range}) + " of " + parts[earlier.part].path);
+        }
+
+    // The weighted mean in double, the parts in order of their first sample, so any order of
+    // the files on the command line gives the same bytes.
+    std::sort(parts.begin(), parts.end(),
+              [](const Part& a, const Part& b) { return a.ranges.front().begin < b.ranges.front().begin; });
+    const Part& first = parts.front();
+    const int w = first.image.width, h = first.image.height;
+    std::vector<double> sum(size_t(w) * size_t(h) * 3, 0.0);
+    long long total = 0;
+    for (const Part& part : parts) {
+        total += part.samples;
+        for (size_t i = 0; i < part.image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) sum[3 * i + c] += double(part.image.pixels[i][c]) * part.samples;
+    }
+    Image merged(w, h);
+    for (size_t i = 0; i < merged.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) merged.pixels[i][c] = float(sum[3 * i + c] / double(total));
+
+    // The union of the ranges, adjacent ones joined: "A:B" when contiguous.
+    std::vector<SampleRange> joined;
+    for (const Owned& o : all) {
+        if (!joined.empty() && joined.back().end == o.range.begin)
+            joined.back().end = o.range.end;
+        else
+            joined.push_back(o.range);
+    }
+    ImageMetadata metadata;
+    metadata.ints[kSamplesKey] = int(total);
+    metadata.strings[kSampleRangeKey] = format_sample_ranges(joined);
+    metadata.ints[kSppKey] = first.spp;
+    metadata.ints[kSeedKey] = first.seed;
+    metadata.ints[kMaxDepthKey] = first.max_depth;
+    write_image(flags.output, merged, OutputEncoding::Linear, metadata);
     return 0;
 }
 
@@ -230,6 +426,8 @@ int run(int argc, char** argv) {
     render->add_option("--max-depth", render_flags.max_depth, "trace: most bounces of a path (default 8)")
         ->check(CLI::Range(0, 1024));
     render->add_option("--seed", render_flags.seed, "trace: seed of the random numbers (default 0)");
+    render->add_option("--sample-range", render_flags.sample_range,
+                       "trace: render only samples A..B-1 of every pixel (A:B), an .exr part for senca merge");
 
     RenderFlags compare_flags;
     CLI::App* compare = app.add_subcommand("compare", "flat | Gouraud | Phong side by side, labelled");
@@ -239,10 +437,15 @@ int run(int argc, char** argv) {
     CLI::App* info = app.add_subcommand("info", "triangles, vertices, materials, lights and bounds of a scene");
     info->add_option("input", info_input, "scene file (.toml) or mesh (.obj)")->required();
 
+    MergeFlags merge_flags;
+    CLI::App* merge = app.add_subcommand("merge", "the sample-count-weighted mean of --sample-range parts (.exr)");
+    merge->add_option("parts", merge_flags.parts, "parts rendered with --sample-range (.exr)")->required();
+    merge->add_option("-o,--output", merge_flags.output, "output image: .exr")->required();
+
     if (argc > 1 && argv[1][0] != '-') {
         std::string command = argv[1];
-        if (command != "render" && command != "compare" && command != "info") {
-            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare or info; see senca --help)\n",
+        if (command != "render" && command != "compare" && command != "info" && command != "merge") {
+            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare, info or merge; see senca --help)\n",
                          command.c_str());
             return 2;
         }
@@ -264,6 +467,7 @@ int run(int argc, char** argv) {
     }
     if (*render) return run_render(render_flags);
     if (*compare) return run_compare(compare_flags);
+    if (*merge) return run_merge(merge_flags);
     return run_info(info_input);
 }
 

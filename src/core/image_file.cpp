@@ -13,7 +13,9 @@
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
@@ -50,9 +52,11 @@ void write_ppm(const std::string& path, const Image& image, OutputEncoding encod
     if (!out) throw RenderError("cannot write PPM data");
 }
 
-void write_exr(const std::string& path, const Image& image) {
+void write_exr(const std::string& path, const Image& image, const ImageMetadata& metadata) {
     try {
         Imf::Header header(image.width, image.height);
+        for (const auto& [name, value] : metadata.ints) header.insert(name, Imf::IntAttribute(value));
+        for (const auto& [name, value] : metadata.strings) header.insert(name, Imf::StringAttribute(value));
         const char* names[3] = {"R", "G", "B"};
         for (const char* name : names) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
         Imf::OutputFile file(path.c_str(), header);
@@ -68,9 +72,18 @@ void write_exr(const std::string& path, const Image& image) {
     }
 }
 
-Image read_exr(const std::string& path) {
+Image read_exr(const std::string& path, ImageMetadata* metadata) {
     try {
         Imf::InputFile file(path.c_str());
+        if (metadata) {
+            *metadata = {};
+            for (auto it = file.header().begin(); it != file.header().end(); ++it) {
+                if (const auto* i = dynamic_cast<const Imf::IntAttribute*>(&it.attribute()))
+                    metadata->ints[it.name()] = i->value();
+                else if (const auto* s = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+                    metadata->strings[it.name()] = s->value();
+            }
+        }
         Imath::Box2i window = file.header().dataWindow();
         int w = window.max.x - window.min.x + 1, h = window.max.y - window.min.y + 1;
         Image image(w, h);
@@ -107,8 +120,11 @@ ImageFormat check_output_path(const std::string& path) {
     return format;
 }
 
-void write_image(const std::string& path, const Image& image, OutputEncoding encoding) {
+void write_image(const std::string& path, const Image& image, OutputEncoding encoding,
+                 const ImageMetadata& metadata) {
     ImageFormat format = check_output_path(path);
+    if (format != ImageFormat::Exr && !metadata.empty())
+        throw InputError(path, 0, "image attributes can only be stored in an .exr file");
     // A unique temporary name in the same folder, so the final rename is atomic.
     static std::atomic<int> counter{0};
     std::string temporary = path + ".tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
@@ -116,7 +132,7 @@ void write_image(const std::string& path, const Image& image, OutputEncoding enc
         switch (format) {
             case ImageFormat::Png: write_png(temporary, image, encoding); break;
             case ImageFormat::Ppm: write_ppm(temporary, image, encoding); break;
-            case ImageFormat::Exr: write_exr(temporary, image); break;
+            case ImageFormat::Exr: write_exr(temporary, image, metadata); break;
         }
         std::error_code ec;
         std::filesystem::rename(temporary, path, ec);
@@ -155,9 +171,10 @@ Image read_ppm(const std::string& path, OutputEncoding encoding) {
     return image;
 }
 
-Image read_image(const std::string& path, OutputEncoding encoding) {
+Image read_image(const std::string& path, OutputEncoding encoding, ImageMetadata* metadata) {
+    if (metadata) *metadata = {};
     ImageFormat format = image_format_for(path);
-    if (format == ImageFormat::Exr) return read_exr(path);
+    if (format == ImageFormat::Exr) return read_exr(path, metadata);
     if (format == ImageFormat::Ppm) return read_ppm(path, encoding);
     int w = 0, h = 0, channels = 0;
     uint8_t* data = stbi_load(path.c_str(), &w, &h, &channels, 3);

@@ -37,7 +37,8 @@ constexpr std::string_view kShadingKeys[] = {"method", "specular",      "local_v
 constexpr std::string_view kFogKeys[] = {"mode", "start", "end", "density", "color", "distance"};
 constexpr std::string_view kLightKeys[] = {"type",     "position", "direction",   "ambient", "diffuse",
                                            "specular", "attenuation", "cutoff", "exponent"};
-constexpr std::string_view kMaterialKeys[] = {"name", "ambient", "diffuse", "specular", "shininess", "emission", "opacity"};
+constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
+                                              "emission", "opacity", "bsdf", "roughness", "ior"};
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
                                             "divisions", "major",   "minor",     "sides",        "tessellation"};
@@ -538,6 +539,15 @@ private:
         m.shininess = s.number("shininess", m.shininess, kNonNegative);
         m.emission = s.colour("emission", m.emission);
         m.opacity = s.number("opacity", m.opacity, Range{0, 1});
+        static constexpr std::string_view models[] = {"auto",  "lambert",   "phong",  "mirror",
+                                                      "glass", "conductor", "plastic"};
+        static constexpr ScatteringModel model_values[] = {ScatteringModel::Auto,     ScatteringModel::Lambert,
+                                                           ScatteringModel::Phong,    ScatteringModel::Mirror,
+                                                           ScatteringModel::Glass,    ScatteringModel::Conductor,
+                                                           ScatteringModel::Plastic};
+        m.bsdf = s.choice("bsdf", m.bsdf, models, model_values);
+        m.roughness = s.number("roughness", m.roughness, Range{0, 1});
+        m.ior = s.number("ior", m.ior, Range{1, 4});
         scene_.materials.push_back(m);
     }
 

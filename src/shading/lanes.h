@@ -35,7 +35,7 @@ inline float max_of(float a, float b) { return std::max(a, b); }
 inline FloatLanes max_of(FloatLanes a, FloatLanes b) { return a > b ? a : b; }
 inline float square_root(float a) { return std::sqrt(a); }
 inline FloatLanes square_root(FloatLanes a) {
-    FloatLanes r;
+    FloatLanes r{};
     for (int i = 0; i < kLanes; ++i) r[i] = __builtin_sqrtf(a[i]);
     return r;
 }
@@ -69,7 +69,7 @@ inline F power(F x, float e) {
     if constexpr (std::is_same_v<F, float>) {
         return std::pow(x, e);
     } else {
-        F r;
+        F r{};
         for (int i = 0; i < kLanes; ++i) r[i] = std::pow(x[i], e);
         return r;
     }

@@ -62,6 +62,9 @@ Accelerator::Accelerator(const Mesh& mesh) {
             check("committing the triangle geometry");
         }
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        // Watertight ray/triangle tests: a ray through a shared edge hits one of its triangles
+        // instead of slipping between them (paths inside closed meshes, glass, depend on it).
+        rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         rtcCommitScene(scene_);
         check("building the BVH");
     } catch (...) {

@@ -51,14 +51,19 @@ Vec3 offset(const Vec3& p, const Vec3& n) {
 
 Bsdf bsdf_for(const Material& m) {
     Bsdf b;
-    if (is_black(m.specular)) {
-        b.type = BsdfType::Lambert;
-        b.diffuse = m.diffuse;
-    } else {
-        b.type = BsdfType::Phong;
-        b.diffuse = m.diffuse;
-        b.specular = m.specular;
-        b.exponent = m.shininess;
+    b.diffuse = m.diffuse;
+    b.specular = m.specular;
+    b.exponent = m.shininess;
+    b.roughness = m.roughness;
+    b.eta = m.ior;
+    switch (m.bsdf) {
+        case ScatteringModel::Auto: b.type = is_black(m.specular) ? BsdfType::Lambert : BsdfType::Phong; break;
+        case ScatteringModel::Lambert: b.type = BsdfType::Lambert; break;
+        case ScatteringModel::Phong: b.type = BsdfType::Phong; break;
+        case ScatteringModel::Mirror: b.type = BsdfType::Mirror; break;          // reflectance p_s
+        case ScatteringModel::Glass: b.type = BsdfType::Dielectric; break;       // index ior
+        case ScatteringModel::Conductor: b.type = BsdfType::GgxConductor; break; // F0 p_s, roughness
+        case ScatteringModel::Plastic: b.type = BsdfType::GgxPlastic; break;     // base p_d, coat F0 p_s
     }
     return b;
 }
@@ -148,7 +153,11 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         }
         const Vec3 wo = -ray.direction;
         const bool front = dot(ng, wo) > 0;
-        if (!front) {
+        const Bsdf& bsdf = bsdfs_[mesh.material_ids[tri]];
+        // Glass tells inside from outside by the side wo is on, so its normals keep their
+        // outward orientation; every other surface reflects on the side it is seen from.
+        const bool transmits = bsdf.type == BsdfType::Dielectric;
+        if (!front && !transmits) {
             ng = -ng;
             ns = -ns;
         }
@@ -170,7 +179,6 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         // vertex's light sample), never more light.
         if (depth > settings_.max_depth) break;
 
-        const Bsdf& bsdf = bsdfs_[mesh.material_ids[tri]];
         const Frame frame(ns);
         const Vec3 wo_local = frame.to_local(wo);
         const Vec3 origin = offset(p, ng);
@@ -244,7 +252,8 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         const std::optional<BsdfSample> s = bsdf.sample(wo_local, u_bsdf, u_choice.y);
         if (!s || s->pdf <= 0 || is_black(s->f)) break;
         const Vec3 wi = frame.to_world(s->wi);
-        if (dot(ng, wi) <= 0) break;  // reflection only in this milestone
+        const bool below = dot(ng, wi) <= 0;
+        if (below && !transmits) break;  // an opaque surface only reflects
         beta = beta * s->f * (std::abs(s->wi.z) / s->pdf);
         previous_pdf = s->pdf;
         previous_delta = s->delta;
@@ -253,7 +262,8 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
             if (!(u_roulette < q)) break;
             beta = beta / q;
         }
-        ray = {origin, wi, 0.0f, kInfinity};
+        // Leave from the side the new direction is on (through the surface for refraction).
+        ray = {transmits ? offset(p, below ? -ng : ng) : origin, wi, 0.0f, kInfinity};
     }
     return radiance;
 }
@@ -262,12 +272,14 @@ Color PathTracer::render_pixel(int x, int y) const {
     PixelSampler sampler(x, y, settings_.seed);
     Color sum{0, 0, 0};
     const int n = std::max(1, settings_.samples_per_pixel);
-    for (int i = 0; i < n; ++i) {
+    const int begin = std::clamp(settings_.sample_begin, 0, n - 1);
+    const int end = settings_.sample_end < 0 ? n : std::clamp(settings_.sample_end, begin + 1, n);
+    for (int i = begin; i < end; ++i) {
         sampler.start(uint32_t(i));
         const Color c = trace_sample(x, y, sampler);
         if (is_finite(c)) sum += c;
     }
-    return sum / float(n);
+    return sum / float(end - begin);
 }
 
 RenderOutput PathTracer::render(const RenderOptions& options) const {

@@ -43,6 +43,13 @@ struct TraceSettings {
     int max_depth = 8;           // bounces: 0 gives emission and direct light only
     uint32_t seed = 0;
     int roulette_depth = 3;      // Russian roulette from this bounce on
+    // The samples of every pixel to render: indices [sample_begin, sample_end) of the full
+    // render's 0..samples_per_pixel-1 (sample_end < 0: to the end). Each keeps exactly the random
+    // numbers (Sobol' index, scrambling seed) it has in the full render, and a pixel is the mean
+    // of its range, so the sample-count-weighted mean of parts covering [0, spp) is the full
+    // render's estimate up to float rounding (`senca render --sample-range`, `senca merge`).
+    int sample_begin = 0;
+    int sample_end = -1;
 };
 
 // The BSDF of a classic material: Lambert without a specular colour, else Phong.
@@ -58,7 +65,7 @@ public:
 
     // Renders one frame: linear radiance in RenderOutput::color (no passes).
     RenderOutput render(const RenderOptions& options) const;
-    // The estimate of one pixel (the average of its samples).
+    // The estimate of one pixel (the average of its samples in the settings' sample range).
     Color render_pixel(int x, int y) const;
 
 private:
