@@ -212,6 +212,23 @@ TEST(PathTracer, CameraRayMissShowsTheBackground) {
     EXPECT_FLOAT_EQ(image.at(3, 4).z, 0.3f);
 }
 
+TEST(PathTracer, ConstantSkyLightsAnOpenPlane) {
+    // A Lambert plane of albedo a under a sky of radiance L and nothing else: every point
+    // sees the whole sky above it, so it reflects a L (the cosine-weighted integral of L a/pi).
+    // Cosine sampling makes every sample exactly a L, so the tolerance is float rounding.
+    Scene scene = plane_under_point_light({1, 1, 1}, {0.5f, 0.25f, 1.0f});
+    scene.lights.clear();
+    scene.output.background = {2.0f, 4.0f, 1.0f};
+    trace::TraceSettings settings;
+    settings.samples_per_pixel = 8;
+    const Image image = trace::PathTracer(scene, settings).render({}).color;
+    for (const Color& c : image.pixels) {
+        ASSERT_NEAR(c.x, 1.0f, 1e-4f);
+        ASSERT_NEAR(c.y, 1.0f, 1e-4f);
+        ASSERT_NEAR(c.z, 1.0f, 1e-4f);
+    }
+}
+
 TEST(PathTracerCli, RendersTheCornellBoxToPng) {
     const std::string dir = test::scratch_dir();
     const std::string out = dir + "/cornell.png";

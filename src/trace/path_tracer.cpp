@@ -136,7 +136,9 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
     for (int depth = 0;; ++depth) {
         const std::optional<Hit> hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
         if (!hit) {
-            if (depth == 0) radiance = scene_.output.background;
+            // The background is a constant sky: radiance [output] background from every direction
+            // nothing blocks. It is not light-sampled, so what BSDF sampling finds counts whole.
+            radiance += beta * scene_.output.background;
             break;
         }
         const uint32_t tri = hit->triangle;
