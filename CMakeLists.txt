@@ -39,16 +39,23 @@ find_package(OpenEXR REQUIRED)
 find_package(TBB REQUIRED)
 # Embree 3 (Debian libembree-dev 3.13): ray tracing kernels for the path tracer, src/trace/.
 find_package(embree 3 REQUIRED)
+# tinygltf (Debian libtinygltf-dev): glTF 2.0 models, src/scene/gltf_loader.cpp.
+find_package(TinyGLTF REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # The library: every concept in its own file under src/<area>/.
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp)
+  src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp
+  src/texture/*.cpp)
 add_library(senca_lib STATIC ${SENCA_SOURCES})
 target_include_directories(senca_lib PUBLIC src)
 target_link_libraries(senca_lib PUBLIC
-  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree)
+  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
+# The lighting model is evaluated on one float and on SIMD lanes and must give the same bits
+# both ways (the image may not depend on how points were grouped); GCC would otherwise fuse
+# multiplies and adds into FMAs differently in the two instantiations.
+set_source_files_properties(src/shading/lighting.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(senca ${SENCA_CLI_SOURCES})

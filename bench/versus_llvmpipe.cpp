@@ -1,7 +1,7 @@
 // senca against Mesa's llvmpipe, side by side: median ms per frame of each, their ratio
 // against senca's target, and how close the two images are.
 //
-//   versus_llvmpipe [--frames N] [--rounds N] [--threads N] [CASE ...]
+//   versus_llvmpipe [--frames N] [--rounds N] [--threads N] [--senca PATH] [CASE ...]
 //
 // Cases: sphere-1m/gouraud, sphere-1m/phong, bunny/gouraud, bunny/phong, fill-bound/phong;
 // a CASE argument keeps the cases whose name contains it (e.g. "bunny", "phong").
@@ -194,6 +194,7 @@ int integer_at_least(const char* text, const char* flag, int least) {
 
 int main(int argc, char** argv) {
     int frames = 7, rounds = 3, threads = 2;
+    std::string senca = SENCA_EXECUTABLE;  // --senca: another build's, to time a change against its baseline
     std::vector<std::string> filters;
     for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
@@ -201,8 +202,10 @@ int main(int argc, char** argv) {
             // senca prints its median only for --repeat 2 or more.
             int v = integer_at_least(argv[++i], arg.c_str(), arg == "--frames" ? 2 : 1);
             (arg == "--frames" ? frames : arg == "--rounds" ? rounds : threads) = v;
+        } else if (arg == "--senca" && i + 1 < argc) {
+            senca = argv[++i];
         } else if (arg == "-h" || arg == "--help") {
-            std::printf("usage: versus_llvmpipe [--frames N] [--rounds N] [--threads N] [CASE ...]\n");
+            std::printf("usage: versus_llvmpipe [--frames N] [--rounds N] [--threads N] [--senca PATH] [CASE ...]\n");
             return 0;
         } else if (arg.rfind("-", 0) == 0) {
             std::fprintf(stderr, "versus_llvmpipe: unknown option '%s' (or it lacks its value)\n", argv[i]);
@@ -262,7 +265,7 @@ int main(int argc, char** argv) {
                 width = scene.output.width;
                 height = scene.output.height;
             }
-            std::vector<std::string> senca_args = {SENCA_EXECUTABLE, "render", c.scene,   "-o",       senca_png,
+            std::vector<std::string> senca_args = {senca, "render", c.scene,   "-o",       senca_png,
                                                    "--shading",      c.method, "--repeat", repeat,    "--threads",
                                                    thread_count,     "--quiet"};
             std::vector<std::string> mesa_args = {SENCA_GL_REFERENCE, c.scene, "-o",      mesa_png,

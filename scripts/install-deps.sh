@@ -6,6 +6,8 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libtomlplusplus-dev    # scene files (TOML)
   libtinyobjloader-dev   # OBJ + MTL meshes
+  libtinygltf-dev        # glTF 2.0 models
+  assimp-testmodels      # the Khronos glTF sample models the tests load
   libcli11-dev           # command-line parsing
   libstb-dev             # PNG writing, TrueType text for labels
   libopenexr-dev         # EXR output

@@ -72,6 +72,13 @@ Bsdf plastic(Color pd, Color f0, float roughness) {
     b.roughness = roughness;
     return b;
 }
+Bsdf oren_nayar(Color pd, float sigma) {
+    Bsdf b;
+    b.type = BsdfType::OrenNayar;
+    b.diffuse = pd;
+    b.roughness = sigma;
+    return b;
+}
 Bsdf mirror(Color r) {
     Bsdf b;
     b.type = BsdfType::Mirror;
@@ -89,6 +96,8 @@ Bsdf dielectric(float eta) {
 std::vector<Named> non_delta_bsdfs() {
     std::vector<Named> v;
     v.push_back({"lambert", lambert({0.9f, 0.5f, 0.2f})});
+    for (float sigma : {0.0f, 0.3f, 1.0f})
+        v.push_back({"oren-nayar sigma=" + std::to_string(sigma), oren_nayar({0.9f, 0.5f, 0.2f}, sigma)});
     for (float n : {0.0f, 1.0f, 20.0f, 200.0f})
         v.push_back({"phong n=" + std::to_string(n), phong({0.3f, 0.2f, 0.1f}, {0.6f, 0.7f, 0.8f}, n)});
     for (float r : {0.0f, 0.1f, 0.5f, 1.0f}) {

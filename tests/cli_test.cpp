@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -404,7 +405,7 @@ TEST(CliErrors, UnsupportedInputType) {
     std::string in = test::scratch_dir(), out = test::scratch_dir();
     std::string txt = test::write_file(in, "scene.txt", "[output]\nwidth = 8\n");
     expect_failure("render " + quote(txt) + " -o " + quote(out + "/x.png"), 2, out, "senca: " + txt + ": ",
-                   "unsupported input type '.txt' (expected a .toml scene or an .obj mesh)");
+                   "unsupported input type '.txt' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
     expect_failure("info " + quote(txt), 2, out, "senca: " + txt + ": ", "unsupported input type '.txt'");
 }
 
@@ -845,4 +846,201 @@ TEST(CliRender, SupersamplingChangesEdgesNotInteriors) {
     // ... and the smooth inside barely moves.
     EXPECT_EQ(interior_changed, 0) << interior_changed << " of " << interior << ", max " << interior_max * 255;
     EXPECT_LE(interior_max, 2.0f / 255);
+}
+
+// ---------------------------------------------------------------------------------------------
+// --exposure and --tone-map
+
+namespace {
+
+int count_lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+// A linear-encoded glow of emission (0.25, 0.5, 0.75): the PNG holds round(255 x mapped value).
+std::string linear_glow(const std::string& dir) { return test::write_file(dir, "glow.toml", glow_scene("linear")); }
+
+}  // namespace
+
+TEST(CliToneMap, ExposureAndOperatorChangeThe8BitValues) {
+    std::string dir = test::scratch_dir();
+    std::string scene = quote(linear_glow(dir));
+    // +1 EV: (0.5, 1, 1.5), clamped: codes 128, 255, 255.
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/ev.png") + " --exposure 1 --quiet").exit_code, 0);
+    EXPECT_EQ(code_at(read_codes(dir + "/ev.png"), 5, 5), (Rgb8{128, 255, 255}));
+    // +2 EV then Reinhard: (1, 2, 3), L = 0.2126 + 1.4304 + 0.2166 = 1.8596, scaled by 1 / 2.8596:
+    // (0.3497, 0.6994, 1.0491 -> 1): codes 89, 178, 255.
+    test::CommandResult r =
+        test::run_senca("render " + scene + " -o " + quote(dir + "/r.png") + " --exposure 2 --tone-map reinhard --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(code_at(read_codes(dir + "/r.png"), 5, 5), (Rgb8{89, 178, 255}));
+    // The scene's [output] keys do the same, and the command line overrides them.
+    std::string keyed = glow_scene("linear");
+    keyed.insert(keyed.find("samples = 1\n"), "exposure = 2\ntone_map = \"reinhard\"\n");
+    std::string keyed_scene = quote(test::write_file(dir, "keyed.toml", keyed));
+    ASSERT_EQ(test::run_senca("render " + keyed_scene + " -o " + quote(dir + "/k.png") + " --quiet").exit_code, 0);
+    EXPECT_EQ(code_at(read_codes(dir + "/k.png"), 5, 5), (Rgb8{89, 178, 255}));
+    ASSERT_EQ(test::run_senca("render " + keyed_scene + " -o " + quote(dir + "/k0.png") +
+                              " --exposure 0 --tone-map clamp --quiet")
+                  .exit_code,
+              0);
+    EXPECT_EQ(code_at(read_codes(dir + "/k0.png"), 5, 5), (Rgb8{64, 128, 191}));
+}
+
+TEST(CliToneMap, ClampAtZeroExposureIsTheDefaultByteForByte) {
+    std::string dir = test::scratch_dir();
+    std::string scene = quote(scene_path("demo.toml"));
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/a.png") + " --size 96x54 --quiet").exit_code, 0);
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/b.png") +
+                              " --size 96x54 --quiet --tone-map clamp --exposure 0")
+                  .exit_code,
+              0);
+    EXPECT_EQ(read_bytes(dir + "/a.png"), read_bytes(dir + "/b.png"));
+}
+
+TEST(CliToneMap, ExrIsUnaffected) {
+    std::string dir = test::scratch_dir();
+    std::string scene = quote(test::write_file(dir, "glow.toml", glow_scene("srgb")));
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/plain.exr") + " --quiet").exit_code, 0);
+    test::CommandResult r = test::run_senca("render " + scene + " -o " + quote(dir + "/mapped.exr") +
+                                            " --exposure 3 --tone-map aces --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    Image plain = read_image(dir + "/plain.exr", OutputEncoding::Linear);
+    Image mapped = read_image(dir + "/mapped.exr", OutputEncoding::Linear);
+    EXPECT_EQ(differing_pixels(plain, mapped), 0);
+    EXPECT_EQ(mapped.at(3, 3).z, 0.75f);  // the linear emission, not 2^3 x 0.75 mapped
+}
+
+TEST(CliToneMap, UnknownNameFailsWithOneLineAndASuggestion) {
+    std::string dir = test::scratch_dir();
+    test::CommandResult r = test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " +
+                                            quote(dir + "/x.png") + " --tone-map reinhart --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(count_lines(r.output), 1) << r.output;
+    EXPECT_NE(r.output.find("did you mean 'reinhard'?"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("clamp, reinhard, reinhard-white, aces, filmic"), std::string::npos) << r.output;
+    EXPECT_TRUE(files_in(dir).empty());
+    r = test::run_senca("compare " + quote(scene_path("demo.toml")) + " -o " + quote(dir + "/x.png") +
+                        " --tone-map ACES --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("did you mean 'aces'?"), std::string::npos) << r.output;
+}
+
+// ---------------------------------------------------------------------------------------------
+// --time
+
+namespace {
+
+std::string cornell_trace(const std::string& out, const std::string& extra) {
+    return "render " + quote(scene_path("cornell-box.toml")) + " -o " + quote(out) +
+           " --backend trace --size 24x24 --max-depth 4 --threads 2 --quiet " + extra;
+}
+
+}  // namespace
+
+TEST(CliTime, RendersWithinTheBudgetAndReportsTheSamples) {
+    std::string dir = test::scratch_dir();
+    const auto start = std::chrono::steady_clock::now();
+    test::CommandResult r = test::run_senca(cornell_trace(dir + "/t.exr", "--time 1.5"));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.output, m, std::regex("--time 1.5: ([0-9]+) samples per pixel in ([0-9.]+) s")))
+        << r.output;
+    const int spp = std::stoi(m[1]);
+    const double reported = std::stod(m[2]);
+    // A 24x24 Cornell box traces thousands of samples per pixel a second even under the
+    // sanitizers; the doubling passes reach well past 8.
+    EXPECT_GT(spp, 8) << r.output;
+    // The budget is kept: the last pass is predicted to end by 1.5 s, so the overrun is that
+    // prediction's error. A pass adds at most the samples done so far, so it is predicted to
+    // take at most half the budget: even if the machine's load halved the rate during it, it
+    // would end by 1.5 x 1.5 = 2.25 s. And the budget is mostly used: the passes stop when the
+    // next would not fit, and the next may be as large as all before it.
+    EXPECT_LE(reported, 2.25) << r.output;
+    EXPECT_GE(reported, 0.75) << "the budget should be mostly used: " << r.output;
+    EXPECT_LT(seconds, 5.0);
+    ImageMetadata metadata;
+    Image image = read_image(dir + "/t.exr", OutputEncoding::Linear, &metadata);
+    EXPECT_EQ(image.width, 24);
+    EXPECT_EQ(metadata.ints["senca.samples"], spp);
+    EXPECT_EQ(metadata.strings["senca.sampleRange"], "0:" + std::to_string(spp));
+    // The image is the --spp render of the same count, bit for bit: every sample keeps its
+    // Sobol' index and is added to the same per-pixel sum in the same order.
+    ASSERT_EQ(test::run_senca(cornell_trace(dir + "/s.exr", "--spp " + std::to_string(spp))).exit_code, 0);
+    Image same = read_image(dir + "/s.exr", OutputEncoding::Linear);
+    EXPECT_EQ(differing_pixels(image, same), 0);
+    // And a PNG works too (no metadata there).
+    r = test::run_senca(cornell_trace(dir + "/t.png", "--time 0.2"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(read_codes(dir + "/t.png").width, 24);
+}
+
+TEST(CliTime, ConflictingFlagsFailWithOneLine) {
+    std::string dir = test::scratch_dir();
+    for (const std::string bad : {"--time 1 --spp 16", "--time 1 --sample-range 0:4", "--time 0", "--time x"}) {
+        test::CommandResult r = test::run_senca(cornell_trace(dir + "/x.exr", bad));
+        EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+        EXPECT_EQ(count_lines(r.output), 1) << bad << ": " << r.output;
+    }
+    test::CommandResult r = test::run_senca(cornell_trace(dir + "/x.exr", "--time 1 --spp 16"));
+    EXPECT_NE(r.output.find("--time and --spp exclude each other"), std::string::npos) << r.output;
+    r = test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " + quote(dir + "/x.png") + " --time 1");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find("--backend trace"), std::string::npos) << r.output;
+    EXPECT_TRUE(files_in(dir).empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// compare --backends
+
+TEST(CliCompare, BackendsSideBySideMatchTheirOwnRenders) {
+    std::string dir = test::scratch_dir();
+    std::string scene = quote(scene_path("cornell-box.toml"));
+    const std::string trace_flags = " --spp 4 --max-depth 2 --seed 3 --threads 2";
+    test::CommandResult r = test::run_senca("compare --backends raster,trace " + scene + " -o " +
+                                            quote(dir + "/sheet.png") + " --size 64x48 --quiet" + trace_flags);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    Image sheet = read_codes(dir + "/sheet.png");
+    ASSERT_EQ(sheet.width, 128);
+    ASSERT_EQ(sheet.height, 48);
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/raster.png") + " --size 64x48 --quiet").exit_code,
+              0);
+    ASSERT_EQ(test::run_senca("render " + scene + " -o " + quote(dir + "/trace.png") +
+                              " --size 64x48 --quiet --backend trace" + trace_flags)
+                  .exit_code,
+              0);
+    // Below the labels (top-left corner, under a third of the height) each panel is its backend's render.
+    EXPECT_EQ(differing_pixels(crop(sheet, 0, 24, 64, 24), crop(read_codes(dir + "/raster.png"), 0, 24, 64, 24)), 0);
+    EXPECT_EQ(differing_pixels(crop(sheet, 64, 24, 64, 24), crop(read_codes(dir + "/trace.png"), 0, 24, 64, 24)), 0);
+    // The two backends differ: the raster Cornell box is unlit but for the emissive ceiling.
+    EXPECT_GT(differing_pixels(crop(sheet, 0, 24, 64, 24), crop(sheet, 64, 24, 64, 24), 4.0f / 255), 500);
+    // The labels are there: the top-left corners differ from the plain renders.
+    // (The text is 12 pixels tall from (4, 4); white letters over a dark band.)
+    EXPECT_GT(differing_pixels(crop(sheet, 0, 0, 48, 20), crop(read_codes(dir + "/raster.png"), 0, 0, 48, 20)), 20);
+    EXPECT_GT(differing_pixels(crop(sheet, 64, 0, 48, 20), crop(read_codes(dir + "/trace.png"), 0, 0, 48, 20)), 20);
+    // Without --backends compare is the three shading methods, as before.
+    ASSERT_EQ(test::run_senca("compare " + scene + " -o " + quote(dir + "/methods.png") + " --size 64x48 --quiet").exit_code,
+              0);
+    EXPECT_EQ(read_codes(dir + "/methods.png").width, 192);
+}
+
+TEST(CliCompare, BadBackendsListFailsWithOneLine) {
+    std::string dir = test::scratch_dir();
+    for (const std::string bad : {"raster,path", "trace,trace", "raster,", ""}) {
+        test::CommandResult r = test::run_senca("compare " + quote(scene_path("cornell-box.toml")) + " -o " +
+                                                quote(dir + "/x.png") + " --quiet --backends '" + bad + "'");
+        EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
+        EXPECT_EQ(count_lines(r.output), 1) << bad << ": " << r.output;
+    }
+    EXPECT_TRUE(files_in(dir).empty());
+}
+
+TEST(CliTime, ProgressBarStaysOffStderrWhenItIsNotATerminal) {
+    // Over a second of tracing without --quiet: stderr is a pipe here, so only the count line.
+    std::string dir = test::scratch_dir();
+    test::CommandResult r = test::run_senca("render " + quote(scene_path("cornell-box.toml")) + " -o " +
+                                            quote(dir + "/t.png") + " --backend trace --size 24x24 --time 1.2");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(r.output.find("paths/s"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find('\r'), std::string::npos) << r.output;
+    EXPECT_EQ(count_lines(r.output), 1) << r.output;
 }

@@ -167,6 +167,7 @@ struct Case {
     SceneText scene;
     std::vector<std::pair<std::string, std::string>> files;  // written next to the scene
     bool per_pixel = true;                                   // also in the PerPixelPhong matrix
+    bool fixed_function = true;  // also in the FixedFunction matrix (false: OpenGL's fixed function lacks it)
     Bounds fixed, phong;  // the defaults, unless a comment at the case says why not
     std::string skip_fixed, skip_phong;  // a reason: a suspected senca bug, described there
 };
@@ -206,6 +207,15 @@ std::vector<Case> make_cases() {
     for (int e : {0, 5, 50})
         add("spot_exponent_" + std::to_string(e),
             body(spot_light("[0, 0, 2.5]", "[0.2, 0.1, -1]", 45, e) + kMatte + wall(48)));
+    // A smooth penumbra (glTF's inner and outer cone): the GLSL program only, fixed-function
+    // OpenGL's cone edge is hard. With exponent 0 and with 5 (both factors apply), and an
+    // inner cone of 0 (the penumbra is the whole cone).
+    add("spot_penumbra", body(spot_light("[0, 0, 2.5]", "[0.2, 0.1, -1]", 40, 0, "inner_cutoff = 20\n") + kMatte +
+                              wall(48)))
+        .fixed_function = false;
+    add("spot_penumbra_exponent",
+        body(spot_light("[0, 0, 2]", "[-0.2, 0.1, -1]", 50, 5, "inner_cutoff = 0\n") + kMatte + wall(48)))
+        .fixed_function = false;
 
     // Global ambient alone; emission alone.
     {
@@ -282,6 +292,11 @@ std::vector<Case> make_cases() {
             s.camera = camera;
             add(name, s);
         }
+        // Height fog (beyond OpenGL: the GLSL program integrates the same optical depth per pixel).
+        SceneText height = body("[fog]\nmode = \"height\"\ndensity = 0.15\nheight = 0\nfalloff = 0.6\n"
+                                "color = [0.6, 0.5, 0.7]\n" + floor_scene);
+        height.camera = camera;
+        add("fog_height", height).fixed_function = false;
     }
 
     // A large floor through the near plane (two triangles, 30 units across, the eye above
@@ -599,10 +614,10 @@ class PerPixelPhong : public testing::TestWithParam<size_t> {};
 TEST_P(FixedFunction, MatchesMesa) { check_case(all_cases()[GetParam()], Mode::FixedFunction); }
 TEST_P(PerPixelPhong, MatchesMesaGlsl) { check_case(all_cases()[GetParam()], Mode::PerPixelPhong); }
 
-std::vector<size_t> indices(bool per_pixel_only) {
+std::vector<size_t> indices(bool per_pixel) {
     std::vector<size_t> out;
     for (size_t i = 0; i < all_cases().size(); ++i)
-        if (!per_pixel_only || all_cases()[i].per_pixel) out.push_back(i);
+        if (per_pixel ? all_cases()[i].per_pixel : all_cases()[i].fixed_function) out.push_back(i);
     return out;
 }
 std::string case_name(const testing::TestParamInfo<size_t>& info) { return all_cases()[info.param].name; }

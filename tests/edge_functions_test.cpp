@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "raster/edge_functions.h"
+#include "raster/small_triangle.h"
 
 using namespace senca;
 
@@ -145,4 +146,76 @@ TEST(EdgeFunctions, RandomFansAreWatertight) {
         }
     }
     EXPECT_GT(triangles, 2000);
+}
+
+TEST(EdgeFunctions, BlockCoverageEqualsTheGeneralScan) {
+    // Random triangles from under a pixel to the block path's limit (64 pixels across), many
+    // with vertices on a coarse grid so samples fall exactly on edges and the top-left rule
+    // decides, covered block by block (as the rasterizer does, inside a 64x64 tile whose edge
+    // shifts the last blocks back) and by the general scan over the same pixels: the same
+    // samples, each once, with the same edge values E_1, E_2 (integers, so exactly equal).
+    std::mt19937 rng(2024);
+    int compared = 0;
+    long covered_samples = 0;
+    for (int samples : {1, 4, 16}) {
+        const SamplePattern pattern = sample_pattern(samples);
+        const BlockLayout layout(pattern);
+        std::vector<int> hits(size_t(64) * 64 * samples, 0);
+        std::vector<int64_t> hit_e1(hits.size()), hit_e2(hits.size());
+        for (int trial = 0; trial < 4000; ++trial) {
+            // Vertex spread: mostly a few pixels, sometimes up to 63; on a 1/256 or 1/8 grid.
+            const int32_t spread = (trial % 5 == 0) ? kSmallTriangleExtent - 1 : int32_t(1 + rng() % (6 * 256));
+            const int32_t grid = (trial % 2) ? 1 : 32;
+            std::uniform_int_distribution<int32_t> coord(0, spread / grid);
+            int32_t x[3], y[3];
+            const int32_t base_x = int32_t(rng() % (64 * 256)), base_y = int32_t(rng() % (64 * 256));
+            for (int k = 0; k < 3; ++k) x[k] = base_x + coord(rng) * grid, y[k] = base_y + coord(rng) * grid;
+            if (signed_area(x, y) == 0) continue;
+            if (signed_area(x, y) < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
+            const EdgeFunctions edges(x, y);
+            // The pixels whose centres' floor lies in the bounding box (a superset of the
+            // covered ones), clipped to the tile [0, 64)^2 and sometimes to a random edge.
+            int x0 = std::max(0, *std::min_element(x, x + 3) >> kSubpixelBits);
+            int x1 = std::min(63, *std::max_element(x, x + 3) >> kSubpixelBits);
+            int y0 = std::max(0, *std::min_element(y, y + 3) >> kSubpixelBits);
+            int y1 = std::min(63, *std::max_element(y, y + 3) >> kSubpixelBits);
+            if (rng() % 4 == 0) x0 += int(rng() % 3), y1 -= int(rng() % 3);
+            if (x0 > x1 || y0 > y1) continue;
+            for_each_block(x, y, layout, x0, x1, y0, y1, 64, 64, [&](const BlockCoverage& cover, int bx, int by) {
+                ASSERT_TRUE(bx >= 0 && by >= 0 && bx + layout.pixels <= 64 && by + layout.pixels <= 64);
+                for (int lane = 0; lane < kBlockLanes; ++lane) {
+                    if (!cover.inside[lane]) continue;
+                    const int pixel = lane / samples, sample = lane % samples;
+                    const int px = bx + pixel % layout.pixels, py = by + pixel / layout.pixels;
+                    const size_t at = (size_t(py) * 64 + px) * samples + sample;
+                    ++hits[at];
+                    hit_e1[at] = cover.e1[lane];
+                    hit_e2[at] = cover.e2[lane];
+                }
+            });
+            int expected_count = 0;
+            for_each_covered_sample(edges, pattern, x0, x1, y0, y1, [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
+                const size_t at = (size_t(py) * 64 + px) * samples + i;
+                ASSERT_EQ(hits[at], 1) << "samples " << samples << " trial " << trial << " pixel " << px << "," << py;
+                ASSERT_EQ(hit_e1[at], e1);
+                ASSERT_EQ(hit_e2[at], e2);
+                ++expected_count;
+            });
+            // Nothing covered that the general scan does not cover (blocks reach at most three
+            // pixels beyond the rectangle, and one tile).
+            int block_count = 0;
+            for (int py = std::max(0, y0 - 3); py <= std::min(63, y1 + 3); ++py)
+                for (int px = std::max(0, x0 - 3); px <= std::min(63, x1 + 3); ++px)
+                    for (int i = 0; i < samples; ++i) {
+                        block_count += hits[(size_t(py) * 64 + px) * samples + i];
+                        hits[(size_t(py) * 64 + px) * samples + i] = 0;
+                    }
+            ASSERT_EQ(block_count, expected_count) << "samples " << samples << " trial " << trial;
+            covered_samples += expected_count;
+            ++compared;
+        }
+    }
+    // Most trials are compared, and they cover samples (the test is not vacuous).
+    EXPECT_GT(compared, 9000);
+    EXPECT_GT(covered_samples, 500000);
 }

@@ -1,4 +1,5 @@
-// Image files: PNG/PPM/EXR round trips, the 8-bit encodings, format names and atomic writes.
+// Image files: PNG/PPM/EXR round trips, the 8-bit encodings, format names and atomic writes;
+// reading JPEG, Radiance HDR and alpha.
 #include "core/image_file.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +16,8 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "test_support.h"
+
+#include <stb/stb_image_write.h>
 
 using namespace senca;
 namespace fs = std::filesystem;
@@ -389,4 +392,105 @@ TEST(WriteImage, RepeatedWritesUseFreshTemporariesAndLeaveOneFile) {
     for (int i = 0; i < 20; ++i) write_image(path, Image(2, 1, Color(i / 255.0f)), OutputEncoding::Linear);
     EXPECT_EQ(files_in(dir), std::vector<std::string>{"frame.png"});
     EXPECT_EQ(read_image(path, OutputEncoding::Linear).at(1, 0).x, 19 / 255.0f);
+}
+
+// ---------------------------------------------------------------------------------------------
+// reading JPEG, Radiance HDR and alpha
+
+TEST(ReadImage, RadianceHdrKeepsFloatsToRgbePrecision) {
+    std::string dir = test::scratch_dir();
+    // Values over 1 and a tiny one: RGBE stores an 8-bit mantissa per channel against a shared
+    // exponent, so each channel is exact to 1/256 of the pixel's largest channel (rounded down).
+    const float pixels[] = {1000, 500, 2, 0.25f, 0.5f, 1, 0.001f, 0.002f, 0.004f, 3, 3, 3, 0, 0, 0, 65, 1, 0.5f};
+    ASSERT_TRUE(stbi_write_hdr((dir + "/sky.hdr").c_str(), 3, 2, 3, pixels));
+    for (OutputEncoding encoding : {OutputEncoding::Linear, OutputEncoding::Srgb}) {  // floats: no decoding
+        Image image = read_image(dir + "/sky.hdr", encoding);
+        ASSERT_EQ(image.width, 3);
+        ASSERT_EQ(image.height, 2);
+        for (int i = 0; i < 6; ++i) {
+            const float* p = pixels + 3 * i;
+            const float largest = std::max({p[0], p[1], p[2]});
+            for (int c = 0; c < 3; ++c) EXPECT_NEAR(image.pixels[size_t(i)][c], p[c], largest / 128) << i << " " << c;
+        }
+    }
+    // The extension must say what the data is: stb would otherwise convert through a gamma.
+    fs::copy_file(dir + "/sky.hdr", dir + "/sky.png");
+    try {
+        read_image(dir + "/sky.png", OutputEncoding::Linear);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), dir + "/sky.png");
+        EXPECT_NE(std::string(e.what()).find("needs the .hdr extension"), std::string::npos) << e.what();
+    }
+    write_image(dir + "/flat.png", code_image(), OutputEncoding::Linear);
+    fs::copy_file(dir + "/flat.png", dir + "/flat.hdr");
+    EXPECT_THROW(read_image(dir + "/flat.hdr", OutputEncoding::Linear), InputError);
+}
+
+TEST(ReadImage, JpegDecodesToLinear) {
+    std::string dir = test::scratch_dir();
+    // A flat 16 x 16 JPEG at quality 100: the DCT keeps a flat block within 1 code value.
+    std::vector<uint8_t> bytes(16 * 16 * 3);
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        bytes[i] = 200;
+        bytes[i + 1] = 100;
+        bytes[i + 2] = 30;
+    }
+    ASSERT_TRUE(stbi_write_jpg((dir + "/flat.jpg").c_str(), 16, 16, 3, bytes.data(), 100));
+    Image raw = read_image(dir + "/flat.jpg", OutputEncoding::Linear);
+    Image decoded = read_image(dir + "/flat.jpg", OutputEncoding::Srgb);
+    ASSERT_EQ(raw.width, 16);
+    const float expected[3] = {200, 100, 30};
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(raw.at(7, 9)[c], expected[c] / 255, 1.5f / 255);
+        EXPECT_NEAR(decoded.at(7, 9)[c], srgb_to_linear(raw.at(7, 9)[c]), 1e-6f);
+    }
+    fs::copy_file(dir + "/flat.jpg", dir + "/flat.jpeg");
+    EXPECT_EQ(read_image(dir + "/flat.jpeg", OutputEncoding::Linear).at(0, 0).x, raw.at(0, 0).x);
+}
+
+TEST(ReadImage, AlphaIsLinearAndOneWhereAbsent) {
+    std::string dir = test::scratch_dir();
+    const uint8_t rgba[] = {255, 128, 0, 0, 10, 20, 30, 64, 0, 0, 0, 255};
+    ASSERT_TRUE(stbi_write_png((dir + "/a.png").c_str(), 3, 1, 4, rgba, 12));
+    ImageWithAlpha image = read_image_with_alpha(dir + "/a.png", OutputEncoding::Srgb);
+    ASSERT_EQ(image.color.width, 3);
+    ASSERT_EQ(image.alpha.size(), 3u);
+    EXPECT_EQ(image.alpha[0], 0.0f);
+    EXPECT_EQ(image.alpha[1], 64 / 255.0f);  // never sRGB-decoded
+    EXPECT_EQ(image.alpha[2], 1.0f);
+    EXPECT_NEAR(image.color.at(1, 0).z, srgb_to_linear(30 / 255.0f), 1e-7f);
+    // Formats and files without alpha: 1 everywhere.
+    for (const char* ext : {".png", ".ppm", ".exr"}) {
+        SCOPED_TRACE(ext);
+        write_image(dir + "/rgb" + ext, code_image(), OutputEncoding::Linear);
+        ImageWithAlpha rgb = read_image_with_alpha(dir + "/rgb" + ext, OutputEncoding::Linear);
+        ASSERT_EQ(rgb.alpha.size(), rgb.color.pixels.size());
+        for (float a : rgb.alpha) ASSERT_EQ(a, 1.0f);
+        EXPECT_EQ(rgb.color.at(2, 1).x, read_image(dir + "/rgb" + ext, OutputEncoding::Linear).at(2, 1).x);
+    }
+}
+
+TEST(ReadImage, AbsurdSizesAndUnknownFormatsAreRejected) {
+    std::string dir = test::scratch_dir();
+    // Headers that promise 70000 x 70000 pixels (almost 5e9): rejected before any allocation.
+    test::write_file(dir, "huge.ppm", "P6\n70000 70000\n255\n");
+    test::write_file(dir, "huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 70000 +X 70000\n");
+    for (const std::string name : {"huge.ppm", "huge.hdr"}) {
+        const std::string path = dir + "/" + name;
+        try {
+            read_image(path, OutputEncoding::Linear);
+            ADD_FAILURE() << name << ": no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.file(), path);
+            EXPECT_NE(std::string(e.what()).find("70000x70000 is out of range"), std::string::npos) << e.what();
+        }
+    }
+    test::write_file(dir, "image.tga", "not read");
+    try {
+        read_image(dir + "/image.tga", OutputEncoding::Linear);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown image format '.tga'"), std::string::npos) << e.what();
+    }
 }

@@ -181,6 +181,39 @@ TEST(Lighting, SpotConeAndExponent) {
     EXPECT_EQ(spot_factor(all_round, std::cos(kPi), {0, 0, -1}), 1.0f);
 }
 
+TEST(Lighting, SpotPenumbraIsGltfSmoothCone) {
+    // Outer cone 45 degrees, inner 30: full light inside 30, t^2 with t linear in the cosine between.
+    Light spot;
+    spot.type = LightType::Spot;
+    spot.position = {0, 0, 1};
+    spot.direction = {0, 0, -1};
+    spot.cutoff_degrees = 45;
+    spot.inner_cutoff_degrees = 30;
+    Material m = black_material();
+    m.diffuse = {1, 1, 1};
+    LightingModel model({spot}, no_global_ambient(), test_camera());
+    const float cos_outer = std::cos(kPi / 4), cos_inner = std::cos(kPi / 6);
+    // Lit straight down at the points (tan a, 0, 0), a = 20, 37.5, 50 degrees; n = l so n.l = 1.
+    auto diffuse_at = [&](float degrees) {
+        const float a = degrees * kPi / 180;
+        const Vec3 p{std::tan(a), 0, 0};
+        return model.evaluate(p, normalize(spot.position - p), m).diffuse.x;
+    };
+    EXPECT_NEAR(diffuse_at(20), 1.0f, 1e-6f);  // inside the inner cone
+    const float c = std::cos(37.5f * kPi / 180), t = (c - cos_outer) / (cos_inner - cos_outer);
+    EXPECT_NEAR(diffuse_at(37.5f), t * t, 1e-6f);  // in the penumbra: about 0.27
+    EXPECT_GT(t * t, 0.2f);
+    EXPECT_LT(t * t, 0.35f);
+    EXPECT_EQ(diffuse_at(50), 0.0f);  // outside the outer cone
+    // The scalar entry point (the path tracer's) agrees, and the exponent multiplies in.
+    spot.exponent = 3;
+    const Vec3 l = normalize(Vec3{0, 0, 1} - Vec3{std::tan(37.5f * kPi / 180), 0, 0});
+    EXPECT_NEAR(spot_factor(spot, cos_outer, l), t * t * c * c * c, 1e-6f);
+    // Continuous at both edges: just inside the outer cone the factor is ~0, just inside the inner ~1.
+    EXPECT_LT(diffuse_at(44.9f), 1e-4f);
+    EXPECT_GT(diffuse_at(30.01f), 0.99f);
+}
+
 TEST(Lighting, LightsAddUp) {
     // Two identical lights give twice one light; there is no cap on the count.
     Light light = directional({0, 0, -1});
@@ -245,11 +278,18 @@ TEST(Lighting, LanesEqualTheScalarModelBitForBit) {
     lights[2].direction = {0, -1, 0};
     lights[2].cutoff_degrees = 40;
     lights[2].exponent = 7.5f;  // not whole: the pow path
+    lights[2].inner_cutoff_degrees = 25;  // and a penumbra
     Material m;
     m.specular = {0.7f, 0.6f, 0.5f};
     m.shininess = 37;
+    m.roughness = 0.4f;
+    m.metallic = 0.3f;
+    for (ScatteringModel model_kind : {ScatteringModel::Auto, ScatteringModel::Lambert, ScatteringModel::Phong,
+                                       ScatteringModel::OrenNayar, ScatteringModel::Conductor, ScatteringModel::Plastic,
+                                       ScatteringModel::MetallicRoughness})
     for (SpecularModel specular : {SpecularModel::Phong, SpecularModel::Blinn})
         for (bool local : {false, true}) {
+            m.bsdf = model_kind;
             ShadingSettings s;
             s.specular = specular;
             s.local_viewer = local;
@@ -268,7 +308,7 @@ TEST(Lighting, LanesEqualTheScalarModelBitForBit) {
                 LightingTerms one = model.evaluate(ps[i], ns[i], m), from_batch = lane(batch, i);
                 EXPECT_EQ(one.ambient, from_batch.ambient) << i;
                 EXPECT_EQ(one.diffuse, from_batch.diffuse) << i;
-                EXPECT_EQ(one.specular, from_batch.specular) << i;
+                EXPECT_EQ(one.specular, from_batch.specular) << i << " model " << int(model_kind);
                 EXPECT_EQ(one.emission, from_batch.emission) << i;
             }
         }

@@ -329,3 +329,212 @@ TEST(ObjLoaderErrors, NegativeShininessInMtl) {
     EXPECT_TRUE(fails_with(write_obj("mtllib badns.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl bad\nf 1 2 3\n", "badns.obj"), 0,
                            "material 'bad': Ns must be finite and >= 0"));
 }
+
+// ---- Texture coordinates ----
+
+TEST(ObjLoaderTexcoords, SharedTriplesShareAVertex) {
+    // A quad as two triangles; corners 1 and 3 are used twice with the same vt: 4 vertices.
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                                    "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\n"));
+    ASSERT_EQ(m.mesh.vertex_count(), 4u);
+    ASSERT_TRUE(m.mesh.has_texcoords());
+    EXPECT_TRUE(m.mesh.textured_triangles.empty());
+    // vt as the file has it (v up): the vertex at position (x, y) has texcoord (x, y) here.
+    for (size_t v = 0; v < 4; ++v) {
+        EXPECT_EQ(m.mesh.texcoords[v].x, m.mesh.positions[v].x);
+        EXPECT_EQ(m.mesh.texcoords[v].y, m.mesh.positions[v].y);
+    }
+}
+
+TEST(ObjLoaderTexcoords, OnePositionWithTwoTexcoordsIsTwoVertices) {
+    // Position 1 appears with vt 1 and vt 5 (a texture seam), position 3 with vt 3 twice: 5 vertices.
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.25 0.75\n"
+                                    "f 1/1 2/2 3/3\nf 1/5 3/3 4/4\n"));
+    ASSERT_EQ(m.mesh.vertex_count(), 5u);
+    const Mesh& mesh = m.mesh;
+    EXPECT_NE(mesh.indices[0], mesh.indices[3]);
+    EXPECT_EQ(mesh.indices[2], mesh.indices[4]);
+    EXPECT_EQ(mesh.positions[mesh.indices[3]], Vec3(0, 0, 0));
+    EXPECT_FLOAT_EQ(mesh.texcoords[mesh.indices[3]].x, 0.25f);
+    EXPECT_FLOAT_EQ(mesh.texcoords[mesh.indices[3]].y, 0.75f);
+    EXPECT_FLOAT_EQ(mesh.texcoords[mesh.indices[0]].x, 0.0f);
+}
+
+TEST(ObjLoaderTexcoords, VertexPerPositionTexcoordNormalTriple) {
+    // The same (v, vt) with two normals, and the same (v, vn) with two vt. The corners are
+    // (1,1,1) (2,2,1) (3,3,1) | (1,1,2) (3,3,2) (4,4,2) | (1,2,1) (2,2,1) (3,3,1): 7 distinct triples.
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvn 0 0 1\nvn 1 0 0\n"
+                                    "f 1/1/1 2/2/1 3/3/1\nf 1/1/2 3/3/2 4/4/2\nf 1/2/1 2/2/1 3/3/1\n"));
+    EXPECT_TRUE(m.normals_from_file);
+    EXPECT_EQ(m.mesh.vertex_count(), 7u);
+    EXPECT_EQ(m.mesh.indices[7], m.mesh.indices[1]);  // (2,2,1) reused
+    EXPECT_FLOAT_EQ(m.mesh.texcoords[m.mesh.indices[6]].x, 1.0f);  // (1,2,1): vt 2 = (1, 0)
+}
+
+TEST(ObjLoaderTexcoords, FacesWithAndWithoutVtInOneFile) {
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0.5 0.5\nvt 1 0\nvt 1 1\n"
+                                    "f 1/1 2/2 3/3\nf 1 3 4\n"));
+    const Mesh& mesh = m.mesh;
+    ASSERT_TRUE(mesh.has_texcoords());
+    ASSERT_EQ(mesh.textured_triangles, (std::vector<uint8_t>{1, 0}));
+    EXPECT_TRUE(mesh.triangle_has_texcoords(0));
+    EXPECT_FALSE(mesh.triangle_has_texcoords(1));
+    // Positions 1 and 3 appear with and without vt: 3 + 3 vertices, the vt-less ones at (0, 0).
+    EXPECT_EQ(mesh.vertex_count(), 6u);
+    EXPECT_FLOAT_EQ(mesh.texcoords[mesh.indices[0]].x, 0.5f);
+    for (int k = 3; k < 6; ++k) EXPECT_EQ(mesh.texcoords[mesh.indices[k]].x, 0.0f);
+}
+
+TEST(ObjLoaderTexcoords, NoVtMeansNoTexcoords) {
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\n"));
+    EXPECT_FALSE(m.mesh.has_texcoords());
+    EXPECT_TRUE(m.mesh.texcoords.empty());
+}
+
+TEST(ObjLoaderTexcoords, VtWithOnlyUHasVZero) {
+    ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nvt 1 1 0\nf 1/1 2/2 3/1\n"));
+    EXPECT_FLOAT_EQ(m.mesh.texcoords[m.mesh.indices[0]].x, 0.5f);
+    EXPECT_FLOAT_EQ(m.mesh.texcoords[m.mesh.indices[0]].y, 0.0f);
+}
+
+TEST(ObjLoaderErrors, BadTexcoords) {
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt\nf 1 2 3\n"), 4, "texture coordinate needs at least 1 value"));
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 nan\nf 1 2 3\n"), 4, "non-finite texture coordinate 'nan'"));
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 x\nf 1 2 3\n"), 4, "texture coordinate 'x' is not a number"));
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/2 2/1 3/1\n"), 5, "texture coordinate index 2 is out of range"));
+}
+
+// ---- MTL texture maps ----
+
+namespace {
+
+// An OBJ using material `name` from sub/NAME.mtl (so paths resolve against the MTL's folder, not the OBJ's).
+ObjModel load_with_mtl(const std::string& dir, const std::string& name, const std::string& mtl) {
+    test::write_file(dir, "sub/" + name + ".mtl", mtl);
+    return load_obj(test::write_file(dir, name + ".obj",
+                                     "mtllib sub/" + name + ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                                     "usemtl m\nf 1/1 2/2 3/3\n"));
+}
+
+}  // namespace
+
+TEST(ObjLoaderMaps, DiffuseMapWithScaleOffsetAndClamp) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/tex/wood.png", "not read yet");
+    ObjModel m = load_with_mtl(dir, "wood", "newmtl m\nKd 1 1 1\n\nmap_Kd -s 2 3 1 -o 0.25 0.5 0 -clamp on tex/wood.png\n");
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_TRUE(m.warnings.empty());
+    const auto& map = m.materials[0].maps.diffuse;
+    ASSERT_TRUE(map.has_value());
+    EXPECT_EQ(map->path, dir + "/sub/tex/wood.png");
+    EXPECT_EQ(map->scale.x, 2.0f);
+    EXPECT_EQ(map->scale.y, 3.0f);
+    EXPECT_EQ(map->offset.x, 0.25f);
+    EXPECT_EQ(map->offset.y, 0.5f);
+    EXPECT_TRUE(map->clamp);
+    EXPECT_EQ(map->source, dir + "/sub/wood.mtl");
+    EXPECT_EQ(map->line, 4);
+    EXPECT_FALSE(m.materials[0].maps.specular.has_value());
+}
+
+TEST(ObjLoaderMaps, DefaultsAreRepeatUnitScaleNoOffset) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/a.png", "");
+    ObjModel m = load_with_mtl(dir, "plain", "newmtl m\nmap_Kd a.png\n");
+    const auto& map = m.materials[0].maps.diffuse;
+    ASSERT_TRUE(map.has_value());
+    EXPECT_EQ(map->scale.x, 1.0f);
+    EXPECT_EQ(map->scale.y, 1.0f);
+    EXPECT_EQ(map->offset.x, 0.0f);
+    EXPECT_FALSE(map->clamp);
+    EXPECT_EQ(map->channel, 'm');
+    EXPECT_FALSE(map->sphere);
+}
+
+TEST(ObjLoaderMaps, BumpMultiplierAndEverySlot) {
+    std::string dir = test::scratch_dir();
+    for (const char* f : {"ka.png", "kd.png", "ks.png", "ns.png", "ke.png", "d.png", "bump.png", "disp.png", "norm.png", "refl.png"})
+        test::write_file(dir, std::string("sub/") + f, "");
+    ObjModel m = load_with_mtl(dir, "all",
+                               "newmtl m\nmap_Ka ka.png\nmap_Kd kd.png\nmap_Ks ks.png\nmap_Ns ns.png\nmap_Ke ke.png\n"
+                               "map_d -imfchan r d.png\nbump -bm 0.5 bump.png\ndisp disp.png\nnorm norm.png\n"
+                               "refl -type sphere refl.png\n");
+    EXPECT_TRUE(m.warnings.empty());
+    const MaterialMaps& maps = m.materials[0].maps;
+    auto file_of = [&](const std::optional<TextureReference>& r) { return r ? r->path.substr(r->path.rfind('/') + 1) : "-"; };
+    EXPECT_EQ(file_of(maps.ambient), "ka.png");
+    EXPECT_EQ(file_of(maps.diffuse), "kd.png");
+    EXPECT_EQ(file_of(maps.specular), "ks.png");
+    EXPECT_EQ(file_of(maps.shininess), "ns.png");
+    EXPECT_EQ(file_of(maps.emission), "ke.png");
+    EXPECT_EQ(file_of(maps.opacity), "d.png");
+    EXPECT_EQ(file_of(maps.bump), "bump.png");
+    EXPECT_EQ(file_of(maps.displacement), "disp.png");
+    EXPECT_EQ(file_of(maps.normal), "norm.png");
+    EXPECT_EQ(file_of(maps.reflection), "refl.png");
+    ASSERT_TRUE(maps.bump && maps.opacity && maps.reflection);
+    EXPECT_EQ(maps.bump->bump_multiplier, 0.5f);
+    EXPECT_EQ(maps.bump->channel, 'l');  // the MTL default for bump maps: luminance
+    EXPECT_EQ(maps.bump->line, 8);
+    EXPECT_EQ(maps.opacity->channel, 'r');
+    EXPECT_TRUE(maps.reflection->sphere);
+    EXPECT_EQ(maps.reflection->line, 11);
+}
+
+TEST(ObjLoaderMaps, MapBumpSpellingAndAbsolutePath) {
+    std::string dir = test::scratch_dir();
+    std::string absolute = test::write_file(dir, "elsewhere/h.png", "");
+    ObjModel m = load_with_mtl(dir, "abs", "newmtl m\nmap_bump -bm 2 " + absolute + "\n");
+    ASSERT_TRUE(m.materials[0].maps.bump.has_value());
+    EXPECT_EQ(m.materials[0].maps.bump->path, absolute);
+    EXPECT_EQ(m.materials[0].maps.bump->bump_multiplier, 2.0f);
+}
+
+TEST(ObjLoaderMaps, MissingMapFileIsAWarningNamingTheFile) {
+    std::string dir = test::scratch_dir();
+    ObjModel m = load_with_mtl(dir, "missing", "newmtl m\nKd 0.5 0.5 0.5\nmap_Kd textures/nowhere.png\n");
+    ASSERT_EQ(m.warnings.size(), 1u);
+    EXPECT_NE(m.warnings[0].find("nowhere.png"), std::string::npos) << m.warnings[0];
+    EXPECT_NE(m.warnings[0].find(dir + "/sub/missing.mtl:3"), std::string::npos) << m.warnings[0];
+    EXPECT_NE(m.warnings[0].find("map_Kd"), std::string::npos) << m.warnings[0];
+    // The material stays, without the map.
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_FALSE(m.materials[0].maps.diffuse.has_value());
+    EXPECT_FLOAT_EQ(m.materials[0].diffuse.x, 0.5f);
+}
+
+TEST(ObjLoaderMaps, MapsBelongToTheirOwnMaterial) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/second.png", "");
+    ObjModel m = load_with_mtl(dir, "two", "newmtl first\nKd 1 0 0\nnewmtl m\nmap_Ks second.png\n");
+    ASSERT_EQ(m.materials.size(), 2u);
+    EXPECT_TRUE(m.materials[0].maps.empty());
+    ASSERT_TRUE(m.materials[1].maps.specular.has_value());
+    EXPECT_EQ(m.materials[1].maps.specular->line, 4);
+}
+
+TEST(ObjLoaderErrors, BadImfchanNamesTheMtlLine) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/x.png", "");
+    test::write_file(dir, "sub/chan.mtl", "newmtl m\n\nmap_d -imfchan q x.png\n");
+    std::string obj = test::write_file(dir, "chan.obj", "mtllib sub/chan.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
+    try {
+        load_obj(obj);
+        ADD_FAILURE() << "no InputError";
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), dir + "/sub/chan.mtl");
+        EXPECT_EQ(e.line(), 3);
+        EXPECT_NE(e.message().find("-imfchan"), std::string::npos) << e.message();
+    }
+}
+
+TEST(ObjLoaderMaps, OptionThatSwallowsTheFileNameIsAWarning) {
+    // "-s 2 2 wood.png": tinyobjloader reads three numbers for -s, the file name among them.
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/wood.png", "");
+    ObjModel m = load_with_mtl(dir, "short", "newmtl m\nmap_Kd -s 2 2 wood.png\n");
+    ASSERT_EQ(m.warnings.size(), 1u);
+    EXPECT_NE(m.warnings[0].find("short.mtl:2: map_Kd of material 'm' names no texture file"), std::string::npos)
+        << m.warnings[0];
+    EXPECT_FALSE(m.materials[0].maps.diffuse.has_value());
+}

@@ -31,13 +31,7 @@ Scene plane_under_point_light(Color intensity, Color albedo) {
     Scene scene;
     scene.output.width = 16;
     scene.output.height = 16;
-    scene.camera.projection = Projection::Orthographic;
-    scene.camera.position = {0, 5, 0};
-    scene.camera.look_at = {0, 0, 0};
-    scene.camera.up = {0, 0, -1};
-    scene.camera.ortho_height = 4;
-    scene.camera.near = 0.1f;
-    scene.camera.far = 100;
+    scene.camera = test::looking_down(4);
     scene.shading.global_ambient = {0, 0, 0};
     scene.shading.clamp = false;
     scene.materials.push_back(diffuse_material(albedo));
@@ -250,6 +244,70 @@ TEST(PathTracerCli, BadValuesAreOneLineErrors) {
         EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
         EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << bad << ": " << r.output;
     }
+}
+
+}  // namespace
+
+namespace {
+
+// A unit sphere resting on the plane of plane_under_point_light, lit by the constant sky alone.
+Scene sphere_on_plane_under_sky() {
+    Scene scene = plane_under_point_light({1, 1, 1}, {0.5f, 0.5f, 0.5f});
+    scene.lights.clear();
+    scene.output.background = {1, 1, 1};
+    Mesh sphere = make_icosphere(3);
+    transform_mesh(sphere, Mat4::translate({0.5f, 1, 0.5f}));
+    append_mesh(scene.mesh, sphere);
+    return scene;
+}
+
+TEST(PathTracer, SkyLightSamplesAgreeWithBsdfSamplingAndLowerItsVariance) {
+    // The sphere occludes part of the sky around its contact point: no closed form, but the
+    // MIS estimate (sky light samples + BSDF samples) and BSDF sampling alone have the same
+    // expectation, here the mean over 256 pixels to within their noise (measured 0.3 %).
+    Scene scene = sphere_on_plane_under_sky();
+    trace::TraceSettings settings;
+    settings.samples_per_pixel = 64;
+    settings.max_depth = 3;
+    const Image mis = trace::PathTracer(scene, settings).render({}).color;
+    settings.sample_environment = false;
+    const Image bsdf_only = trace::PathTracer(scene, settings).render({}).color;
+    double sum_mis = 0, sum_bsdf = 0, error_mis = 0, error_bsdf = 0;
+    // A 2048-spp BSDF-only render is the reference for the per-pixel error.
+    settings.samples_per_pixel = 2048;
+    const Image reference = trace::PathTracer(scene, settings).render({}).color;
+    for (size_t i = 0; i < mis.pixels.size(); ++i) {
+        sum_mis += mis.pixels[i].x;
+        sum_bsdf += bsdf_only.pixels[i].x;
+        error_mis += std::pow(mis.pixels[i].x - reference.pixels[i].x, 2);
+        error_bsdf += std::pow(bsdf_only.pixels[i].x - reference.pixels[i].x, 2);
+    }
+    std::printf("sky: mean MIS %.5f, BSDF only %.5f; squared error MIS %.3g, BSDF only %.3g\n", sum_mis / 256,
+                sum_bsdf / 256, error_mis, error_bsdf);
+    EXPECT_NEAR(sum_mis, sum_bsdf, 0.01 * sum_bsdf);
+    // Two samples toward the sky per vertex instead of one: the error falls (measured ~0.6x).
+    EXPECT_LT(error_mis, 0.85 * error_bsdf);
+}
+
+TEST(PathTracerCli, RendersTheEnvironmentScene) {
+    const std::string dir = test::scratch_dir();
+    const std::string scene = "'" + test::source_dir() + "/scenes/environment.toml'";
+    test::CommandResult r = test::run_senca("render " + scene + " -o '" + dir +
+                                            "/env.exr' --backend trace --spp 4 --size 64x36 --quiet --filter gaussian");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Image image = read_image(dir + "/env.exr", OutputEncoding::Linear);
+    // The top row is sky seen directly: blue above the pale horizon, as the map has it.
+    const Color sky = image.at(32, 0);
+    EXPECT_GT(sky.z, sky.x);
+    EXPECT_GT(sky.z, 0.3f);
+    // The floor in front (albedo 0.45) in the sun (irradiance 5.4 at 55 degrees from the
+    // normal) gives 0.45 / pi 5.4 cos 55 = 0.44 and the sky adds ~0.15: the mean of the bottom
+    // row (64 pixels of 4 samples, a standard error near 3 %) is between 0.5 and 0.7.
+    double floor = 0;
+    for (int x = 0; x < 64; ++x) floor += image.at(x, 35).x / 64;
+    std::printf("environment scene: floor row mean %.4f\n", floor);
+    EXPECT_GT(floor, 0.5);
+    EXPECT_LT(floor, 0.7);
 }
 
 }  // namespace

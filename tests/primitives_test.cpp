@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -10,6 +11,9 @@
 #include <set>
 #include <stdexcept>
 #include <tuple>
+
+#include "scene/tangents.h"
+#include "scene/texcoords.h"
 
 namespace senca {
 namespace {
@@ -103,12 +107,25 @@ double winding_number(const Mesh& m, const Vec3& q) {
 
 // ---------------------------------------------------------------- icosphere
 
+// The number of distinct positions: vertices split at a texture seam count once.
+size_t distinct_positions(const Mesh& m) {
+    std::set<Key> positions;
+    for (const Vec3& p : m.positions) positions.insert(key(p));
+    return positions.size();
+}
+
 TEST(Icosphere, TriangleAndVertexCounts) {
     for (int s = 0; s <= 8; ++s) {
         Mesh m = make_icosphere(s);
         size_t four_s = size_t(1) << (2 * s);
         EXPECT_EQ(m.triangle_count(), 20 * four_s) << "subdivisions " << s;
-        EXPECT_EQ(m.vertex_count(), 10 * four_s + 2) << "subdivisions " << s;  // Euler: V = T / 2 + 2
+        if (s <= 6) {
+            EXPECT_EQ(distinct_positions(m), 10 * four_s + 2) << "subdivisions " << s;  // Euler: V = T / 2 + 2
+        }
+        // The seam copies: one seam meridian's worth, about 2^s vertices, plus a pole copy per
+        // triangle at each pole (5 from level 1 on).
+        EXPECT_GE(m.vertex_count(), 10 * four_s + 2) << "subdivisions " << s;
+        EXPECT_LE(m.vertex_count(), 10 * four_s + 2 + 4 * (size_t(1) << s) + 10) << "subdivisions " << s;
     }
 }
 
@@ -156,7 +173,9 @@ TEST(UvSphere, TriangleAndVertexCounts) {
     for (auto [segments, rings] : {std::pair{3, 2}, {4, 3}, {16, 8}, {33, 17}, {64, 32}}) {
         Mesh m = make_uv_sphere(segments, rings);
         EXPECT_EQ(m.triangle_count(), size_t(2 * segments * (rings - 1))) << segments << " x " << rings;
-        EXPECT_EQ(m.vertex_count(), size_t(2 + segments * (rings - 1))) << segments << " x " << rings;
+        // A ring has segments + 1 vertices (the seam twice), a pole one per triangle.
+        EXPECT_EQ(m.vertex_count(), size_t(2 * segments + (segments + 1) * (rings - 1))) << segments << " x " << rings;
+        EXPECT_EQ(distinct_positions(m), size_t(2 + segments * (rings - 1))) << segments << " x " << rings;
     }
 }
 
@@ -268,7 +287,8 @@ TEST(Torus, CountsAndExactGeometry) {
     for (auto [major, minor, segments, sides] : {std::tuple{1.0f, 0.25f, 3, 3}, {2.0f, 0.5f, 24, 12}, {1.5f, 1.0f, 64, 32}}) {
         Mesh m = make_torus(major, minor, segments, sides);
         expect_well_formed(m);
-        EXPECT_EQ(m.vertex_count(), size_t(segments * sides));
+        EXPECT_EQ(m.vertex_count(), size_t((segments + 1) * (sides + 1)));  // both seams twice
+        EXPECT_EQ(distinct_positions(m), size_t(segments * sides));
         EXPECT_EQ(m.triangle_count(), size_t(2 * segments * sides));
         for (size_t v = 0; v < m.vertex_count(); ++v) {
             const Vec3& p = m.positions[v];
@@ -339,8 +359,10 @@ TEST(Teapot, TriangleCount) {
     for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 16, 64}) {
         Mesh m = make_teapot(n);
         EXPECT_EQ(m.triangle_count(), size_t(64 * n * n - 8 * n)) << "tessellation " << n;
-        // Welding shared patch edges leaves fewer vertices than the 32 separate (n + 1)^2 grids.
-        EXPECT_LT(m.vertex_count(), size_t(32 * (n + 1) * (n + 1))) << "tessellation " << n;
+        // Each patch has its own grid of vertices (their texcoords are its parameters), less one
+        // pole vertex on each of the 8 pole patches: its n pole quads keep a triangle each, each
+        // with its own pole vertex, and the (n + 1)-th is left unused and dropped.
+        EXPECT_EQ(m.vertex_count(), size_t(32 * (n + 1) * (n + 1) - 8)) << "tessellation " << n;
     }
 }
 
@@ -384,8 +406,10 @@ TEST(Teapot, PolesHaveAxisNormals) {
                 EXPECT_EQ(m.normals[v], Vec3(0, -1, 0));
             }
         }
-        EXPECT_EQ(knob, 1) << "the knob's pole is welded into one vertex";
-        EXPECT_EQ(bottom, 1) << "the bottom's pole is welded into one vertex";
+        // Each of the 4 knob and 4 bottom patches has a pole vertex per pole triangle (n of them),
+        // all at one point, each with its own texcoord.
+        EXPECT_EQ(knob, 4 * n);
+        EXPECT_EQ(bottom, 4 * n);
     }
 }
 
@@ -432,6 +456,186 @@ TEST(Teapot, FrontsFaceOutward) {
         EXPECT_GT(winding_number(m, inside), 0.9) << inside.x << ", " << inside.y << ", " << inside.z;
     for (Vec3 outside : {Vec3(0, 5, 0), Vec3(0, -1, 0), Vec3(5, 1, 0), Vec3(0, 1, 3), Vec3(-2.3f, 1.5f, 0)})
         EXPECT_NEAR(winding_number(m, outside), 0.0, 0.05) << outside.x << ", " << outside.y << ", " << outside.z;
+}
+
+// ---------------------------------------------------------------- texture coordinates
+
+Vec2 uv(const Mesh& m, size_t t, int k) { return m.texcoords[m.indices[3 * t + k]]; }
+
+// The largest u and v range of any triangle: a triangle across an unsplit seam spans nearly 1.
+std::pair<float, float> widest_triangle(const Mesh& m) {
+    float du = 0, dv = 0;
+    for (size_t t = 0; t < m.triangle_count(); ++t) {
+        Vec2 a = uv(m, t, 0), b = uv(m, t, 1), c = uv(m, t, 2);
+        du = std::max(du, std::max({a.x, b.x, c.x}) - std::min({a.x, b.x, c.x}));
+        dv = std::max(dv, std::max({a.y, b.y, c.y}) - std::min({a.y, b.y, c.y}));
+    }
+    return {du, dv};
+}
+
+void expect_texcoords_in(const Mesh& m, float u_max) {
+    ASSERT_TRUE(m.has_texcoords());
+    EXPECT_TRUE(m.textured_triangles.empty());
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        const Vec2& t = m.texcoords[v];
+        ASSERT_TRUE(t.x >= 0.0f && t.x <= u_max && t.y >= 0.0f && t.y <= 1.0f) << "vertex " << v << ": " << t.x << ", " << t.y;
+    }
+}
+
+TEST(Texcoords, EveryPrimitiveHasThemInTheUnitSquare) {
+    expect_texcoords_in(make_uv_sphere(16, 8), 1.0f);
+    expect_texcoords_in(make_plane(4), 1.0f);
+    expect_texcoords_in(make_cube(), 1.0f);
+    expect_texcoords_in(make_torus(1.0f, 0.25f, 12, 6), 1.0f);
+    expect_texcoords_in(make_teapot(4), 1.0f);
+    // The icosphere's seam triangles continue past u = 1 (see primitives.h), by less than a fifth
+    // of a level-0 triangle's width, halving per level.
+    for (int s = 0; s <= 6; ++s) expect_texcoords_in(make_icosphere(s), 1.0f + 0.2f / float(1 << s));
+}
+
+TEST(Texcoords, IcosphereIsTheSphericalProjectionWithItsSeamSplit) {
+    for (int s = 0; s <= 6; ++s) {
+        SCOPED_TRACE("subdivisions " + std::to_string(s));
+        Mesh m = make_icosphere(s);
+        // Seam continuity: a triangle interpolating back across the image would span nearly 1.
+        EXPECT_LE(widest_triangle(m).first, 0.5f);
+        for (size_t v = 0; v < m.vertex_count(); ++v) {
+            const Vec3& p = m.positions[v];
+            Vec2 t = m.texcoords[v], expected = spherical_texcoord(p, 1);
+            // v exactly the formula's; u the formula's up to the seam's +1 (float rounding of atan2
+            // of unit-length inputs: a few 1e-7), except at the poles, where u is the triangle's.
+            EXPECT_EQ(t.y, expected.y) << "vertex " << v;
+            if (p.x == 0.0f && p.z == 0.0f) continue;  // a pole
+            float u = t.x >= 1.0f ? t.x - 1.0f : t.x;
+            EXPECT_NEAR(std::fmod(u - expected.x + 1.5f, 1.0f) - 0.5f, 0.0f, 1e-6f) << "vertex " << v;
+        }
+    }
+}
+
+TEST(Texcoords, UvSphereIsLongitudeAndLatitude) {
+    const int segments = 8, rings = 4;
+    Mesh m = make_uv_sphere(segments, rings);
+    // One step of the grid at most: a triangle never spans the seam.
+    auto [du, dv] = widest_triangle(m);
+    EXPECT_LE(du, 1.0f / segments + 1e-6f);
+    EXPECT_LE(dv, 1.0f / rings + 1e-6f);
+    // The vertex at +z (theta = pi / 2, phi = pi / 2): u = 1 - 1/4 by u = atan2(-z, x) / (2 pi) wrapped,
+    // v = 1/2 on the equator.
+    int found = 0;
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        if (length(m.positions[v] - Vec3(0, 0, 1)) > 1e-6f) continue;
+        ++found;
+        EXPECT_FLOAT_EQ(m.texcoords[v].x, 0.75f);
+        EXPECT_FLOAT_EQ(m.texcoords[v].y, 0.5f);
+    }
+    EXPECT_EQ(found, 1);
+    // Every vertex off the poles agrees with spherical_texcoord (as the icosphere does), the seam
+    // column at u = 1 being u = 0's twin; 1e-6 is float atan2 on float positions.
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        if (std::fabs(m.positions[v].y) == 1.0f) {
+            EXPECT_EQ(m.texcoords[v].y, m.positions[v].y > 0 ? 1.0f : 0.0f);
+            continue;
+        }
+        Vec2 expected = spherical_texcoord(m.positions[v], 1);
+        EXPECT_NEAR(std::fmod(m.texcoords[v].x, 1.0f), expected.x, 1e-6f) << "vertex " << v;
+        EXPECT_NEAR(m.texcoords[v].y, expected.y, 1e-6f) << "vertex " << v;
+    }
+    // The pole vertices sit at the middle of their triangle's u range.
+    for (size_t t = 0; t < m.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k)
+            if (std::fabs(corner(m, t, k).y) == 1.0f) {
+                EXPECT_FLOAT_EQ(uv(m, t, k).x, 0.5f * (uv(m, t, (k + 1) % 3).x + uv(m, t, (k + 2) % 3).x));
+            }
+}
+
+TEST(Texcoords, PlaneSpansTheUnitSquareWithVUpTowardMinusZ) {
+    Mesh m = make_plane(3);
+    for (size_t v = 0; v < m.vertex_count(); ++v) {
+        const Vec3& p = m.positions[v];
+        EXPECT_FLOAT_EQ(m.texcoords[v].x, (p.x + 1.0f) / 2.0f);
+        EXPECT_FLOAT_EQ(m.texcoords[v].y, (1.0f - p.z) / 2.0f);
+    }
+}
+
+TEST(Texcoords, CubeFacesAreUnitSquaresWithUprightSides) {
+    Mesh m = make_cube();
+    // Per face (4 vertices in order (0,0), (1,0), (1,1), (0,1)): dp/du and dp/dv from the corners.
+    for (size_t f = 0; f < 6; ++f) {
+        const Vec3* p = &m.positions[4 * f];
+        const Vec2* t = &m.texcoords[4 * f];
+        EXPECT_EQ(t[0].x, 0.0f);
+        EXPECT_EQ(t[0].y, 0.0f);
+        EXPECT_EQ(t[2].x, 1.0f);
+        EXPECT_EQ(t[2].y, 1.0f);
+        Vec3 along_u = (p[1] - p[0]) / 2.0f, along_v = (p[3] - p[0]) / 2.0f, n = m.normals[4 * f];
+        EXPECT_EQ(cross(along_u, along_v), n) << "face " << f << " is mirrored";
+        if (n.y == 0.0f) {
+            EXPECT_EQ(along_v, Vec3(0, 1, 0)) << "side face " << f << " is not upright";
+        }
+    }
+}
+
+TEST(Texcoords, TorusRunsAroundTheRingAndTheTube) {
+    const float major = 2.0f, minor = 0.5f;
+    Mesh m = make_torus(major, minor, 8, 4);
+    auto [du, dv] = widest_triangle(m);
+    EXPECT_LE(du, 1.0f / 8 + 1e-6f);
+    EXPECT_LE(dv, 1.0f / 4 + 1e-6f);
+    // uv (1/4, 1/4): a quarter turn around the ring (to -z) and up to the top of the tube.
+    for (size_t v = 0; v < m.vertex_count(); ++v)
+        if (m.texcoords[v].x == 0.25f && m.texcoords[v].y == 0.25f) {
+            EXPECT_LE(length(m.positions[v] - Vec3(0, minor, -major)), 1e-6f);
+            return;
+        }
+    ADD_FAILURE() << "no vertex at uv (0.25, 0.25)";
+}
+
+TEST(Texcoords, TeapotPatchesAreUnmirroredAndTheBodyUpright) {
+    const int n = 8;
+    Mesh m = make_teapot(n);
+    compute_tangents(m);
+    size_t t = 0;
+    for (int patch = 0; patch < 32; ++patch) {
+        // The patch's triangles (in order, see agreement_per_patch) and the vertices they use.
+        std::set<uint32_t> vertices;
+        for (size_t end = t + 2 * n * n - (is_pole_patch(patch) ? n : 0); t < end; ++t)
+            for (int k = 0; k < 3; ++k) vertices.insert(m.indices[3 * t + k]);
+        // Its texcoords are its parameters: they span [0, 1]^2 exactly.
+        float lo_u = 1, lo_v = 1, hi_u = 0, hi_v = 0;
+        for (uint32_t v : vertices) {
+            lo_u = std::min(lo_u, m.texcoords[v].x), hi_u = std::max(hi_u, m.texcoords[v].x);
+            lo_v = std::min(lo_v, m.texcoords[v].y), hi_v = std::max(hi_v, m.texcoords[v].y);
+        }
+        EXPECT_EQ(lo_u, 0.0f) << "patch " << patch;
+        EXPECT_EQ(lo_v, 0.0f) << "patch " << patch;
+        EXPECT_EQ(hi_u, 1.0f) << "patch " << patch;
+        EXPECT_EQ(hi_v, 1.0f) << "patch " << patch;
+        // Nowhere mirrored: w = +1.
+        for (uint32_t v : vertices) ASSERT_EQ(m.tangents[v].w, 1.0f) << "patch " << patch << " vertex " << v;
+        // The body (patches 4 to 11): the tangent runs to the right seen from outside, the bitangent up.
+        if (patch < 4 || patch >= 12) continue;
+        for (uint32_t v : vertices) {
+            const Vec3& p = m.positions[v];
+            Vec3 outward = normalize(Vec3(p.x, 0, p.z));
+            Vec3 right = cross(Vec3(0, 1, 0), outward);
+            Vec3 tangent = m.tangents[v].xyz();
+            Vec3 bitangent = cross(m.normals[v], tangent) * m.tangents[v].w;
+            ASSERT_GT(dot(tangent, right), 0.5f) << "vertex " << v;
+            ASSERT_GT(bitangent.y, 0.0f) << "vertex " << v;
+        }
+    }
+    EXPECT_EQ(t, m.triangle_count());
+}
+
+TEST(Texcoords, SeamAndPoleCopiesLeaveNoVertexUnused) {
+    // Renderers light every vertex with the material of a triangle using it.
+    int shape = 0;
+    for (const Mesh& m : {make_teapot(1), make_teapot(3), make_teapot(8), make_icosphere(0), make_icosphere(3),
+                          make_uv_sphere(5, 3), make_torus(1.0f, 0.5f, 5, 3), make_plane(2), make_cube()}) {
+        std::vector<bool> used(m.vertex_count(), false);
+        for (uint32_t i : m.indices) used[i] = true;
+        EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "shape " << shape++;
+    }
 }
 
 TEST(Teapot, RejectsOutOfRangeTessellation) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/rasterizer.h"
+#include "scene/primitives.h"
 
 using namespace senca;
 
@@ -221,6 +222,48 @@ TEST(Rasterizer, SameImageForAnyThreadCount) {
     ASSERT_EQ(one.pixels.size(), two.pixels.size());
     EXPECT_TRUE(one.pixels == two.pixels);
     EXPECT_TRUE(one.pixels == three.pixels);
+}
+
+TEST(Rasterizer, BlockPathGivesTheGeneralPathsImage) {
+    // A dense sphere (triangles of one to a few pixels, one block each) and a coarse one
+    // (triangles of several blocks), across tile edges, rendered with the block path and with every triangle through the general scan: the
+    // same samples covered with the same depths, so the same image, bit for bit, for each
+    // sample count and shading method. Both faces are drawn (no culling), so the depth test
+    // decides between overlapping triangles at every pixel.
+    Scene scene = empty_scene(160, 120);
+    light_by_normal_z(scene);
+    scene.camera.position = {0.3f, 0.2f, 1.6f};
+    scene.camera.look_at = {0, 0, 0};
+    scene.mesh = make_uv_sphere(180, 90);
+    // And a coarse sphere beside it, of triangles several blocks across.
+    const Mesh coarse = make_uv_sphere(14, 7);
+    const uint32_t base = uint32_t(scene.mesh.positions.size());
+    for (size_t v = 0; v < coarse.positions.size(); ++v) {
+        scene.mesh.positions.push_back(coarse.positions[v] * 0.6f + Vec3{-1.1f, 0.4f, -0.3f});
+        scene.mesh.normals.push_back(coarse.normals[v]);
+    }
+    for (uint32_t index : coarse.indices) scene.mesh.indices.push_back(base + index);
+    scene.mesh.material_ids.assign(scene.mesh.triangle_count(), 0);
+    for (int samples : {1, 4, 16})
+        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+            scene.output.samples = samples;
+            scene.shading.method = method;
+            Rasterizer r(scene);
+            RenderOptions options;
+            options.threads = 2;
+            Image block = r.render(options).color;
+            options.block_path = false;
+            Image general = r.render(options).color;
+            ASSERT_EQ(block.pixels.size(), general.pixels.size());
+            size_t differing = 0, lit = 0;
+            for (size_t i = 0; i < block.pixels.size(); ++i) {
+                const Color &a = block.pixels[i], &b = general.pixels[i];
+                differing += a.x != b.x || a.y != b.y || a.z != b.z;
+                lit += a.x > 0;
+            }
+            EXPECT_EQ(differing, 0u) << samples << " samples, method " << int(method);
+            EXPECT_GT(lit, block.pixels.size() / 4);  // the sphere fills a good part of the image
+        }
 }
 
 TEST(Rasterizer, SupersamplingAveragesCoverage) {

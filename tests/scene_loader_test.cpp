@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/image_file.h"
 #include "scene/key_suggestion.h"
 #include "scene/obj_loader.h"
 #include "test_support.h"
@@ -800,6 +802,47 @@ TEST(SceneLoaderErrors, SpotCutoffOutOfRange) {
                             "'cutoff' in [[light]] must be in [0, 90] (got 91)"));
 }
 
+TEST(SceneLoaderErrors, SpotInnerCutoff) {
+    EXPECT_TRUE(scene_fails("[[light]]\ntype = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\ncutoff = 20\n"
+                            "inner_cutoff = 25\n", 6,
+                            "'inner_cutoff' in [[light]] must be smaller than 'cutoff' (20): the penumbra lies between them"));
+    EXPECT_TRUE(scene_fails("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\ninner_cutoff = 5\n", 4,
+                            "'inner_cutoff' does not apply to a point light (only spot lights have a cone)"));
+    EXPECT_TRUE(scene_fails("[[light]]\ntype = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\n"
+                            "inner_cutoff = -1\n", 5, "'inner_cutoff' in [[light]] must be in [0, 90] (got -1)"));
+}
+
+TEST(SceneLoaderErrors, HeightFogKeys) {
+    EXPECT_TRUE(scene_fails("[fog]\nmode = \"exp\"\nfalloff = 0.5\n", 3,
+                            "'falloff' in [fog] applies to mode = \"height\" only"));
+    EXPECT_TRUE(scene_fails("[fog]\nmode = \"height\"\nstart = 2\n", 3,
+                            "'start' in [fog] does not apply to height fog"));
+    EXPECT_TRUE(scene_fails("[fog]\nmode = \"height\"\nfalloff = -1\n", 3, "'falloff' in [fog] must be >= 0"));
+    Scene s = load_scene(write_scene("[fog]\nmode = \"height\"\nheight = 2\nfalloff = 0.25\ndensity = 0.1\n"));
+    EXPECT_EQ(s.fog.mode, FogMode::Height);
+    EXPECT_FLOAT_EQ(s.fog.height, 2);
+    EXPECT_FLOAT_EQ(s.fog.falloff, 0.25f);
+}
+
+TEST(SceneLoaderErrors, MetallicNeedsMetallicRoughness) {
+    EXPECT_TRUE(scene_fails("[[material]]\nname = \"m\"\nbsdf = \"conductor\"\nmetallic = 1\n", 4,
+                            "'metallic' applies to bsdf = \"metallic-roughness\" only"));
+    EXPECT_TRUE(scene_fails("[[material]]\nname = \"m\"\nbsdf = \"metallic-roughness\"\nmetallic = 2\n", 4,
+                            "'metallic' in [[material]] must be in [0, 1] (got 2)"));
+    Scene s = load_scene(write_scene("[[material]]\nname = \"m\"\nbsdf = \"metallic-roughness\"\nmetallic = 0.5\n"
+                                     "[[material]]\nname = \"n\"\nbsdf = \"oren-nayar\"\n"));
+    EXPECT_EQ(s.materials[0].bsdf, ScatteringModel::MetallicRoughness);
+    EXPECT_FLOAT_EQ(s.materials[0].metallic, 0.5f);
+    EXPECT_EQ(s.materials[1].bsdf, ScatteringModel::OrenNayar);
+}
+
+TEST(SceneLoader, SpotInnerCutoff) {
+    Scene s = load_scene(write_scene("[[light]]\ntype = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\ncutoff = 40\n"
+                                     "inner_cutoff = 25\n"));
+    EXPECT_FLOAT_EQ(s.lights[0].inner_cutoff_degrees, 25);
+    EXPECT_TRUE(s.lights[0].has_penumbra());
+}
+
 TEST(SceneLoaderErrors, SpotExponentOutOfRange) {
     EXPECT_TRUE(scene_fails("[[light]]\ntype = \"spot\"\nposition = [0, 1, 0]\ndirection = [0, -1, 0]\nexponent = 129\n", 5,
                             "'exponent' in [[light]] must be in [0, 128] (got 129)"));
@@ -912,4 +955,83 @@ TEST(SceneLoaderErrors, BadObjReportsTheObjFileAndLine) {
 TEST(SceneLoaderErrors, ObjWithNanVertexThroughAScene) {
     std::string obj = test::write_file(dir(), "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
     EXPECT_TRUE(fails_at(obj, 2, "non-finite vertex coordinate 'nan'"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// [environment]
+
+TEST(SceneLoaderEnvironment, AbsentLeavesTheBackgroundSky) {
+    Scene s = load_scene(write_scene("[output]\nbackground = [0.2, 0.2, 0.2]\n"));
+    EXPECT_FALSE(s.environment.has_value());
+}
+
+TEST(SceneLoaderEnvironment, ConstantColourWithIntensityAndRotation) {
+    Scene s = load_scene(write_scene("[environment]\ncolor = [0.5, 1, 2]\nintensity = 3\nrotation = -45\n"));
+    ASSERT_TRUE(s.environment.has_value());
+    EXPECT_FALSE(s.environment->has_image());
+    expect_near(s.environment->color, {0.5f, 1, 2});
+    EXPECT_FLOAT_EQ(s.environment->intensity, 3);
+    EXPECT_FLOAT_EQ(s.environment->rotation_degrees, -45);
+    Scene d = load_scene(write_scene("[environment]\ncolor = [1, 1, 1]\n"));
+    EXPECT_FLOAT_EQ(d.environment->intensity, 1);
+    EXPECT_FLOAT_EQ(d.environment->rotation_degrees, 0);
+}
+
+TEST(SceneLoaderEnvironment, ImageRelativeToTheSceneFile) {
+    const std::string sub = dir() + "/env-scene";
+    std::filesystem::create_directories(sub + "/maps");
+    Image map(4, 2, Color(0.25f, 0.5f, 2.0f));
+    map.at(3, 1) = {8, 0, 0};
+    write_image(sub + "/maps/sky.exr", map, OutputEncoding::Linear);
+    const std::string path = test::write_file(sub, "scene.toml", "[environment]\nimage = \"maps/sky.exr\"\nintensity = 0.5\n");
+    Scene s = load_scene(path);
+    ASSERT_TRUE(s.environment && s.environment->has_image());
+    EXPECT_EQ(s.environment->image.width, 4);
+    EXPECT_EQ(s.environment->image.at(3, 1).x, 8.0f);  // EXR floats as stored
+    EXPECT_EQ(s.environment->image.at(0, 0).z, 2.0f);
+    EXPECT_FLOAT_EQ(s.environment->intensity, 0.5f);
+    EXPECT_NE(s.environment->image_path.find("maps"), std::string::npos);
+}
+
+TEST(SceneLoaderEnvironment, TheShippedSkyLoads) {
+    Scene s = load_scene(test::source_dir() + "/scenes/environment.toml");
+    ASSERT_TRUE(s.environment && s.environment->has_image());
+    EXPECT_EQ(s.environment->image.width, 512);
+    EXPECT_EQ(s.environment->image.height, 256);
+}
+
+TEST(SceneLoaderErrors, EnvironmentValues) {
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nintensity = -1\n", 3,
+                            "'intensity' in [environment] must be >= 0 (got -1)"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nintensity = nan\n", 3,
+                            "'intensity' in [environment] must be a finite number"));
+    EXPECT_TRUE(scene_fails("[environment]\n\ncolor = [1, -0.5, 1]\n", 3,
+                            "'color' in [environment] components must be >= 0 (got -0.5)"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, inf]\n", 2, "'color' in [environment] must be a finite number"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nrotation = \"east\"\n", 3,
+                            "'rotation' in [environment] must be a number, not a string"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nrotation = nan\n", 3, "must be a finite number"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolour = [1, 1, 1]\n", 2,
+                            "unknown key 'colour' in [environment]; did you mean 'color'?"));
+    EXPECT_TRUE(scene_fails("[output]\nwidth = 8\n\n[environment]\nintensity = 2\n", 4,
+                            "[environment] needs 'color = [r, g, b]' (a constant sky) or 'image = \"FILE\"'"));
+    EXPECT_TRUE(scene_fails("[environment]\nimage = \"sky.hdr\"\ncolor = [1, 1, 1]\n", 3,
+                            "[environment] takes either 'color' or 'image', not both"));
+    EXPECT_TRUE(scene_fails("[environment]\nimage = 3\n", 2, "'image' in [environment] must be a string, not an integer"));
+    EXPECT_TRUE(scene_fails("environment = 1\n", 1, "'environment' must be a table ([environment])"));
+}
+
+TEST(SceneLoaderErrors, EnvironmentImageFiles) {
+    EXPECT_TRUE(scene_fails("[environment]\n\nimage = \"sky.tga\"\n", 3,
+                            "'image' in [environment] must be an .hdr, .exr, .png or .jpg file (got \"sky.tga\")"));
+    EXPECT_TRUE(scene_fails("[environment]\nimage = \"no-such-sky.hdr\"\n", 2,
+                            "cannot open environment image 'no-such-sky.hdr' (looked for "));
+    test::write_file(dir(), "corrupt-sky.hdr", "#?RADIANCE\nnot really\n");
+    EXPECT_TRUE(scene_fails("[environment]\nintensity = 1\nimage = \"corrupt-sky.hdr\"\n", 3,
+                            "cannot read environment image 'corrupt-sky.hdr': cannot read image"));
+    Image negative(2, 2, Color(1, 1, 1));
+    negative.at(1, 1) = {1, -2, 1};
+    write_image(dir() + "/negative-sky.exr", negative, OutputEncoding::Linear);
+    EXPECT_TRUE(scene_fails("[environment]\nimage = \"negative-sky.exr\"\n", 2,
+                            "environment image 'negative-sky.exr' has a negative or non-finite value at pixel (1, 1)"));
 }

@@ -76,4 +76,16 @@ std::string read_bytes(const std::string& path) {
 std::string source_dir() { return SENCA_SOURCE_DIR; }
 std::string bunny_obj() { return std::string(SENCA_BINARY_DIR) + "/assets/bunny.obj"; }
 
+Camera looking_down(float height) {
+    Camera c;
+    c.projection = Projection::Orthographic;
+    c.position = {0, 5, 0};
+    c.look_at = {0, 0, 0};
+    c.up = {0, 0, -1};
+    c.ortho_height = height;
+    c.near = 0.1f;
+    c.far = 100;
+    return c;
+}
+
 }  // namespace senca::test

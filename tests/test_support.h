@@ -4,7 +4,13 @@
 #include <string>
 #include <vector>
 
+#include "scene/camera.h"
+
 namespace senca::test {
+
+// An orthographic camera 5 units above the origin looking straight down (-y), the image's up
+// along -z, showing `height` world units from top to bottom (near 0.1, far 100).
+Camera looking_down(float height);
 
 // A fresh empty folder for this test, removed at exit.
 std::string scratch_dir();

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "scene/primitives.h"
+#include "scene/tangents.h"
 
 namespace senca {
 namespace {
@@ -331,6 +332,29 @@ TEST(VertexNormals, AveragedNormalsConvergeToTheTeapotPatchNormals) {
         }
         previous = mean;
     }
+}
+
+TEST(VertexNormals, CreaseSplitKeepsTexcoordsAndClearsTangents) {
+    // Two triangles folded 90 degrees along a shared edge: crease 30 splits the edge's vertices, and
+    // each copy keeps its texcoord.
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, -1}, {0, 1, 0}};
+    m.indices = {0, 1, 2, 1, 0, 3};
+    m.material_ids = {0, 0};
+    m.texcoords = {{0.1f, 0.2f}, {0.3f, 0.4f}, {0.5f, 0.6f}, {0.7f, 0.8f}};
+    m.tangents.assign(4, Vec4(1, 0, 0, 1));
+    compute_vertex_normals(m, NormalWeighting::Angle, 30);
+    ASSERT_EQ(m.vertex_count(), 6u);
+    EXPECT_TRUE(m.tangents.empty());
+    ASSERT_TRUE(m.has_texcoords());
+    for (size_t v = 4; v < 6; ++v) {
+        size_t original = m.positions[v] == Vec3(0, 0, 0) ? 0 : 1;
+        EXPECT_EQ(m.texcoords[v].x, m.texcoords[original].x);
+        EXPECT_EQ(m.texcoords[v].y, m.texcoords[original].y);
+    }
+    compute_tangents(m);
+    ASSERT_TRUE(m.has_tangents());
+    for (size_t v = 0; v < m.vertex_count(); ++v) EXPECT_NEAR(dot(m.tangents[v].xyz(), m.normals[v]), 0.0f, 1e-6f);
 }
 
 }  // namespace

@@ -70,6 +70,7 @@
 #include "core/image_file.h"
 #include "reference_shaders.h"
 #include "scene/scene_loader.h"
+#include "shading/lighting.h"
 
 namespace senca::reference {
 namespace {
@@ -125,6 +126,10 @@ void check_scene(const Scene& scene, bool glsl) {
                    std::to_string(kMaxShaderLights));
         return;
     }
+    for (const Light& light : scene.lights)
+        if (light.has_penumbra())
+            refuse("inner_cutoff: fixed-function OpenGL's spot has a hard edge (and an exponent); use --glsl, "
+                   "which draws glTF's smooth penumbra");
     if (s.method == ShadingMethod::Phong)
         refuse("method = \"phong\": fixed-function OpenGL lights vertices only; use --glsl for per-pixel lighting");
     if (s.method == ShadingMethod::Flat && s.flat == FlatSource::Centroid)
@@ -300,6 +305,8 @@ void setup_fixed_function(const Scene& scene, const Mat4& projection, const Mat4
     // OpenGL interpolates the vertices' distances (a chord), senca measures every sample's, so
     // it differs slightly inside large triangles, and much in triangles through the eye plane.
     const Fog& fog = scene.fog;
+    if (fog.mode == FogMode::Height)
+        refuse("mode = \"height\" fog: OpenGL's fog has no height falloff; use --glsl, which integrates it per pixel");
     if (fog.mode != FogMode::None) {
         const bool radial = fog.distance == FogDistance::Radial;
         const bool signed_plane = !radial && fog.mode != FogMode::Exp;
@@ -385,7 +392,7 @@ void setup_glsl(const Scene& scene, const Mat4& view_projection, const ShaderPro
     glUniformMatrix4fv(program.at("u_view_projection"), 1, GL_TRUE, &view_projection.m[0][0]);  // row-major
 
     const size_t n = scene.lights.size();
-    std::vector<float> position(4 * n), cos_cutoff(n), exponent(n);
+    std::vector<float> position(4 * n), cos_cutoff(n), exponent(n), penumbra_scale(n), penumbra_offset(n);
     std::vector<Vec3> ambient(n), diffuse(n), specular(n), attenuation(n), direction(n);
     for (size_t i = 0; i < n; ++i) {
         const Light& light = scene.lights[i];
@@ -405,6 +412,10 @@ void setup_glsl(const Scene& scene, const Mat4& view_projection, const ShaderPro
         bool is_spot = light.type == LightType::Spot && light.cutoff_degrees < 180.0f;
         cos_cutoff[i] = is_spot ? std::cos(radians(light.cutoff_degrees)) : -2.0f;
         exponent[i] = light.exponent;
+        // The penumbra's ramp as senca prepares it (scale 0, offset 1: none).
+        const PenumbraRamp ramp = penumbra_ramp(light);
+        penumbra_scale[i] = ramp.scale;
+        penumbra_offset[i] = ramp.offset;
     }
     if (n > 0) {
         GLsizei count = GLsizei(n);
@@ -416,6 +427,8 @@ void setup_glsl(const Scene& scene, const Mat4& view_projection, const ShaderPro
         glUniform3fv(program.at("u_spot_direction"), count, &direction[0].x);
         glUniform1fv(program.at("u_spot_cos_cutoff"), count, cos_cutoff.data());
         glUniform1fv(program.at("u_spot_exponent"), count, exponent.data());
+        glUniform1fv(program.at("u_spot_penumbra_scale"), count, penumbra_scale.data());
+        glUniform1fv(program.at("u_spot_penumbra_offset"), count, penumbra_offset.data());
     }
     program.set("u_light_count", int(n));
     program.set("u_global_ambient", s.global_ambient);
@@ -427,12 +440,18 @@ void setup_glsl(const Scene& scene, const Mat4& view_projection, const ShaderPro
     program.set("u_clamp", s.clamp);
 
     const Fog& fog = scene.fog;
-    int mode = fog.mode == FogMode::Linear ? 1 : fog.mode == FogMode::Exp ? 2 : fog.mode == FogMode::Exp2 ? 3 : 0;
+    int mode = fog.mode == FogMode::Linear ? 1
+               : fog.mode == FogMode::Exp  ? 2
+               : fog.mode == FogMode::Exp2 ? 3
+               : fog.mode == FogMode::Height ? 4
+                                             : 0;
     program.set("u_fog_mode", mode);
     program.set("u_fog_radial", fog.distance == FogDistance::Radial);
     program.set("u_fog_start", fog.start);
     program.set("u_fog_end", fog.end);
     program.set("u_fog_density", fog.density);
+    program.set("u_fog_height", fog.height);
+    program.set("u_fog_falloff", fog.falloff);
     program.set("u_fog_color", fog.color);
     check_gl("the GLSL setup");
 }

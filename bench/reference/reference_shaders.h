@@ -38,6 +38,8 @@ uniform vec3 u_light_attenuation[kMaxLights];  // k_c, k_l, k_q
 uniform vec3 u_spot_direction[kMaxLights];     // unit, the way the light travels
 uniform float u_spot_cos_cutoff[kMaxLights];   // -2: not a spot (OpenGL's cutoff 180)
 uniform float u_spot_exponent[kMaxLights];
+uniform float u_spot_penumbra_scale[kMaxLights];   // glTF's smooth cone: t = clamp(c * scale + offset)
+uniform float u_spot_penumbra_offset[kMaxLights];  // scale 0, offset 1: no penumbra
 
 uniform vec3 u_material_emission;
 uniform vec3 u_material_ambient;
@@ -53,11 +55,13 @@ uniform bool u_two_sided;
 uniform bool u_blinn;          // n.h, else Phong's r.v
 uniform bool u_clamp;
 
-uniform int u_fog_mode;        // 0 none, 1 linear, 2 exp, 3 exp2
+uniform int u_fog_mode;        // 0 none, 1 linear, 2 exp, 3 exp2, 4 height
 uniform bool u_fog_radial;     // true distance to the eye, else |z_eye|
 uniform float u_fog_start;
 uniform float u_fog_end;
 uniform float u_fog_density;
+uniform float u_fog_height;   // height fog: density e^(-falloff (y - height))
+uniform float u_fog_falloff;
 uniform vec3 u_fog_color;
 
 INTERP in vec3 v_position;
@@ -98,6 +102,8 @@ void main() {
         if (u_spot_cos_cutoff[i] >= -1.0) {
             float cos_angle = dot(-l, u_spot_direction[i]);
             spot = cos_angle < u_spot_cos_cutoff[i] ? 0.0 : power(cos_angle, u_spot_exponent[i]);
+            float t = clamp(cos_angle * u_spot_penumbra_scale[i] + u_spot_penumbra_offset[i], 0.0, 1.0);
+            spot *= t * t;
         }
         float scale = att * spot;
         if (scale == 0.0) continue;
@@ -119,9 +125,14 @@ void main() {
             f = (u_fog_end - z) / (u_fog_end - u_fog_start);
         } else if (u_fog_mode == 2) {
             f = exp(-u_fog_density * z);
-        } else {
+        } else if (u_fog_mode == 3) {
             float dz = u_fog_density * z;
             f = exp(-dz * dz);
+        } else {
+            // Height fog (src/shading/fog.h): the optical depth along the ray to the eye.
+            float x = u_fog_falloff * (p.y - u_eye.y);
+            float mean_density = abs(x) < 1e-4 ? 1.0 - 0.5 * x : (1.0 - exp(-x)) / x;
+            f = exp(-u_fog_density * length(d) * exp(-u_fog_falloff * (u_eye.y - u_fog_height)) * mean_density);
         }
         f = clamp(f, 0.0, 1.0);
         color = color * f + u_fog_color * (1.0 - f);

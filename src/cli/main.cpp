@@ -1,6 +1,7 @@
 // The `senca` command: render, compare, info and merge.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -16,11 +17,15 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/progress_bar.h"
+#include "cli/texture_command.h"
 #include "core/error.h"
 #include "core/image_file.h"
 #include "core/text.h"
+#include "core/tone_map.h"
 #include "raster/rasterizer.h"
+#include "scene/key_suggestion.h"
 #include "scene/scene_loader.h"
+#include "trace/accelerator.h"
 #include "trace/path_tracer.h"
 
 namespace senca {
@@ -34,11 +39,18 @@ struct RenderFlags {
     std::string input, output, size, shading, specular;
     int samples = 0, threads = 0, repeat = 1;
     bool quiet = false, passes = false;
-    // `render` only: the backend and the path tracer's settings.
+    std::optional<float> exposure;  // stops, for 8-bit outputs
+    std::string tone_map;           // a name of core/tone_map.h
+    // The backend and the path tracer's settings (`compare --backends` uses the trace ones too).
     std::string backend = "raster";
     int spp = 64, max_depth = 8;
+    bool spp_given = false;  // --spp on the command line (it excludes --time)
     uint32_t seed = 0;
     std::string sample_range;  // "A:B": only samples A..B-1 of every pixel, an EXR part for `merge`
+    double time_budget = 0;    // --time SECONDS: trace passes of samples until the budget is used
+    std::string backends;      // `compare --backends raster,trace`
+    bool backends_given = false;
+    std::string filter = "box";  // the path tracer's pixel filter: box or gaussian
 };
 
 // A half-open range of sample indices [begin, end).
@@ -96,7 +108,7 @@ SampleRange parse_sample_range_flag(const std::string& text, int spp) {
 }
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
-    command.add_option("input", flags.input, "scene file (.toml) or mesh (.obj)")->required();
+    command.add_option("input", flags.input, "scene file (.toml), mesh (.obj) or glTF model (.gltf, .glb)")->required();
     command.add_option("-o,--output", flags.output, "output image: .png, .ppm or .exr")->required();
     command.add_option("--size", flags.size, "image size WxH, e.g. 1920x1080");
     if (with_shading)
@@ -113,6 +125,31 @@ void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) 
             "1|4|16"));
     command.add_option("--threads", flags.threads, "worker threads (0: one per core)")->check(CLI::Range(0, 1024));
     command.add_flag("--quiet", flags.quiet, "no progress bar");
+    command.add_option_function<float>(
+        "--exposure", [&flags](const float& ev) { flags.exposure = ev; },
+        "exposure in stops of 8-bit outputs: x 2^EV before the tone map");
+    command.add_option("--tone-map", flags.tone_map, "tone map of 8-bit outputs: clamp, reinhard, reinhard-white, aces, filmic");
+}
+
+// The path tracer's options, shared by `render --backend trace` and `compare --backends`.
+void add_trace_flags(CLI::App& command, RenderFlags& flags) {
+    command.add_option("--spp", flags.spp, "trace: samples per pixel (default 64)")->check(CLI::Range(1, 1 << 20));
+    command.add_option("--max-depth", flags.max_depth, "trace: most bounces of a path (default 8)")
+        ->check(CLI::Range(0, 1024));
+    command.add_option("--seed", flags.seed, "trace: seed of the random numbers (default 0)");
+    command.add_option("--filter", flags.filter, "trace: pixel filter, box (1 px) or gaussian (sigma 0.5 px)")
+        ->check(CLI::IsMember({"box", "gaussian"}));
+}
+
+// --tone-map NAME: one of core/tone_map.h's operators, else a one-line error with the nearest name.
+ToneMapOperator parse_tone_map(const std::string& name) {
+    if (std::optional<ToneMapOperator> op = tone_map_from_name(name)) return *op;
+    std::string message = "--tone-map: unknown tone map '" + name + "' (use ";
+    const auto names = tone_map_names();
+    for (size_t i = 0; i < names.size(); ++i) message += std::string(i ? ", " : "") + std::string(names[i]);
+    message += ")";
+    if (std::optional<std::string> nearest = nearest_key(name, names)) message += "; did you mean '" + *nearest + "'?";
+    throw InputError(message);
 }
 
 // Applies the command-line overrides to a loaded scene.
@@ -134,6 +171,23 @@ void apply_flags(Scene& scene, const RenderFlags& flags) {
     if (flags.specular == "phong") scene.shading.specular = SpecularModel::Phong;
     if (flags.specular == "blinn") scene.shading.specular = SpecularModel::Blinn;
     if (flags.samples) scene.output.samples = flags.samples;
+    if (flags.exposure) {
+        if (!std::isfinite(*flags.exposure) || std::abs(*flags.exposure) > 64)
+            throw InputError("--exposure: must be in [-64, 64] stops");
+        scene.output.tone_mapping.exposure = *flags.exposure;
+    }
+    if (!flags.tone_map.empty()) scene.output.tone_mapping.op = parse_tone_map(flags.tone_map);
+}
+
+// An image as an 8-bit file shows it: exposure and tone map applied (identity: unchanged).
+// EXR files keep linear radiance.
+Image displayed(const Image& image, const Scene& scene, ImageFormat format) {
+    return format == ImageFormat::Exr ? image : apply_tone_mapping(image, scene.output.tone_mapping);
+}
+
+// Writes a render: tone mapped for PNG and PPM, linear for EXR.
+void write_output(const std::string& path, const Image& image, const Scene& scene, const ImageMetadata& metadata = {}) {
+    write_image(path, displayed(image, scene, image_format_for(path)), scene.output.encoding, metadata);
 }
 
 void print_warnings(const Scene& scene, const RenderFlags& flags) {
@@ -149,8 +203,8 @@ std::string pass_path(const std::string& output, const std::string& pass) {
 
 template <class Renderer>
 void render_frame(const Renderer& rasterizer, const RenderFlags& flags, bool passes, const std::string& label,
-                  RenderOutput& frame) {
-    ProgressBar bar(label, !flags.quiet);
+                  RenderOutput& frame, double total_paths = 0) {
+    ProgressBar bar(label, !flags.quiet, total_paths);
     RenderOptions options;
     options.threads = flags.threads;
     options.passes = passes;
@@ -161,11 +215,77 @@ void render_frame(const Renderer& rasterizer, const RenderFlags& flags, bool pas
         frame = rasterizer.render(options);
 }
 
+// The most samples per pixel --time renders (the --spp limit).
+constexpr int kMaxSpp = 1 << 20;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+struct TimedRender {
+    Image color;      // the mean of samples 0..samples-1 of every pixel
+    int samples = 0;  // per pixel
+    double seconds = 0;
+};
+
+// --time: passes of samples, 1 then as many as the measured rate says fit in the time left,
+// at most doubling the count so far (so the rate is measured again before the bigger passes).
+// Each pass adds its samples to one running sum per pixel with their indices of a full render,
+// so the image equals an --spp render of the count reached bit for bit. The budget runs from
+// `start`; the last pass is predicted to end within it, so the overrun is the error of that
+// prediction, at most about one pass. At least one sample is always rendered.
+TimedRender render_for_time(const trace::PathTracer& tracer, const Scene& scene, const RenderFlags& flags,
+                            Clock::time_point start) {
+    const double budget = flags.time_budget;
+    const double pixels = double(scene.output.width) * scene.output.height;
+    Image sums(scene.output.width, scene.output.height);
+    ProgressBar bar("trace", !flags.quiet);
+    RenderOptions options;
+    options.threads = flags.threads;
+    const Clock::time_point render_start = Clock::now();
+    int done = 0, pass = 1;
+    while (pass > 0) {
+        const int begin = done;
+        options.progress = [&, begin, pass](float f) {
+            bar.update(float(std::min(1.0, seconds_since(start) / budget)), (begin + double(f) * pass) * pixels);
+        };
+        tracer.accumulate(options, begin, begin + pass, sums);
+        done += pass;
+        const double seconds_per_sample = seconds_since(render_start) / done;  // one sample of every pixel
+        const double left = budget - seconds_since(start);
+        const double fit = std::floor(left / seconds_per_sample);
+        pass = int(std::min({double(done), fit, double(kMaxSpp - done)}));
+    }
+    TimedRender result;
+    result.seconds = seconds_since(start);
+    result.samples = done;
+    result.color = std::move(sums);
+    for (Color& c : result.color.pixels) c = c / float(done);  // as PathTracer::render_pixel divides
+    return result;
+}
+
+trace::TraceSettings trace_settings(const RenderFlags& flags) {
+    trace::TraceSettings settings;
+    settings.samples_per_pixel = flags.spp;
+    settings.max_depth = flags.max_depth;
+    settings.seed = flags.seed;
+    settings.filter = flags.filter == "gaussian" ? trace::PixelFilter::Gaussian : trace::PixelFilter::Box;
+    return settings;
+}
+
 int run_render(const RenderFlags& flags) {
+    const Clock::time_point command_start = Clock::now();
     const ImageFormat format = check_output_path(flags.output);  // a bad output name fails before the work
+    const bool trace = flags.backend == "trace";
+    const bool timed = flags.time_budget > 0;
+    if (timed) {
+        if (!trace) throw InputError("--time: renders passes of samples of --backend trace only");
+        if (flags.spp_given)
+            throw InputError("--time and --spp exclude each other: --time renders as many samples as fit in its budget");
+        if (!flags.sample_range.empty()) throw InputError("--time and --sample-range exclude each other");
+        if (flags.repeat > 1) throw InputError("--time and --repeat exclude each other");
+    }
     std::optional<SampleRange> range;
     if (!flags.sample_range.empty()) {
-        if (flags.backend != "trace") throw InputError("--sample-range: splits the samples of --backend trace only");
+        if (!trace) throw InputError("--sample-range: splits the samples of --backend trace only");
         range = parse_sample_range_flag(flags.sample_range, flags.spp);
         if (format != ImageFormat::Exr)
             throw InputError(flags.output, 0,
@@ -175,15 +295,12 @@ int run_render(const RenderFlags& flags) {
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
     print_warnings(scene, flags);
-    const bool trace = flags.backend == "trace";
     if (trace && flags.passes) throw InputError("--passes: the lighting-term images come from --backend raster only");
     std::unique_ptr<Rasterizer> rasterizer;
     std::unique_ptr<trace::PathTracer> tracer;
     if (trace) {
-        trace::TraceSettings settings;
-        settings.samples_per_pixel = flags.spp;
-        settings.max_depth = flags.max_depth;
-        settings.seed = flags.seed;
+        trace::TraceSettings settings = trace_settings(flags);
+        if (timed) settings.samples_per_pixel = kMaxSpp;  // passes pick their ranges from 0..kMaxSpp-1
         if (range) {
             settings.sample_begin = range->begin;
             settings.sample_end = range->end;
@@ -195,23 +312,40 @@ int run_render(const RenderFlags& flags) {
     double load_ms = ms_since(load_start);
 
     RenderOutput frame;
-    std::vector<double> times;
-    for (int i = 0; i < std::max(1, flags.repeat); ++i) {
-        auto start = Clock::now();
-        if (trace)
-            render_frame(*tracer, flags, false, "trace", frame);
-        else
-            render_frame(*rasterizer, flags, flags.passes, "render", frame);
-        times.push_back(ms_since(start));
-    }
-    if (flags.repeat > 1) {
-        std::sort(times.begin(), times.end());
-        size_t n = times.size();
-        double median = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
-        std::fprintf(stderr, "load_ms=%.3f\nrender_ms_median=%.3f\n", load_ms, median);
-    }
-    OutputEncoding encoding = scene.output.encoding;
     ImageMetadata metadata;
+    if (timed) {
+        TimedRender timed_render = render_for_time(*tracer, scene, flags, command_start);
+        frame.color = std::move(timed_render.color);
+        const int n = timed_render.samples;
+        std::fprintf(stderr, "senca: --time %g: %d samples per pixel in %.2f s\n", flags.time_budget, n,
+                     timed_render.seconds);
+        if (format == ImageFormat::Exr) {
+            // The header of an --spp n render's whole part: it merges like one.
+            metadata.ints[kSamplesKey] = n;
+            metadata.strings[kSampleRangeKey] = format_sample_ranges({{0, n}});
+            metadata.ints[kSppKey] = n;
+            metadata.ints[kSeedKey] = static_cast<int>(flags.seed);
+            metadata.ints[kMaxDepthKey] = flags.max_depth;
+        }
+    } else {
+        const double total_paths =
+            trace ? double(scene.output.width) * scene.output.height * (range ? range->count() : flags.spp) : 0.0;
+        std::vector<double> times;
+        for (int i = 0; i < std::max(1, flags.repeat); ++i) {
+            auto start = Clock::now();
+            if (trace)
+                render_frame(*tracer, flags, false, "trace", frame, total_paths);
+            else
+                render_frame(*rasterizer, flags, flags.passes, "render", frame);
+            times.push_back(ms_since(start));
+        }
+        if (flags.repeat > 1) {
+            std::sort(times.begin(), times.end());
+            size_t n = times.size();
+            double median = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+            std::fprintf(stderr, "load_ms=%.3f\nrender_ms_median=%.3f\n", load_ms, median);
+        }
+    }
     if (range) {
         metadata.ints[kSamplesKey] = range->count();
         metadata.strings[kSampleRangeKey] = format_sample_ranges({*range});
@@ -219,40 +353,101 @@ int run_render(const RenderFlags& flags) {
         metadata.ints[kSeedKey] = static_cast<int>(flags.seed);
         metadata.ints[kMaxDepthKey] = flags.max_depth;
     }
-    write_image(flags.output, frame.color, encoding, metadata);
+    write_output(flags.output, frame.color, scene, metadata);
     if (flags.passes) {
-        write_image(pass_path(flags.output, "ambient"), frame.ambient, encoding);
-        write_image(pass_path(flags.output, "diffuse"), frame.diffuse, encoding);
-        write_image(pass_path(flags.output, "specular"), frame.specular, encoding);
-        write_image(pass_path(flags.output, "emission"), frame.emission, encoding);
+        write_output(pass_path(flags.output, "ambient"), frame.ambient, scene);
+        write_output(pass_path(flags.output, "diffuse"), frame.diffuse, scene);
+        write_output(pass_path(flags.output, "specular"), frame.specular, scene);
+        write_output(pass_path(flags.output, "emission"), frame.emission, scene);
     }
     return 0;
 }
 
+// A labelled panel of a comparison sheet.
+struct Panel {
+    Image image;
+    std::string label;
+};
+
+// The panels (each w x h) side by side, left to right, each labelled in its top-left corner.
+Image side_by_side(std::vector<Panel>& panels, int w, int h) {
+    Image sheet(int(panels.size()) * w, h);
+    for (size_t i = 0; i < panels.size(); ++i) {
+        Image& panel = panels[i].image;
+        draw_label(panel, std::max(4, h / 40), std::max(4, h / 40), panels[i].label, std::max(12.0f, h / 18.0f), {1, 1, 1});
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) sheet.at(int(i) * w + x, y) = panel.at(x, y);
+    }
+    return sheet;
+}
+
+// --backends raster,trace: the backends in the order given, at least one, none twice.
+std::vector<std::string> parse_backends(const std::string& list) {
+    std::vector<std::string> backends;
+    size_t start = 0;
+    while (true) {
+        const size_t comma = list.find(',', start);
+        const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (name != "raster" && name != "trace")
+            throw InputError("--backends: expected a comma-separated list of raster and trace, e.g. raster,trace, got '" +
+                             list + "'");
+        if (std::find(backends.begin(), backends.end(), name) != backends.end())
+            throw InputError("--backends: " + name + " is listed twice in '" + list + "'");
+        backends.push_back(name);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return backends;
+}
+
+const char* method_name(ShadingMethod method) {
+    switch (method) {
+        case ShadingMethod::Flat: return "flat";
+        case ShadingMethod::Gouraud: return "Gouraud";
+        case ShadingMethod::Phong: return "Phong";
+    }
+    return "?";
+}
+
 int run_compare(const RenderFlags& flags) {
-    check_output_path(flags.output);
+    const ImageFormat format = check_output_path(flags.output);
+    const std::vector<std::string> backends =
+        flags.backends_given ? parse_backends(flags.backends) : std::vector<std::string>{};
     Scene scene = load_scene(flags.input);
     apply_flags(scene, flags);
     print_warnings(scene, flags);
     const int w = scene.output.width, h = scene.output.height;
-    if (double(w) * 3 > 16384) throw InputError("--size: three panels of width " + std::to_string(w) + " are too wide");
-    struct Panel {
-        ShadingMethod method;
-        const char* label;
-    };
-    const Panel panels[3] = {{ShadingMethod::Flat, "flat"}, {ShadingMethod::Gouraud, "Gouraud"}, {ShadingMethod::Phong, "Phong"}};
-    Image sheet(3 * w, h);
-    for (int i = 0; i < 3; ++i) {
-        scene.shading.method = panels[i].method;
-        Rasterizer rasterizer(scene);
-        RenderOutput frame;
-        render_frame(rasterizer, flags, false, panels[i].label, frame);
-        Image& panel = frame.color;
-        draw_label(panel, std::max(4, h / 40), std::max(4, h / 40), panels[i].label, std::max(12.0f, h / 18.0f), {1, 1, 1});
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) sheet.at(i * w + x, y) = panel.at(x, y);
+    const int count = backends.empty() ? 3 : int(backends.size());
+    if (double(w) * count > 16384)
+        throw InputError("--size: " + std::to_string(count) + " panels of width " + std::to_string(w) + " are too wide");
+    std::vector<Panel> panels;
+    if (backends.empty()) {
+        // The surface rendering methods: flat | Gouraud | Phong.
+        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+            scene.shading.method = method;
+            Rasterizer rasterizer(scene);
+            RenderOutput frame;
+            render_frame(rasterizer, flags, false, method_name(method), frame);
+            panels.push_back({displayed(frame.color, scene, format), method_name(method)});
+        }
+    } else {
+        // The backends: raster with the scene's method, trace with the trace flags.
+        for (const std::string& backend : backends) {
+            RenderOutput frame;
+            std::string label;
+            if (backend == "raster") {
+                Rasterizer rasterizer(scene);
+                render_frame(rasterizer, flags, false, "raster", frame);
+                label = std::string("raster, ") + method_name(scene.shading.method);
+            } else {
+                trace::PathTracer tracer(scene, trace_settings(flags));
+                render_frame(tracer, flags, false, "trace", frame, double(w) * h * flags.spp);
+                label = "trace, " + std::to_string(flags.spp) + " spp";
+            }
+            panels.push_back({displayed(frame.color, scene, format), label});
+        }
     }
-    write_image(flags.output, sheet, scene.output.encoding);
+    write_image(flags.output, side_by_side(panels, w, h), scene.output.encoding);
     return 0;
 }
 
@@ -422,29 +617,36 @@ int run(int argc, char** argv) {
         ->check(CLI::Range(1, 100000));
     render->add_option("--backend", render_flags.backend, "raster (scan conversion, the classic model) or trace (path tracing)")
         ->check(CLI::IsMember({"raster", "trace"}));
-    render->add_option("--spp", render_flags.spp, "trace: samples per pixel (default 64)")->check(CLI::Range(1, 1 << 20));
-    render->add_option("--max-depth", render_flags.max_depth, "trace: most bounces of a path (default 8)")
-        ->check(CLI::Range(0, 1024));
-    render->add_option("--seed", render_flags.seed, "trace: seed of the random numbers (default 0)");
+    add_trace_flags(*render, render_flags);
     render->add_option("--sample-range", render_flags.sample_range,
                        "trace: render only samples A..B-1 of every pixel (A:B), an .exr part for senca merge");
+    render->add_option("--time", render_flags.time_budget,
+                       "trace: render passes of samples for SECONDS (instead of --spp), report the spp reached")
+        ->check(CLI::Range(1e-3, 1e7));
 
     RenderFlags compare_flags;
-    CLI::App* compare = app.add_subcommand("compare", "flat | Gouraud | Phong side by side, labelled");
+    CLI::App* compare = app.add_subcommand(
+        "compare", "flat | Gouraud | Phong side by side, labelled; or the backends (--backends raster,trace)");
     add_common_flags(*compare, compare_flags, false);
+    compare->add_option("--backends", compare_flags.backends,
+                        "the same scene by each backend side by side: raster (the scene's method), trace (the trace flags)");
+    add_trace_flags(*compare, compare_flags);
 
     std::string info_input;
     CLI::App* info = app.add_subcommand("info", "triangles, vertices, materials, lights and bounds of a scene");
-    info->add_option("input", info_input, "scene file (.toml) or mesh (.obj)")->required();
+    info->add_option("input", info_input, "scene file (.toml), mesh (.obj) or glTF model (.gltf, .glb)")->required();
 
     MergeFlags merge_flags;
     CLI::App* merge = app.add_subcommand("merge", "the sample-count-weighted mean of --sample-range parts (.exr)");
     merge->add_option("parts", merge_flags.parts, "parts rendered with --sample-range (.exr)")->required();
     merge->add_option("-o,--output", merge_flags.output, "output image: .exr")->required();
 
+    TextureCommandFlags texture_flags;
+    CLI::App* texture = add_texture_command(app, texture_flags);
+
     if (argc > 1 && argv[1][0] != '-') {
         std::string command = argv[1];
-        if (command != "render" && command != "compare" && command != "info" && command != "merge") {
+        if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture") {
             std::fprintf(stderr, "senca: unknown command '%s' (use render, compare, info or merge; see senca --help)\n",
                          command.c_str());
             return 2;
@@ -465,9 +667,12 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "senca: %s\n", e.what());
         return 2;
     }
+    render_flags.spp_given = render->get_option("--spp")->count() > 0;
+    compare_flags.backends_given = compare->get_option("--backends")->count() > 0;
     if (*render) return run_render(render_flags);
     if (*compare) return run_compare(compare_flags);
     if (*merge) return run_merge(merge_flags);
+    if (*texture) return run_texture_command(texture_flags);
     return run_info(info_input);
 }
 

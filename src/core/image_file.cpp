@@ -72,7 +72,16 @@ void write_exr(const std::string& path, const Image& image, const ImageMetadata&
     }
 }
 
-Image read_exr(const std::string& path, ImageMetadata* metadata) {
+// Rejects sizes no real image has before anything is allocated for them.
+void check_read_size(const std::string& path, long long w, long long h) {
+    if (w <= 0 || h <= 0 || w > kMaxReadSide || h > kMaxReadSide || w * h > kMaxReadPixels)
+        throw InputError(path, 0, "cannot read image: its size " + std::to_string(w) + "x" + std::to_string(h) +
+                                      " is out of range (at most " + std::to_string(kMaxReadSide) + " on a side and " +
+                                      std::to_string(kMaxReadPixels) + " pixels)");
+}
+
+// An EXR's R, G, B (and with alpha, A; 1 where absent) channels as floats.
+Image read_exr(const std::string& path, ImageMetadata* metadata, std::vector<float>* alpha) {
     try {
         Imf::InputFile file(path.c_str());
         if (metadata) {
@@ -85,21 +94,78 @@ Image read_exr(const std::string& path, ImageMetadata* metadata) {
             }
         }
         Imath::Box2i window = file.header().dataWindow();
-        int w = window.max.x - window.min.x + 1, h = window.max.y - window.min.y + 1;
-        Image image(w, h);
+        long long w = (long long)window.max.x - window.min.x + 1, h = (long long)window.max.y - window.min.y + 1;
+        check_read_size(path, w, h);
+        Image image{int(w), int(h)};
         Imf::FrameBuffer frame;
-        char* base = reinterpret_cast<char*>(image.pixels.data()) -
-                     (size_t(window.min.x) + size_t(window.min.y) * size_t(w)) * sizeof(Color);
+        // The slices address pixel (x, y) of the data window as base + x * xStride + y * yStride.
+        const size_t origin = size_t(window.min.x) + size_t(window.min.y) * size_t(w);
+        char* base = reinterpret_cast<char*>(image.pixels.data()) - origin * sizeof(Color);
         const char* names[3] = {"R", "G", "B"};
         for (int c = 0; c < 3; ++c)
             frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Color),
                                               sizeof(Color) * size_t(w)));
+        if (alpha) {
+            alpha->assign(image.pixels.size(), 1.0f);
+            char* alpha_base = reinterpret_cast<char*>(alpha->data()) - origin * sizeof(float);
+            frame.insert("A", Imf::Slice(Imf::FLOAT, alpha_base, sizeof(float), sizeof(float) * size_t(w), 1, 1, 1.0));
+        }
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);
         return image;
+    } catch (const InputError&) {
+        throw;
     } catch (const std::exception& e) {
         throw InputError(path, 0, std::string("cannot read EXR file: ") + e.what());
     }
+}
+
+// The formats read_image reads, by extension.
+enum class ReadFormat { EightBit, Ppm, Hdr, Exr };
+
+ReadFormat read_format_for(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") return ReadFormat::EightBit;
+    if (ext == ".ppm") return ReadFormat::Ppm;
+    if (ext == ".hdr") return ReadFormat::Hdr;
+    if (ext == ".exr") return ReadFormat::Exr;
+    throw InputError(path, 0, "cannot read image: unknown image format '" + ext +
+                                  "' (readable: .png, .jpg, .jpeg, .ppm, .hdr, .exr)");
+}
+
+// PNG and JPEG (8 or 16 bits per channel) and Radiance HDR through stb_image, RGB plus alpha.
+Image read_with_stb(const std::string& path, ReadFormat format, OutputEncoding encoding, std::vector<float>* alpha) {
+    int w = 0, h = 0, channels = 0;
+    if (!stbi_info(path.c_str(), &w, &h, &channels))
+        throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    check_read_size(path, w, h);
+    const bool hdr = stbi_is_hdr(path.c_str());
+    // stb would convert either way, through a gamma of 2.2: the extension must say what the data is.
+    if (format == ReadFormat::Hdr && !hdr) throw InputError(path, 0, "cannot read image: not a Radiance HDR (RGBE) file");
+    if (format != ReadFormat::Hdr && hdr)
+        throw InputError(path, 0, "cannot read image: a Radiance HDR file needs the .hdr extension");
+    Image image(w, h);
+    if (alpha) alpha->assign(image.pixels.size(), 1.0f);
+    const size_t n = image.pixels.size();
+    auto store = [&](auto* data, float divisor, bool decode) {
+        if (!data) throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+        for (size_t i = 0; i < n; ++i) {
+            for (int c = 0; c < 3; ++c) {
+                const float v = float(data[4 * i + c]) / divisor;  // k / 255 exactly, as PNG defines
+                image.pixels[i][c] = decode && encoding == OutputEncoding::Srgb ? srgb_to_linear(v) : v;
+            }
+            // Alpha is coverage, never gamma-encoded.
+            if (alpha) (*alpha)[i] = float(data[4 * i + 3]) / divisor;
+        }
+        stbi_image_free(data);
+    };
+    if (hdr)
+        store(stbi_loadf(path.c_str(), &w, &h, &channels, 4), 1.0f, false);
+    else if (stbi_is_16_bit(path.c_str()))
+        store(stbi_load_16(path.c_str(), &w, &h, &channels, 4), 65535.0f, true);
+    else
+        store(stbi_load(path.c_str(), &w, &h, &channels, 4), 255.0f, true);
+    return image;
 }
 
 }  // namespace
@@ -154,8 +220,9 @@ Image read_ppm(const std::string& path, OutputEncoding encoding) {
     std::string magic;
     long long w = 0, h = 0, maxval = 0;
     in >> magic >> w >> h >> maxval;
-    if (!in || magic != "P6" || w <= 0 || h <= 0 || maxval != 255 || w * h > (1ll << 28))
+    if (!in || magic != "P6" || w <= 0 || h <= 0 || maxval != 255)
         throw InputError(path, 0, "cannot read image: not a binary 8-bit PPM file (expected 'P6 WIDTH HEIGHT 255')");
+    check_read_size(path, w, h);
     in.get();  // the single white-space character before the pixels
     std::vector<uint8_t> bytes(size_t(w * h * 3));
     in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
@@ -173,20 +240,24 @@ Image read_ppm(const std::string& path, OutputEncoding encoding) {
 
 Image read_image(const std::string& path, OutputEncoding encoding, ImageMetadata* metadata) {
     if (metadata) *metadata = {};
-    ImageFormat format = image_format_for(path);
-    if (format == ImageFormat::Exr) return read_exr(path, metadata);
-    if (format == ImageFormat::Ppm) return read_ppm(path, encoding);
-    int w = 0, h = 0, channels = 0;
-    uint8_t* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
-    if (!data) throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
-    Image image(w, h);
-    for (size_t i = 0; i < image.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) {
-            float v = data[3 * i + c] / 255.0f;
-            image.pixels[i][c] = encoding == OutputEncoding::Srgb ? srgb_to_linear(v) : v;
-        }
-    stbi_image_free(data);
-    return image;
+    const ReadFormat format = read_format_for(path);
+    if (format == ReadFormat::Exr) return read_exr(path, metadata, nullptr);
+    if (format == ReadFormat::Ppm) return read_ppm(path, encoding);
+    return read_with_stb(path, format, encoding, nullptr);
+}
+
+ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding encoding) {
+    const ReadFormat format = read_format_for(path);
+    ImageWithAlpha result;
+    if (format == ReadFormat::Exr) {
+        result.color = read_exr(path, nullptr, &result.alpha);
+    } else if (format == ReadFormat::Ppm) {
+        result.color = read_ppm(path, encoding);
+        result.alpha.assign(result.color.pixels.size(), 1.0f);
+    } else {
+        result.color = read_with_stb(path, format, encoding, &result.alpha);
+    }
+    return result;
 }
 
 }  // namespace senca

@@ -1,8 +1,10 @@
-// Image files: PNG (8-bit), PPM (binary P6, 8-bit) and EXR (32-bit float, linear), written atomically.
+// Image files: PNG (8-bit), PPM (binary P6, 8-bit) and EXR (32-bit float, linear), written atomically;
+// read also JPEG and Radiance HDR (environment maps, textures).
 #pragma once
 
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/image.h"
 
@@ -31,9 +33,25 @@ struct ImageMetadata {
 void write_image(const std::string& path, const Image& image, OutputEncoding encoding,
                  const ImageMetadata& metadata = {});
 
-// Reads an 8-bit PNG or PPM (decoded with the given encoding back to linear) or an EXR.
-// With metadata, an EXR's int and string header attributes are stored there (a PNG or PPM
-// leaves it empty). For tests and tools; InputError on failure.
+// Reads an image by its extension (any case): 8-bit PNG, JPEG (.jpg, .jpeg) or binary PPM,
+// decoded with the given encoding back to linear; Radiance RGBE (.hdr) and EXR as the floats
+// they store (the encoding does not apply). With metadata, an EXR's int and string header
+// attributes are stored there (other formats leave it empty). InputError naming the file on
+// failure: a missing, corrupt or unknown kind of file, or one over kMaxReadPixels pixels.
 Image read_image(const std::string& path, OutputEncoding encoding, ImageMetadata* metadata = nullptr);
+
+// An image with its alpha (coverage) channel, e.g. a texture for an OBJ's map_d.
+struct ImageWithAlpha {
+    Image color;
+    std::vector<float> alpha;  // one per pixel, row-major like color; 1 where the file has no alpha
+};
+// As read_image, keeping the alpha channel: 8-bit alpha is linear (k / 255) whatever the
+// colour encoding, as in PNG; an EXR's "A" channel as stored.
+ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding encoding);
+
+// The largest image read_image accepts: 2^27 pixels (e.g. 16384 x 8192, 1.5 GiB as floats),
+// and at most 65536 on a side, so a corrupt or hostile header cannot ask for absurd memory.
+constexpr long long kMaxReadPixels = 1ll << 27;
+constexpr long long kMaxReadSide = 65536;
 
 }  // namespace senca

@@ -16,6 +16,9 @@ inline float clamp01(float x) { return std::clamp(x, 0.0f, 1.0f); }
 struct Vec2 {
     float x = 0, y = 0;
 };
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(Vec2 a, float s) { return {a.x * s, a.y * s}; }
 
 struct Vec3 {
     float x = 0, y = 0, z = 0;

@@ -13,6 +13,7 @@
 #include "raster/clip.h"
 #include "raster/edge_functions.h"
 #include "raster/sample_pattern.h"
+#include "raster/small_triangle.h"
 #include "shading/fog.h"
 #include "shading/lighting.h"
 
@@ -37,7 +38,10 @@ constexpr size_t kMaxTriangles = (size_t(1) << (32 - kLocalBits)) * kChunkTriang
 constexpr float kGuardBandPixels = 8192.0f;
 
 // Outcode bits: outside one of the six view-volume planes.
-enum : uint8_t { kLeft = 1, kRight = 2, kBottom = 4, kTop = 8, kNear = 16, kFar = 32 };
+enum : uint8_t { kLeft = 1, kRight = 2, kBottom = 4, kTop = 8, kNear = 16, kFar = 32, kOutsidePlanes = 63 };
+// With the outcode, one more bit: outside near, far or the guard band, so the vertex has no
+// screen position and its triangles go through clipping.
+constexpr uint8_t kNeedsClip = 64;
 
 // A vertex projected to the screen: valid only when its clip position needed no clipping.
 struct ScreenVertex {
@@ -46,36 +50,55 @@ struct ScreenVertex {
     float inv_w;   // 1 / w_clip, for perspective-correct interpolation
 };
 
-// Everything the raster and shade stages need of one triangle on screen.
-struct TriangleSetup {
-    int32_t x[3], y[3];
-    float z[3];
-    float inv_w[3];
-    float inv_area;  // 1 / (twice the signed area), area in (1/256 pixel)^2
-    uint32_t source;  // the mesh triangle it came from
-    int32_t clipped;  // index into the chunk's barycentric table, or -1 when not clipped
-    bool swapped;     // vertices 1 and 2 were exchanged to make the area positive
-    bool front;       // counter-clockwise in normalised device coordinates (OpenGL's GL_CCW)
-    int32_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
-    int32_t tile;                // the one tile it lies in, or -1 when it spans several
+// What the raster stage reads of a triangle on screen: written once in setup, read once per
+// tile it touches, so kept to 48 bytes (the shade stage's part is separate, ShadeTriangle).
+struct RasterTriangle {
+    int32_t x[3], y[3];          // 1/256 pixel, y down, positive area
+    float z0, dz1, dz2;          // window depth: z0 + E_1 dz1 + E_2 dz2 at a sample
+    int16_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
+    uint32_t tag;                // its index in the chunk (its ShadeTriangle's), and kSmall
+    // Vertices within kSmallTriangleExtent: it may take the block path.
+    static constexpr uint32_t kSmall = 1u << 31;
 };
+static_assert(sizeof(RasterTriangle) == 48);
 
-// The triangles that one chunk of the mesh produced, sorted by tile.
+// What the shade stage reads of a triangle, once per visible sample.
+struct ShadeTriangle {
+    float inv_area;   // 1 / (twice the signed area), area in (1/256 pixel)^2
+    float inv_w[3];   // 1 / w_clip, for perspective-correct interpolation
+    uint32_t source;  // the mesh triangle it came from, and the flags below
+    int32_t clipped;  // index into the chunk's barycentric table, or -1 when not clipped
+    static constexpr uint32_t kSwapped = 1u << 31;  // vertices 1 and 2 were exchanged for positive area
+    static constexpr uint32_t kFront = 1u << 30;    // counter-clockwise in NDC (OpenGL's GL_CCW)
+    static constexpr uint32_t kSourceMask = kFront - 1;
+};
+static_assert(kMaxTriangles <= ShadeTriangle::kSourceMask);
+
+// The triangles that one chunk of the mesh produced, sorted by tile. The arrays keep their
+// size between frames (count says how many entries are this frame's), so setup writes each
+// record once instead of value-initialising it first.
 struct Chunk {
-    std::vector<TriangleSetup> setups;
+    uint32_t count = 0;
+    std::vector<RasterTriangle> raster;
+    std::vector<ShadeTriangle> shade;
+    std::vector<int32_t> tile;                      // the one tile a triangle lies in, or -1
     std::vector<std::array<Vec3, 3>> clipped_bary;  // source barycentrics of clipped vertices
-    std::vector<uint32_t> tile_offsets;             // tile t's setups are tile_items[off[t]..off[t+1])
-    std::vector<uint32_t> tile_items;
+    // The raster records again in tile order (one copy per tile a triangle touches), so
+    // each tile reads its triangles as one stream: tile t's are binned[off[t]..off[t+1]).
+    std::vector<uint32_t> tile_offsets;
+    std::vector<RasterTriangle> binned;
 };
 
 // A tile's visibility buffer: per sample the nearest triangle so far, its depth, and its
-// screen-space barycentric weights there (of vertices 1 and 2), kept for the shade stage.
+// edge values there (the screen-space barycentrics of vertices 1 and 2 times the area), kept
+// for the shade stage.
 struct TileBuffers {
     std::vector<float> depth;
     std::vector<uint32_t> triangle;
-    std::vector<float> b1, b2;
+    std::vector<float> w1, w2;  // the edge values E_1, E_2 (times 1/area: barycentrics)
     // The shade stage's per-sample values, and the list of visible samples in tile order.
-    std::vector<uint32_t> visible;
+    std::vector<uint32_t> visible;  // the first visible_count entries are this tile's
+    size_t visible_count = 0;
     std::vector<Vec3> position, normal;
     std::vector<uint32_t> material;
     std::vector<Color> color;
@@ -91,8 +114,7 @@ struct TileBuffers {
 struct Rasterizer::Workspace {
     std::vector<Vec4> clip;
     std::vector<ScreenVertex> screen;
-    std::vector<uint8_t> outcode;
-    std::vector<uint8_t> needs_clip;  // outside near, far or the guard band
+    std::vector<uint8_t> outcode;  // and kNeedsClip
     // Gouraud: the lit (and in classic mode clamped) colour of each vertex, front and back.
     std::vector<Color> vertex_color[2];
     std::vector<LightingTerms> vertex_terms[2];
@@ -182,6 +204,8 @@ public:
           width_(scene_.output.width),
           height_(scene_.output.height),
           pattern_(sample_pattern(scene_.output.samples)),
+          block_layout_(pattern_),
+          small_path_(options.block_path),
           samples_(pattern_.count),
           shading_(scene_.shading),
           method_(shading_.method),
@@ -210,7 +234,6 @@ public:
         ws_.clip.resize(vertex_count_);
         ws_.screen.resize(vertex_count_);
         ws_.outcode.resize(vertex_count_);
-        ws_.needs_clip.resize(vertex_count_);
         if (method_ == ShadingMethod::Gouraud)
             for (int side = 0; side < sides_; ++side) {
                 ws_.vertex_color[side].resize(vertex_count_);
@@ -252,7 +275,7 @@ public:
                 for (size_t c = r.begin(); c != r.end(); ++c) set_up_chunk(c);
             });
             stats.setup_ms = ms_since(start);
-            for (const Chunk& chunk : ws_.chunks) stats.screen_triangles += chunk.setups.size();
+            for (const Chunk& chunk : ws_.chunks) stats.screen_triangles += chunk.count;
 
             start = Clock::now();
             std::atomic<int> tiles_done{0};
@@ -295,10 +318,10 @@ private:
             if (c.y > c.w) code |= kTop;
             if (c.z < -c.w) code |= kNear;
             if (c.z > c.w) code |= kFar;
-            ws_.outcode[v] = code;
             bool outside_band = std::fabs(c.x) > guard_x_ * c.w || std::fabs(c.y) > guard_y_ * c.w;
-            ws_.needs_clip[v] = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
-            if (!ws_.needs_clip[v]) ws_.screen[v] = project(c);
+            bool needs_clip = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
+            ws_.outcode[v] = code | (needs_clip ? kNeedsClip : 0);
+            if (!needs_clip) ws_.screen[v] = project(c);
         }
         if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end);
     }
@@ -312,6 +335,7 @@ private:
         bool one_material = v_end - v_begin == size_t(kLanes);
         for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
             one_material = vertex_material[v] == vertex_material[v_begin];
+        one_material = one_material && vertex_material[v_begin] != kNoTriangle;
         if (one_material) {
             Vec3Of<FloatLanes> p, n;
             for (int i = 0; i < kLanes; ++i) {
@@ -331,6 +355,7 @@ private:
             return;
         }
         for (size_t v = v_begin; v < v_end; ++v) {
+            if (vertex_material[v] == kNoTriangle) continue;  // in no triangle: never drawn, no material
             const Material& material = scene_.materials[vertex_material[v]];
             for (int side = 0; side < sides_; ++side) {
                 LightingTerms terms = lighting_.evaluate(positions[v], side == 0 ? normals[v] : -normals[v], material);
@@ -344,99 +369,128 @@ private:
 
     void set_up_chunk(size_t c) {
         Chunk& chunk = ws_.chunks[c];
-        chunk.setups.clear();
-        chunk.setups.reserve(kChunkTriangles);  // most triangles make one setup; no regrowth
+        chunk.count = 0;
         chunk.clipped_bary.clear();
         tile_counts_.assign(size_t(tile_count_) + 1, 0);
         const size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count_, t_begin + kChunkTriangles);
+        // Room for every triangle of the chunk unclipped; clipping makes more, so it grows there.
+        reserve_setups(chunk, t_end - t_begin);
         const ClipPlane planes[kMaxClipPlanes] = {{0, 0, 1, 1},  {0, 0, -1, 1},  {1, 0, 0, guard_x_},
                                                   {-1, 0, 0, guard_x_}, {0, 1, 0, guard_y_}, {0, -1, 0, guard_y_}};
+        // The frame's constants as locals: the compiler then keeps them in registers instead of
+        // reloading them after every store of a record (which might alias a member).
+        const EmitContext context{sample_offset_min_.x, sample_offset_min_.y, sample_offset_max_.x, sample_offset_max_.y,
+                                  width_ - 1, height_ - 1, tiles_x_, shading_.cull, tile_counts_.data()};
+        const uint32_t* const indices = r_.indices_.data();
+        const uint8_t* const outcode = ws_.outcode.data();
+        const ScreenVertex* const screen = ws_.screen.data();
         for (size_t t = t_begin; t < t_end; ++t) {
-            const uint32_t* tri = &r_.indices_[3 * t];
-            if (ws_.outcode[tri[0]] & ws_.outcode[tri[1]] & ws_.outcode[tri[2]]) continue;  // all outside one plane
+            const uint32_t* tri = &indices[3 * t];
+            const uint8_t c0 = outcode[tri[0]], c1 = outcode[tri[1]], c2 = outcode[tri[2]];
+            if (c0 & c1 & c2 & kOutsidePlanes) continue;  // all outside one plane
             bool flat_done = false;
-            if (!(ws_.needs_clip[tri[0]] | ws_.needs_clip[tri[1]] | ws_.needs_clip[tri[2]])) {
-                emit(chunk, t, ws_.screen[tri[0]], ws_.screen[tri[1]], ws_.screen[tri[2]], nullptr, flat_done);
+            if (!((c0 | c1 | c2) & kNeedsClip)) {
+                emit(context, chunk, t, screen[tri[0]], screen[tri[1]], screen[tri[2]], nullptr, flat_done);
                 continue;
             }
             ClipVertex polygon[kMaxClipVertices];
             const Vec4 &a = ws_.clip[tri[0]], &b = ws_.clip[tri[1]], &d = ws_.clip[tri[2]];
             int n = clip_triangle(a, b, d, planes, kMaxClipPlanes, polygon);
             if (n < 3) continue;
+            reserve_setups(chunk, chunk.count + size_t(n - 2) + (t_end - t - 1));
             ScreenVertex projected[kMaxClipVertices];
             for (int k = 0; k < n; ++k) projected[k] = project(polygon[k].position);
             if (!perspective_correct_) screen_linear_weights(a, b, d, polygon, n);
             for (int k = 1; k + 1 < n; ++k) {
                 Vec3 bary[3] = {polygon[0].source_bary, polygon[k].source_bary, polygon[k + 1].source_bary};
-                emit(chunk, t, projected[0], projected[k], projected[k + 1], bary, flat_done);
+                emit(context, chunk, t, projected[0], projected[k], projected[k + 1], bary, flat_done);
             }
         }
 
-        // Counting sort of the setups by tile, keeping submission order within a tile.
-        chunk.tile_offsets.assign(size_t(tile_count_) + 1, 0);
+        // Counting sort of the triangles by tile, keeping submission order within a tile.
+        chunk.tile_offsets.resize(size_t(tile_count_) + 1);
+        chunk.tile_offsets[0] = 0;
         for (int i = 0; i < tile_count_; ++i) chunk.tile_offsets[i + 1] = chunk.tile_offsets[i] + tile_counts_[i];
-        chunk.tile_items.resize(chunk.tile_offsets[tile_count_]);
+        // Grown only (its size is not this frame's count), so entries are not value-initialised.
+        if (chunk.binned.size() < chunk.tile_offsets[tile_count_]) chunk.binned.resize(chunk.tile_offsets[tile_count_]);
         std::vector<uint32_t>& cursor = tile_counts_;
         std::copy(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1, cursor.begin());
-        for (uint32_t i = 0; i < chunk.setups.size(); ++i) {
-            const TriangleSetup& s = chunk.setups[i];
-            if (s.tile >= 0) {
-                chunk.tile_items[cursor[s.tile]++] = i;
+        RasterTriangle* binned = chunk.binned.data();
+        const RasterTriangle* raster = chunk.raster.data();
+        const int32_t* tile_of = chunk.tile.data();
+        for (uint32_t i = 0; i < chunk.count; ++i) {
+            if (tile_of[i] >= 0) {
+                binned[cursor[tile_of[i]]++] = raster[i];
                 continue;
             }
+            const RasterTriangle& s = raster[i];
             for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
-                for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx)
-                    chunk.tile_items[cursor[ty * tiles_x_ + tx]++] = i;
+                for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx) binned[cursor[ty * tiles_x_ + tx]++] = s;
         }
     }
 
+    // Makes room for at least n triangles in the chunk (sizes only grow, so a later frame
+    // allocates nothing).
+    static void reserve_setups(Chunk& chunk, size_t n) {
+        if (chunk.raster.size() >= n) return;
+        n = std::max(n, chunk.raster.size() * 3 / 2);
+        chunk.raster.resize(n);
+        chunk.shade.resize(n);
+        chunk.tile.resize(n);
+    }
+
+    struct EmitContext {
+        int32_t offset_min_x, offset_min_y, offset_max_x, offset_max_y;  // the sample points' extent in a pixel
+        int last_x, last_y;  // the viewport's last pixel
+        int tiles_x;
+        Culling cull;
+        uint32_t* tile_counts;
+    };
+
     // Emits one screen triangle of mesh triangle t; bary is null for an unclipped triangle.
     // Inlined: it runs once per triangle, and most calls have no clipped weights.
-    __attribute__((always_inline)) void emit(Chunk& chunk, size_t t, const ScreenVertex& a, ScreenVertex b,
-                                             ScreenVertex d, const Vec3* bary, bool& flat_done) {
+    __attribute__((always_inline)) void emit(const EmitContext& context, Chunk& chunk, size_t t, const ScreenVertex& a,
+                                             ScreenVertex b, ScreenVertex d, const Vec3* bary, bool& flat_done) {
         const int32_t xs[3] = {a.x, b.x, d.x}, ys[3] = {a.y, b.y, d.y};
         int64_t area = signed_area(xs, ys);
         if (area == 0) return;  // degenerate on screen: covers no sample
         bool front = area < 0;  // counter-clockwise with y up is clockwise with y down
-        if (shading_.cull == Culling::Back && !front) return;
-        if (shading_.cull == Culling::Front && front) return;
+        if (context.cull == Culling::Back && !front) return;
+        if (context.cull == Culling::Front && front) return;
         bool swapped = false;
         if (area < 0) {
             std::swap(b, d);
             area = -area;
             swapped = true;
         }
-        TriangleSetup& s = chunk.setups.emplace_back();  // built in place; dropped if it covers nothing
-        const ScreenVertex* v[3] = {&a, &b, &d};
-        int32_t min_x = INT32_MAX, min_y = INT32_MAX, max_x = INT32_MIN, max_y = INT32_MIN;
-        for (int k = 0; k < 3; ++k) {
-            s.x[k] = v[k]->x;
-            s.y[k] = v[k]->y;
-            s.z[k] = v[k]->z;
-            s.inv_w[k] = v[k]->inv_w;
-            min_x = std::min(min_x, s.x[k]);
-            max_x = std::max(max_x, s.x[k]);
-            min_y = std::min(min_y, s.y[k]);
-            max_y = std::max(max_y, s.y[k]);
-        }
+        const int32_t min_x = std::min({a.x, b.x, d.x}), max_x = std::max({a.x, b.x, d.x});
+        const int32_t min_y = std::min({a.y, b.y, d.y}), max_y = std::max({a.y, b.y, d.y});
         // Pixels with a sample point inside the bounding box: px*256 + offset in
         // [min_x, max_x] (arithmetic shift = floor). A sliver between sample points
         // covers none and stops here.
-        s.px0 = std::max(0, -((sample_offset_max_.x - min_x) >> kSubpixelBits));
-        s.py0 = std::max(0, -((sample_offset_max_.y - min_y) >> kSubpixelBits));
-        s.px1 = std::min(width_ - 1, (max_x - sample_offset_min_.x) >> kSubpixelBits);
-        s.py1 = std::min(height_ - 1, (max_y - sample_offset_min_.y) >> kSubpixelBits);
-        if (s.px0 > s.px1 || s.py0 > s.py1) {
-            chunk.setups.pop_back();
-            return;
-        }
-        s.inv_area = 1.0f / float(area);
-        s.source = uint32_t(t);
-        s.swapped = swapped;
-        s.front = front;
-        s.clipped = -1;
+        const int px0 = std::max(0, -((context.offset_max_x - min_x) >> kSubpixelBits));
+        const int py0 = std::max(0, -((context.offset_max_y - min_y) >> kSubpixelBits));
+        const int px1 = std::min(context.last_x, (max_x - context.offset_min_x) >> kSubpixelBits);
+        const int py1 = std::min(context.last_y, (max_y - context.offset_min_y) >> kSubpixelBits);
+        if (px0 > px1 || py0 > py1) return;
+        const uint32_t i = chunk.count++;
+        const float inv_area = 1.0f / float(area);
+        RasterTriangle& r = chunk.raster[i];
+        r.x[0] = a.x, r.x[1] = b.x, r.x[2] = d.x;
+        r.y[0] = a.y, r.y[1] = b.y, r.y[2] = d.y;
+        r.z0 = a.z;
+        r.dz1 = (b.z - a.z) * inv_area;
+        r.dz2 = (d.z - a.z) * inv_area;
+        r.px0 = int16_t(px0), r.py0 = int16_t(py0), r.px1 = int16_t(px1), r.py1 = int16_t(py1);
+        const bool small = max_x - min_x < kSmallTriangleExtent && max_y - min_y < kSmallTriangleExtent;
+        r.tag = i | (small ? RasterTriangle::kSmall : 0);
+        ShadeTriangle& sh = chunk.shade[i];
+        sh.inv_area = inv_area;
+        sh.inv_w[0] = a.inv_w, sh.inv_w[1] = b.inv_w, sh.inv_w[2] = d.inv_w;
+        sh.source = uint32_t(t) | (swapped ? ShadeTriangle::kSwapped : 0) | (front ? ShadeTriangle::kFront : 0);
+        sh.clipped = -1;
         if (bary) {
-            s.clipped = int32_t(chunk.clipped_bary.size());
+            sh.clipped = int32_t(chunk.clipped_bary.size());
             if (swapped) chunk.clipped_bary.push_back({bary[0], bary[2], bary[1]});
             else chunk.clipped_bary.push_back({bary[0], bary[1], bary[2]});
         }
@@ -444,14 +498,15 @@ private:
             light_flat(t, front);
             flat_done = true;
         }
-        const int tx0 = s.px0 >> kTileBits, tx1 = s.px1 >> kTileBits;
-        const int ty0 = s.py0 >> kTileBits, ty1 = s.py1 >> kTileBits;
-        s.tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * tiles_x_ + tx0 : -1;
-        if (s.tile >= 0) {
-            ++tile_counts_[s.tile];
+        const int tx0 = px0 >> kTileBits, tx1 = px1 >> kTileBits;
+        const int ty0 = py0 >> kTileBits, ty1 = py1 >> kTileBits;
+        const int32_t tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * context.tiles_x + tx0 : -1;
+        chunk.tile[i] = tile;
+        if (tile >= 0) {
+            ++context.tile_counts[tile];
         } else {
             for (int ty = ty0; ty <= ty1; ++ty)
-                for (int tx = tx0; tx <= tx1; ++tx) ++tile_counts_[ty * tiles_x_ + tx];
+                for (int tx = tx0; tx <= tx1; ++tx) ++context.tile_counts[ty * context.tiles_x + tx];
         }
     }
 
@@ -486,9 +541,9 @@ private:
         }
         buffer.depth.resize(tile_samples);
         buffer.triangle.resize(tile_samples);
-        buffer.b1.resize(tile_samples);
-        buffer.b2.resize(tile_samples);
-        buffer.visible.reserve(tile_samples);
+        buffer.w1.resize(tile_samples);
+        buffer.w2.resize(tile_samples);
+        buffer.visible.resize(tile_samples);
         buffer.color.resize(tile_samples);
         if (needs_position_) buffer.position.resize(tile_samples);
         if (method_ == ShadingMethod::Phong) {
@@ -508,73 +563,159 @@ private:
         rect.y0 = (tile / tiles_x_) * kTileSize;
         rect.x1 = std::min(width_, rect.x0 + kTileSize) - 1;
         rect.y1 = std::min(height_, rect.y0 + kTileSize) - 1;
-        raster_tile(tile, rect, buffer);
-        interpolate_samples(rect, buffer);
+        // The sample count fixed at compile time, so the per-sample loops unroll.
+        switch (samples_) {
+            case 1: render_tile_of<1>(tile, rect, buffer); break;
+            case 4: render_tile_of<4>(tile, rect, buffer); break;
+            default: render_tile_of<16>(tile, rect, buffer); break;
+        }
+    }
+
+    template <int kSamples>
+    void render_tile_of(int tile, const TileRect& rect, TileBuffers& buffer) const {
+        raster_tile<kSamples>(tile, rect, buffer);
+        interpolate_samples<kSamples>(rect, buffer);
         if (method_ == ShadingMethod::Phong) light_samples(buffer);
-        resolve_tile(rect, buffer);
+        resolve_tile<kSamples>(rect, buffer);
+    }
+
+    // Window depth at a sample from its unbiased edge values; one expression for the block
+    // and the general path (and one for float and BlockFloats), so both give the same bits.
+    template <class F>
+    static F depth_at(const RasterTriangle& s, F w1, F w2) {
+        return s.z0 + w1 * s.dz1 + w2 * s.dz2;
     }
 
     // Coverage and depth of every triangle binned here, in submission order; each sample keeps
-    // its nearest triangle and that triangle's screen-space barycentrics there.
+    // its nearest triangle and that triangle's edge values there.
+    template <int kSamples>
     void raster_tile(int tile, const TileRect& rect, TileBuffers& buffer) const {
+        constexpr int kBlock = block_pixels(kSamples);         // the block is kBlock x kBlock pixels
+        constexpr int kRowEntries = kBlockLanes / kBlock;      // consecutive buffer entries per block row
+        constexpr size_t kRowStride = size_t(kTileSize) * kSamples;
         // Clear what the previous tile touched: glClearDepth(1) (with GL_LESS), no triangle.
         for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
-            const size_t from = (size_t(ly) * kTileSize + size_t(buffer.touched_x0)) * samples_;
-            const size_t count = size_t(buffer.touched_x1 - buffer.touched_x0 + 1) * samples_;
+            const size_t from = (size_t(ly) * kTileSize + size_t(buffer.touched_x0)) * kSamples;
+            const size_t count = size_t(buffer.touched_x1 - buffer.touched_x0 + 1) * kSamples;
             std::fill_n(buffer.depth.begin() + from, count, 1.0f);
             std::fill_n(buffer.triangle.begin() + from, count, kNoTriangle);
         }
+        float* const depth = buffer.depth.data();
+        uint32_t* const triangle = buffer.triangle.data();
+        float* const w1_of = buffer.w1.data();
+        float* const w2_of = buffer.w2.data();
         int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
         for (size_t c = 0; c < chunk_count_; ++c) {
             const Chunk& chunk = ws_.chunks[c];
             for (uint32_t item = chunk.tile_offsets[tile]; item < chunk.tile_offsets[tile + 1]; ++item) {
-                uint32_t local = chunk.tile_items[item];
-                const TriangleSetup& s = chunk.setups[local];
+                const RasterTriangle& s = chunk.binned[item];
+                const uint32_t local = s.tag & ~RasterTriangle::kSmall;
                 const uint32_t id = uint32_t(c << kLocalBits) | local;
-                const EdgeFunctions edges(s.x, s.y);
-                const float dz1 = (s.z[1] - s.z[0]) * s.inv_area, dz2 = (s.z[2] - s.z[0]) * s.inv_area;
-                const int x0 = std::max(s.px0, rect.x0), x1 = std::min(s.px1, rect.x1);
-                const int y0 = std::max(s.py0, rect.y0), y1 = std::min(s.py1, rect.y1);
+                const int x0 = std::max(int(s.px0), rect.x0), x1 = std::min(int(s.px1), rect.x1);
+                const int y0 = std::max(int(s.py0), rect.y0), y1 = std::min(int(s.py1), rect.y1);
                 touched_x0 = std::min(touched_x0, x0 - rect.x0);
                 touched_x1 = std::max(touched_x1, x1 - rect.x0);
                 touched_y0 = std::min(touched_y0, y0 - rect.y0);
                 touched_y1 = std::max(touched_y1, y1 - rect.y0);
-                for_each_covered_sample(edges, pattern_, x0, x1, y0, y1,
-                                        [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
-                                            size_t at = (size_t(py - rect.y0) * kTileSize + size_t(px - rect.x0)) * samples_ + i;
-                                            float w1 = float(e1), w2 = float(e2);
-                                            float z = s.z[0] + w1 * dz1 + w2 * dz2;
-                                            if (z < buffer.depth[at]) {
-                                                buffer.depth[at] = z;
-                                                buffer.triangle[at] = id;
-                                                buffer.b1[at] = w1 * s.inv_area;
-                                                buffer.b2[at] = w2 * s.inv_area;
-                                            }
-                                        });
+                if (small_path_ && (s.tag & RasterTriangle::kSmall)) {
+                    // The block path: all samples of a block at once; blocks stay inside the
+                    // tile's buffer (which is whole tiles even at the image's edge).
+                    for_each_block(s.x, s.y, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize, rect.y0 + kTileSize,
+                                   [&](const BlockCoverage& cover, int bx, int by) {
+                        const size_t first = (size_t(by - rect.y0) * kTileSize + size_t(bx - rect.x0)) * kSamples;
+                        for (int p = 0; p < kBlockParts; ++p) {
+                            const PartInts inside = cover.inside.part[p];
+                            if (!any_lane(inside)) continue;
+                            const PartFloats w1 = __builtin_convertvector(cover.e1.part[p], PartFloats);
+                            const PartFloats w2 = __builtin_convertvector(cover.e2.part[p], PartFloats);
+                            const PartFloats z = depth_at(s, w1, w2);
+                            const size_t at = first + part_offset<kRowEntries, kRowStride>(p);
+                            const PartFloats old_depth = load_part<kRowEntries, kRowStride, PartFloats>(depth + at);
+                            const PartInts pass = inside & (z < old_depth);
+                            if (!any_lane(pass)) continue;
+                            store_part<kRowEntries, kRowStride>(PartFloats(pass ? z : old_depth), depth + at);
+                            const PartInts old_triangle = load_part<kRowEntries, kRowStride, PartInts>(triangle + at);
+                            store_part<kRowEntries, kRowStride>(PartInts(pass ? PartInts{} + int32_t(id) : old_triangle),
+                                                                 triangle + at);
+                            const PartFloats old_w1 = load_part<kRowEntries, kRowStride, PartFloats>(w1_of + at);
+                            store_part<kRowEntries, kRowStride>(PartFloats(pass ? w1 : old_w1), w1_of + at);
+                            const PartFloats old_w2 = load_part<kRowEntries, kRowStride, PartFloats>(w2_of + at);
+                            store_part<kRowEntries, kRowStride>(PartFloats(pass ? w2 : old_w2), w2_of + at);
+                        }
+                    });
+                    continue;
+                }
+                const EdgeFunctions edges(s.x, s.y);
+                for_each_covered_sample_of<kSamples>(
+                    edges, pattern_, x0, x1, y0, y1, [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
+                        const size_t at = (size_t(py - rect.y0) * kTileSize + size_t(px - rect.x0)) * kSamples + i;
+                        const float w1 = float(e1), w2 = float(e2);
+                        const float z = depth_at(s, w1, w2);
+                        if (z < depth[at]) {
+                            depth[at] = z;
+                            triangle[at] = id;
+                            w1_of[at] = w1;
+                            w2_of[at] = w2;
+                        }
+                    });
             }
         }
         buffer.touched_x0 = touched_x0, buffer.touched_x1 = touched_x1;
         buffer.touched_y0 = touched_y0, buffer.touched_y1 = touched_y1;
     }
 
+    // Where part p of a block lies in a tile buffer, relative to the block's first entry: the
+    // block's rows are kRowEntries consecutive entries, kRowStride apart.
+    template <int kRowEntries, size_t kRowStride>
+    static size_t part_offset(int p) {
+        const int lane = p * kPartLanes;
+        return size_t(lane / kRowEntries) * kRowStride + size_t(lane % kRowEntries);
+    }
+    // A part's lanes from the buffer and back: whole rows, or a piece of one row.
+    template <int kRowEntries, size_t kRowStride, class V, class T>
+    static V load_part(const T* at) {
+        constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
+        constexpr size_t kRowBytes = sizeof(V) / kRows;
+        V lanes;
+        for (int r = 0; r < kRows; ++r)
+            __builtin_memcpy(reinterpret_cast<char*>(&lanes) + r * kRowBytes, at + r * kRowStride, kRowBytes);
+        return lanes;
+    }
+    template <int kRowEntries, size_t kRowStride, class V, class T>
+    static void store_part(const V& lanes, T* at) {
+        constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
+        constexpr size_t kRowBytes = sizeof(V) / kRows;
+        for (int r = 0; r < kRows; ++r)
+            __builtin_memcpy(at + r * kRowStride, reinterpret_cast<const char*>(&lanes) + r * kRowBytes, kRowBytes);
+    }
+
     // Interpolates at every visible sample: the Gouraud or flat colour, or for Phong the point
     // and normal to light next; the point also for fog.
+    template <int kSamples>
     void interpolate_samples(const TileRect&, TileBuffers& buffer) const {
-        buffer.visible.clear();
-        for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly)
-            for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
-                const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples_);
-                for (int i = 0; i < samples_; ++i)
-                    if (buffer.triangle[base + i] != kNoTriangle) buffer.visible.push_back(base + uint32_t(i));
+        // The visible samples' indices, written without push_back's capacity checks (prepare
+        // reserved a whole tile).
+        uint32_t* const visible = buffer.visible.data();
+        const uint32_t* const triangle = buffer.triangle.data();
+        size_t visible_count = 0;
+        for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
+            const uint32_t row_begin = (uint32_t(ly) * kTileSize + uint32_t(buffer.touched_x0)) * kSamples;
+            const uint32_t row_end = (uint32_t(ly) * kTileSize + uint32_t(buffer.touched_x1) + 1) * kSamples;
+            for (uint32_t at = row_begin; at < row_end; ++at) {
+                visible[visible_count] = at;
+                visible_count += triangle[at] != kNoTriangle;
             }
+        }
+        buffer.visible_count = visible_count;
         const auto& positions = r_.positions_;
         const auto& normals = r_.normals_;
-        for (uint32_t at : buffer.visible) {
-            const uint32_t id = buffer.triangle[at];
+        for (size_t v = 0; v < visible_count; ++v) {
+            const uint32_t at = visible[v];
+            const uint32_t id = triangle[at];
             const Chunk& chunk = ws_.chunks[id >> kLocalBits];
-            const TriangleSetup& s = chunk.setups[id & ((1u << kLocalBits) - 1)];
-            // Screen-space barycentrics of the sample, from the raster stage.
-            float b[3] = {0, buffer.b1[at], buffer.b2[at]};
+            const ShadeTriangle& s = chunk.shade[id & ((1u << kLocalBits) - 1)];
+            // Screen-space barycentrics of the sample, from the raster stage's edge values.
+            float b[3] = {0, buffer.w1[at] * s.inv_area, buffer.w2[at] * s.inv_area};
             b[0] = 1.0f - b[1] - b[2];
             // Perspective-correct: interpolate b/w and renormalise (attributes are linear in
             // clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
@@ -590,14 +731,14 @@ private:
             if (s.clipped >= 0) {
                 const auto& cb = chunk.clipped_bary[s.clipped];
                 lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
-            } else if (s.swapped) {
+            } else if (s.source & ShadeTriangle::kSwapped) {
                 lambda = {b[0], b[2], b[1]};
             } else {
                 lambda = {b[0], b[1], b[2]};
             }
-            const uint32_t t = s.source;
+            const uint32_t t = s.source & ShadeTriangle::kSourceMask;
             const uint32_t* tri = &r_.indices_[3 * t];
-            const bool back = two_sided_ && !s.front;
+            const bool back = two_sided_ && !(s.source & ShadeTriangle::kFront);
             if (needs_position_)
                 buffer.position[at] = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y +
                                       positions[tri[2]] * lambda.z;
@@ -627,7 +768,7 @@ private:
     // Phong: the lighting model at kLanes samples of one material at a time (a short run is
     // padded with copies of its last sample, whose results are dropped).
     void light_samples(TileBuffers& buffer) const {
-        const size_t count = buffer.visible.size();
+        const size_t count = buffer.visible_count;
         for (size_t first = 0; first < count;) {
             const uint32_t material_id = buffer.material[buffer.visible[first]];
             size_t last = first + 1;
@@ -652,10 +793,11 @@ private:
     }
 
     // Fog, and each pixel the mean of its samples; outside the touched rectangle, the background.
+    template <int kSamples>
     void resolve_tile(const TileRect& rect, const TileBuffers& buffer) const {
         RenderOutput& output = output_;
         const Color background = scene_.output.background;
-        const float inv_samples = 1.0f / float(samples_);
+        const float inv_samples = 1.0f / float(kSamples);
         const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
         auto fill_background = [&](int py, int lx_begin, int lx_end) {
             if (lx_begin >= lx_end) return;
@@ -674,9 +816,9 @@ private:
             fill_background(py, buffer.touched_x1 + 1, tile_w);
             for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
                 const int px = rect.x0 + lx;
-                const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(samples_);
+                const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(kSamples);
                 Color sum;
-                for (int i = 0; i < samples_; ++i) {
+                for (int i = 0; i < kSamples; ++i) {
                     const uint32_t at = base + uint32_t(i);
                     if (buffer.triangle[at] == kNoTriangle) {
                         sum += background;
@@ -687,7 +829,7 @@ private:
                 output.color.at(px, py) = sum * inv_samples;
                 if (!passes_) continue;
                 LightingTerms terms_sum;
-                for (int i = 0; i < samples_; ++i) {
+                for (int i = 0; i < kSamples; ++i) {
                     const uint32_t at = base + uint32_t(i);
                     if (buffer.triangle[at] == kNoTriangle) continue;
                     const LightingTerms& terms = buffer.terms[at];
@@ -711,6 +853,8 @@ private:
     Workspace& ws_;
     const int width_, height_;
     const SamplePattern pattern_;
+    const BlockLayout block_layout_;
+    const bool small_path_;
     const int samples_;
     const ShadingSettings& shading_;
     const ShadingMethod method_;
@@ -732,6 +876,9 @@ thread_local std::vector<uint32_t> Rasterizer::FrameRenderer::tile_counts_;
 
 void Rasterizer::render(const RenderOptions& options, RenderOutput& output) const {
     if (scene_.output.width <= 0 || scene_.output.height <= 0) throw RenderError("image size must be positive");
+    // Covered pixel rectangles are kept in 16 bits.
+    if (scene_.output.width > INT16_MAX || scene_.output.height > INT16_MAX)
+        throw RenderError("image sides must be at most " + std::to_string(INT16_MAX) + " pixels");
     FrameRenderer(*this, options, output).run();
 }
 

@@ -5,7 +5,9 @@
 //   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
 //            flat: the lighting model once per triangle; binning into 64x64 tiles
 //   raster   per tile, in submission order: coverage by edge functions with the top-left
-//            rule, depth test; the tile keeps the nearest triangle of every sample
+//            rule, depth test; the tile keeps the nearest triangle of every sample.
+//            Triangles under 64 pixels across are covered 16 samples at a time (a 4x4-pixel
+//            block at one sample per pixel) on SIMD lanes, exactly as the general scan would
 //   shade    per visible sample: interpolate, Phong: the lighting model per sample; fog
 //   resolve  average the samples of each pixel
 // Tiles are the unit of parallel work; the result does not depend on the thread count.
@@ -23,6 +25,9 @@ namespace senca {
 struct RenderOptions {
     int threads = 0;      // 0: one per core
     bool passes = false;  // also produce the ambient, diffuse, specular and emission images
+    // Small triangles take the block path (every sample of a 4x4-pixel block tested at once);
+    // false sends every triangle through the general scan, which covers the same samples.
+    bool block_path = true;
     // Called from worker threads with the fraction of tiles done; must be thread-safe.
     std::function<void(float)> progress;
 };

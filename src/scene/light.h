@@ -21,6 +21,10 @@ struct Light {
     float quadratic_attenuation = 0.0f;
     float cutoff_degrees = 180.0f;  // spot cone half-angle, in [0, 90] (GL_SPOT_CUTOFF)
     float exponent = 0.0f;          // spot exponent, in [0, 128] (GL_SPOT_EXPONENT)
+    // A smooth penumbra: full light inside inner_cutoff_degrees, fading to none at cutoff_degrees
+    // (glTF KHR_lights_punctual's inner and outer cone). Negative: OpenGL's hard cone edge.
+    float inner_cutoff_degrees = -1.0f;
+    bool has_penumbra() const { return type == LightType::Spot && inner_cutoff_degrees >= 0.0f; }
 };
 
 }  // namespace senca

@@ -1,15 +1,68 @@
 // Materials: the notes' "lastnosti snovi" (ambient, diffuse, specular colour, shininess, emission).
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "core/color.h"
+#include "core/math.h"
 
 namespace senca {
 
-// How the path tracer scatters light at the material (the rasterizer always uses the classic
-// model). Auto: Lambert with p_d, or the energy-conserving Phong lobe when p_s is not black.
-enum class ScatteringModel { Auto, Lambert, Phong, Mirror, Glass, Conductor, Plastic };
+class TextureNode;  // texture/node.h
+
+// Material parameters that vary over the surface: each node, where set, gives the parameter's
+// value at a shading point in place of the constant (a colour for the colours, the mean of its
+// channels for the numbers). shading/surface.h applies them, for every backend.
+struct MaterialTextures {
+    std::shared_ptr<const TextureNode> ambient, diffuse, specular, shininess, emission, roughness, metallic;
+    bool empty() const { return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic; }
+};
+
+// How the material reflects light, in both backends (docs/scene-format.md, [[material]] bsdf).
+// Auto is the classic model: in the rasterizer the notes' (and OpenGL's) unnormalised Phong or
+// Blinn specular, in the path tracer Lambert with p_d or the energy-conserving Phong lobe when
+// p_s is not black. The others are BRDFs f, and the rasterizer draws pi f I cos(theta_i) per
+// light (the classic Lambert term p_d I n.l is pi times Lambert's f = p_d / pi), so a raster
+// image and a direct-lighting trace of the same scene differ by that pi alone. Mirror and Glass
+// are drawn by the rasterizer with the classic model.
+enum class ScatteringModel { Auto, Lambert, Phong, Mirror, Glass, Conductor, Plastic, OrenNayar, MetallicRoughness };
+
+// A texture map an MTL file names, kept as a reference: the path and the options, not the image.
+// The shading step binds these to loaded textures (src/texture); until then the renderers draw
+// the material's constant colours and ignore the maps. The options are the MTL spec's
+// (Wavefront, "MTL material format", Alias 1995), as tinyobjloader parses them.
+struct TextureReference {
+    std::string path;        // the image file, resolved against the MTL file's folder (exists when loaded)
+    Vec2 scale{1, 1};        // -s u v w: the texture lookup is at (u, v) * scale + offset (w unused)
+    Vec2 offset{0, 0};       // -o u v w
+    bool clamp = false;      // -clamp on: (u, v) outside [0, 1] take the edge texel; off (default): repeat
+    float bump_multiplier = 1.0f;  // -bm: scales the bump map's heights (bump maps only)
+    char channel = 'm';      // -imfchan r|g|b|m|l|z: the channel a scalar map reads (bump default 'l')
+    bool sphere = false;     // -type sphere: a spherical reflection map (refl); otherwise a uv map
+    std::string source;      // the MTL file and line that named it, for messages
+    int line = 0;
+};
+
+// The maps of a material, each optional (MTL statement in brackets).
+struct MaterialMaps {
+    std::optional<TextureReference> ambient;       // map_Ka: multiplies p_a
+    std::optional<TextureReference> diffuse;       // map_Kd: multiplies p_d
+    std::optional<TextureReference> specular;      // map_Ks: multiplies p_s
+    std::optional<TextureReference> shininess;     // map_Ns: scalar, multiplies f
+    std::optional<TextureReference> emission;      // map_Ke: multiplies p_e
+    std::optional<TextureReference> opacity;       // map_d: scalar, multiplies the opacity
+    std::optional<TextureReference> bump;          // bump, map_bump: scalar heights
+    std::optional<TextureReference> displacement;  // disp: scalar heights that move the surface
+    std::optional<TextureReference> normal;        // norm: tangent-space normals (scene/tangents.h)
+    std::optional<TextureReference> reflection;    // refl: the environment seen in a mirror
+
+    bool empty() const {
+        return !ambient && !diffuse && !specular && !shininess && !emission && !opacity && !bump && !displacement &&
+               !normal && !reflection;
+    }
+};
 
 struct Material {
     std::string name = "default";
@@ -21,8 +74,12 @@ struct Material {
     float opacity = 1.0f;              // MTL d; carried for later backends, the rasterizer draws opaque
     // The path tracer's reflectance model and its parameters.
     ScatteringModel bsdf = ScatteringModel::Auto;
-    float roughness = 0.5f;  // conductor, plastic: GGX alpha = roughness^2 (glTF's convention)
+    float roughness = 0.5f;  // conductor, plastic, metallic-roughness: GGX alpha = roughness^2 (glTF's
+                             // convention); oren-nayar: sigma, the facet slope deviation in radians
+    float metallic = 0.0f;   // metallic-roughness: glTF's metalness, 0 dielectric to 1 metal
     float ior = 1.5f;        // glass: index of refraction (inside over outside)
+    MaterialTextures textures;  // parameters given as texture nodes (scene files; more sources to come)
+    MaterialMaps maps;       // texture maps from an MTL file; references only for now (see above)
 };
 
 }  // namespace senca

@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -110,6 +112,15 @@ void check_obj_text(const std::string& path, const std::string& text) {
             check_numbers(line, w, "normal");
             ++normals;
         } else if (w[0] == "vt") {
+            // vt u [v [w]]: v and w default to 0 (the OBJ spec).
+            if (w.size() < 2) throw InputError(path, line, "texture coordinate needs at least 1 value");
+            for (size_t i = 1; i < w.size() && i <= 3; ++i) {
+                auto value = parse_float(w[i]);
+                if (!value)
+                    throw InputError(path, line, "texture coordinate '" + std::string(w[i]) + "' is not a number");
+                if (!std::isfinite(*value))
+                    throw InputError(path, line, "non-finite texture coordinate '" + std::string(w[i]) + "'");
+            }
             ++texcoords;
         }
     });
@@ -166,6 +177,146 @@ std::string first_message(const std::string& text) {
     return s;
 }
 
+// The MTL statements that name texture maps, by the MaterialMaps member they fill; tinyobjloader
+// accepts the same spellings (map_bump and map_Bump for bump, map_disp for disp).
+enum class MapSlot { Ambient, Diffuse, Specular, Shininess, Emission, Opacity, Bump, Displacement, Normal, Reflection };
+
+std::optional<MapSlot> map_slot(std::string_view keyword) {
+    if (keyword == "map_Ka") return MapSlot::Ambient;
+    if (keyword == "map_Kd") return MapSlot::Diffuse;
+    if (keyword == "map_Ks") return MapSlot::Specular;
+    if (keyword == "map_Ns") return MapSlot::Shininess;
+    if (keyword == "map_Ke") return MapSlot::Emission;
+    if (keyword == "map_d") return MapSlot::Opacity;
+    if (keyword == "bump" || keyword == "map_bump" || keyword == "map_Bump") return MapSlot::Bump;
+    if (keyword == "disp" || keyword == "map_disp" || keyword == "map_Disp") return MapSlot::Displacement;
+    if (keyword == "norm") return MapSlot::Normal;
+    if (keyword == "refl") return MapSlot::Reflection;
+    return std::nullopt;
+}
+
+// One MTL file as read: its path and, per material name, the line of each map statement.
+struct MtlFile {
+    std::string path;
+    std::unordered_map<std::string, std::unordered_map<int, std::pair<std::string, int>>> map_lines;  // slot -> keyword, line
+};
+
+// tinyobjloader's MaterialFileReader, but remembering which file each material came from and on
+// which lines its maps are named, for the maps' paths (relative to the MTL file) and messages.
+class RecordingMaterialReader : public tinyobj::MaterialReader {
+public:
+    explicit RecordingMaterialReader(std::string base_dir) : base_dir_(std::move(base_dir)) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* material_map, std::string* warn, std::string* err) override {
+        fs::path path = base_dir_.empty() ? fs::path(name) : fs::path(base_dir_) / name;
+        std::error_code ec;
+        std::ifstream in(path, std::ios::binary);
+        if (!fs::is_regular_file(path, ec) || !in) {
+            if (warn) *warn += "material file '" + name + "' not found (looked for " + path.string() + ")\n";
+            return false;
+        }
+        std::ostringstream text;
+        text << in.rdbuf();
+        MtlFile file;
+        file.path = path.string();
+        std::string current;
+        for_each_line(text.str(), [&](int line, const std::vector<std::string_view>& w) {
+            if (w[0] == "newmtl") {
+                // tinyobjloader names the material by the rest of the line.
+                current = w.size() > 1 ? std::string(w[1]) : std::string();
+                for (size_t i = 2; i < w.size(); ++i) {
+                    current += ' ';  // appended piecewise: GCC 12 warns falsely on " " + string (PR 105651)
+                    current += w[i];
+                }
+                file.map_lines[current].clear();  // a repeated name: its last definition counts
+            } else if (auto slot = map_slot(w[0])) {
+                file.map_lines[current][static_cast<int>(*slot)] = {std::string(w[0]), line};
+            }
+        });
+        size_t before = materials->size();
+        std::istringstream stream(text.str());
+        tinyobj::LoadMtl(material_map, materials, &stream, warn, err);
+        for (size_t i = before; i < materials->size(); ++i) source_of_.push_back(files_.size());
+        files_.push_back(std::move(file));
+        return true;
+    }
+
+    // The MTL file material i (in tinyobjloader's list) came from.
+    const MtlFile& source(size_t material) const { return files_.at(source_of_.at(material)); }
+
+private:
+    std::string base_dir_;
+    std::vector<MtlFile> files_;
+    std::vector<size_t> source_of_;  // per material: index into files_
+};
+
+// The map a material names in one slot, resolved against its MTL file's folder. Bad option values
+// are errors at the statement's line; a missing image file is a warning and the map is dropped,
+// so the material draws with its constant colour, as for a missing MTL file.
+std::optional<TextureReference> texture_reference(const MtlFile& mtl, const tinyobj::material_t& m, MapSlot slot,
+                                                  const std::string& texname, const tinyobj::texture_option_t& option,
+                                                  std::vector<std::string>& warnings) {
+    std::string name = texname;
+    while (!name.empty() && (name.back() == ' ' || name.back() == '\t' || name.back() == '\r')) name.pop_back();
+    std::string keyword = "map";
+    int line = 0;
+    if (auto it = mtl.map_lines.find(m.name); it != mtl.map_lines.end())
+        if (auto at = it->second.find(static_cast<int>(slot)); at != it->second.end()) std::tie(keyword, line) = at->second;
+    if (name.empty()) {
+        // tinyobjloader reads -s, -o and -t as three numbers each, taking a file name in place of a
+        // missing one: "map_Kd -s 2 2 wood.png" leaves no name.
+        if (line > 0)
+            warnings.push_back(mtl.path + ":" + std::to_string(line) + ": " + keyword + " of material '" + m.name +
+                               "' names no texture file (-s, -o and -t take three numbers: u v w); ignored");
+        return std::nullopt;
+    }
+
+    TextureReference ref;
+    fs::path file(name);
+    ref.path = (file.is_absolute() ? file : fs::path(mtl.path).parent_path() / file).lexically_normal().string();
+    ref.scale = {option.scale[0], option.scale[1]};
+    ref.offset = {option.origin_offset[0], option.origin_offset[1]};
+    ref.clamp = option.clamp;
+    ref.bump_multiplier = option.bump_multiplier;
+    ref.channel = option.imfchan;
+    ref.sphere = option.type == tinyobj::TEXTURE_TYPE_SPHERE;
+    ref.source = mtl.path;
+    ref.line = line;
+    auto where = [&] { return keyword + " of material '" + m.name + "'"; };
+    if (!std::isfinite(ref.scale.x) || !std::isfinite(ref.scale.y) || !std::isfinite(ref.offset.x) || !std::isfinite(ref.offset.y))
+        throw InputError(mtl.path, line, where() + ": -s and -o must be finite");
+    if (!std::isfinite(ref.bump_multiplier)) throw InputError(mtl.path, line, where() + ": -bm must be finite");
+    if (std::string_view("rgbmlz").find(ref.channel) == std::string_view::npos)
+        throw InputError(mtl.path, line, where() + ": -imfchan must be one of r, g, b, m, l, z");
+
+    std::error_code ec;
+    if (!fs::is_regular_file(ref.path, ec)) {
+        warnings.push_back(mtl.path + ":" + std::to_string(line) + ": " + where() + ": texture file '" + name +
+                           "' not found (looked for " + ref.path + "); the material is drawn without it");
+        return std::nullopt;
+    }
+    return ref;
+}
+
+MaterialMaps convert_maps(const MtlFile& mtl, const tinyobj::material_t& m, std::vector<std::string>& warnings) {
+    MaterialMaps maps;
+    auto read = [&](MapSlot slot, const std::string& texname, const tinyobj::texture_option_t& option) {
+        return texture_reference(mtl, m, slot, texname, option, warnings);
+    };
+    maps.ambient = read(MapSlot::Ambient, m.ambient_texname, m.ambient_texopt);
+    maps.diffuse = read(MapSlot::Diffuse, m.diffuse_texname, m.diffuse_texopt);
+    maps.specular = read(MapSlot::Specular, m.specular_texname, m.specular_texopt);
+    maps.shininess = read(MapSlot::Shininess, m.specular_highlight_texname, m.specular_highlight_texopt);
+    maps.emission = read(MapSlot::Emission, m.emissive_texname, m.emissive_texopt);
+    maps.opacity = read(MapSlot::Opacity, m.alpha_texname, m.alpha_texopt);
+    maps.bump = read(MapSlot::Bump, m.bump_texname, m.bump_texopt);
+    maps.displacement = read(MapSlot::Displacement, m.displacement_texname, m.displacement_texopt);
+    maps.normal = read(MapSlot::Normal, m.normal_texname, m.normal_texopt);
+    maps.reflection = read(MapSlot::Reflection, m.reflection_texname, m.reflection_texopt);
+    return maps;
+}
+
 Material convert_material(const std::string& path, const tinyobj::material_t& m) {
     Material out;
     out.name = m.name;
@@ -202,7 +353,7 @@ ObjModel load_obj(const std::string& path) {
     std::istringstream stream(text);
     // MTL files are looked up next to the OBJ, whatever the working directory.
     std::string base_dir = fs::path(path).parent_path().string();
-    tinyobj::MaterialFileReader material_reader(base_dir.empty() ? std::string() : base_dir + "/");
+    RecordingMaterialReader material_reader(base_dir);
     bool ok = tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &stream, &material_reader,
                                /*triangulate=*/true, /*default_vcols_fallback=*/false);
     if (!ok || !err.empty()) {
@@ -219,7 +370,10 @@ ObjModel load_obj(const std::string& path) {
         if (!line.empty()) model.warnings.push_back(line);
     }
 
-    for (const auto& m : materials) model.materials.push_back(convert_material(path, m));
+    for (size_t i = 0; i < materials.size(); ++i) {
+        model.materials.push_back(convert_material(path, materials[i]));
+        model.materials.back().maps = convert_maps(material_reader.source(i), materials[i], model.warnings);
+    }
 
     // The file's normals are used only when every corner names one and all are usable.
     bool use_normals = !attrib.normals.empty();
@@ -237,12 +391,30 @@ ObjModel load_obj(const std::string& path) {
         }
     }
 
+    // Texcoords are kept when any corner names a vt; triangles with a corner that does not are
+    // marked untextured (Mesh::textured_triangles), their vt-less vertices at (0, 0).
+    bool use_texcoords = false;
+    for (const auto& shape : shapes)
+        for (const auto& index : shape.mesh.indices)
+            if (index.texcoord_index >= 0) use_texcoords = true;
+
     Mesh& mesh = model.mesh;
-    // One mesh vertex per distinct (position, normal) pair the faces use.
-    std::unordered_map<uint64_t, uint32_t> vertex_of;
+    // One mesh vertex per distinct (position, texcoord, normal) triple the faces use.
+    struct CornerKey {
+        int v, vt, vn;
+        bool operator==(const CornerKey&) const = default;
+    };
+    struct CornerHash {
+        size_t operator()(const CornerKey& k) const {
+            uint64_t h = static_cast<uint32_t>(k.v) * 0x9E3779B97F4A7C15ull;
+            h ^= (static_cast<uint64_t>(static_cast<uint32_t>(k.vt)) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
+            h ^= (static_cast<uint64_t>(static_cast<uint32_t>(k.vn)) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2));
+            return static_cast<size_t>(h);
+        }
+    };
+    std::unordered_map<CornerKey, uint32_t, CornerHash> vertex_of;
     auto vertex = [&](const tinyobj::index_t& index) {
-        uint32_t normal = use_normals ? static_cast<uint32_t>(index.normal_index) + 1 : 0;
-        uint64_t key = (static_cast<uint64_t>(index.vertex_index) << 32) | normal;
+        CornerKey key{index.vertex_index, use_texcoords ? index.texcoord_index : -1, use_normals ? index.normal_index : -1};
         auto [it, inserted] = vertex_of.try_emplace(key, static_cast<uint32_t>(mesh.positions.size()));
         if (inserted) {
             size_t p = 3 * static_cast<size_t>(index.vertex_index);
@@ -251,9 +423,19 @@ ObjModel load_obj(const std::string& path) {
                 size_t n = 3 * static_cast<size_t>(index.normal_index);
                 mesh.normals.push_back(normalize({attrib.normals[n], attrib.normals[n + 1], attrib.normals[n + 2]}));
             }
+            if (use_texcoords) {
+                // OBJ's v points up the image, as Mesh's does: taken as they are.
+                Vec2 uv{};
+                if (key.vt >= 0) {
+                    size_t t = 2 * static_cast<size_t>(key.vt);
+                    uv = {attrib.texcoords[t], attrib.texcoords[t + 1]};
+                }
+                mesh.texcoords.push_back(uv);
+            }
         }
         return it->second;
     };
+    std::vector<uint8_t> textured;  // per triangle: every corner has a vt
 
     std::optional<uint32_t> default_id;  // added to the list only when some face lacks a material
     for (const auto& shape : shapes) {
@@ -273,15 +455,19 @@ ObjModel load_obj(const std::string& path) {
             }
             // Triangulation already made triangles; a fan covers anything it left as a polygon.
             for (size_t k = 1; k + 1 < n; ++k) {
-                mesh.indices.push_back(vertex(shape.mesh.indices[offset]));
-                mesh.indices.push_back(vertex(shape.mesh.indices[offset + k]));
-                mesh.indices.push_back(vertex(shape.mesh.indices[offset + k + 1]));
+                const tinyobj::index_t corners[3] = {shape.mesh.indices[offset], shape.mesh.indices[offset + k],
+                                                     shape.mesh.indices[offset + k + 1]};
+                for (const auto& corner : corners) mesh.indices.push_back(vertex(corner));
                 mesh.material_ids.push_back(material);
+                textured.push_back(corners[0].texcoord_index >= 0 && corners[1].texcoord_index >= 0 &&
+                                   corners[2].texcoord_index >= 0);
             }
             offset += n;
         }
     }
     if (mesh.indices.empty()) throw InputError(path, 0, "the OBJ file has no faces");
+    if (use_texcoords && std::find(textured.begin(), textured.end(), uint8_t{0}) != textured.end())
+        mesh.textured_triangles = std::move(textured);
     model.normals_from_file = use_normals;
     return model;
 }

@@ -9,11 +9,17 @@
 
 namespace senca {
 
+// A vertex per distinct (v, vt, vn) triple the faces use. Texcoords come from vt as the file
+// has them: OBJ's v axis points up, so (0, 0) is the bottom-left of the image, as Mesh expects.
+// When only some faces have vt, the others are marked untextured (Mesh::textured_triangles).
 struct ObjModel {
     Mesh mesh;                        // polygons triangulated; normals from vn when every face has them
-    std::vector<Material> materials;  // from the MTL files (Ka Kd Ks Ns Ke d); mesh.material_ids index these
+    std::vector<Material> materials;  // from the MTL files (Ka Kd Ks Ns Ke d and the texture maps,
+                                      // Material::maps); mesh.material_ids index these
     bool normals_from_file = false;
-    std::vector<std::string> warnings;  // what tinyobjloader tolerated (a missing MTL file); never printed here
+    // What the loader tolerated: a missing MTL file, a missing texture map file (named with the
+    // MTL file and line); never printed here.
+    std::vector<std::string> warnings;
 };
 
 // The grey plastic given to faces without a material and to bare meshes:

@@ -1,12 +1,15 @@
 // The Scene: everything a renderer needs, loaded and validated; renderers never parse.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/color.h"
 #include "core/image.h"
+#include "core/tone_map.h"
 #include "scene/camera.h"
+#include "scene/environment.h"
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
@@ -21,7 +24,7 @@ enum class SpecularModel { Phong, Blinn };
 enum class FlatSource { Centroid, ProvokingVertex };
 // How vertex attributes are interpolated across a triangle.
 enum class Interpolation { Perspective, Screen };
-enum class FogMode { None, Linear, Exp, Exp2 };
+enum class FogMode { None, Linear, Exp, Exp2, Height };
 enum class FogDistance { Planar, Radial };
 using Encoding = OutputEncoding;  // how linear values become 8-bit code values
 enum class Culling { None, Back, Front };
@@ -32,6 +35,7 @@ struct OutputSettings {
     Color background{0, 0, 0};
     Encoding encoding = Encoding::Srgb;
     int samples = 1;  // supersamples per pixel: 1, 4 or 16
+    ToneMapping tone_mapping;  // exposure and tone map of 8-bit outputs (EXR stays linear)
 };
 
 struct ShadingSettings {
@@ -53,6 +57,9 @@ struct Fog {
     float density = 1.0f;
     Color color{0, 0, 0};
     FogDistance distance = FogDistance::Planar;
+    // Height fog: density * e^(-falloff (y - height)) per unit length, integrated along the ray.
+    float height = 0.0f;
+    float falloff = 1.0f;
 };
 
 struct Scene {
@@ -61,6 +68,8 @@ struct Scene {
     Camera camera;
     ShadingSettings shading;
     Fog fog;
+    // [environment]: the path tracer's sky; without it, escaped rays see [output] background.
+    std::optional<Environment> environment;
     std::vector<Light> lights;
     std::vector<Material> materials;  // never empty once loaded
     Mesh mesh;                        // every object, in world space

@@ -17,31 +17,40 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/image_file.h"
+#include "scene/gltf_loader.h"
 #include "scene/key_suggestion.h"
 #include "scene/obj_loader.h"
 #include "scene/primitives.h"
+#include "scene/tangents.h"
+#include "scene/texcoords.h"
+#include "scene/toml_text.h"
 #include "scene/vertex_normals.h"
+#include "texture/node_parser.h"
 
 namespace senca {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Keys = std::span<const std::string_view>;
 
-constexpr std::string_view kTopKeys[] = {"output", "camera", "shading", "fog", "light", "material", "object"};
-constexpr std::string_view kOutputKeys[] = {"width", "height", "background", "encoding", "samples"};
+constexpr std::string_view kTopKeys[] = {"output", "camera",   "shading", "fog",
+                                         "light",  "material", "object",  "environment"};
+constexpr std::string_view kOutputKeys[] = {"width", "height", "background", "encoding", "samples", "exposure",
+                                            "tone_map"};
 constexpr std::string_view kCameraKeys[] = {"projection", "position", "look_at", "up", "fov_y", "height", "near", "far"};
 constexpr std::string_view kShadingKeys[] = {"method", "specular",      "local_viewer", "global_ambient", "two_sided",
                                              "interpolation", "flat", "cull",         "clamp"};
-constexpr std::string_view kFogKeys[] = {"mode", "start", "end", "density", "color", "distance"};
+constexpr std::string_view kFogKeys[] = {"mode", "start", "end", "density", "color", "distance", "height", "falloff"};
+constexpr std::string_view kEnvironmentKeys[] = {"color", "image", "intensity", "rotation"};
 constexpr std::string_view kLightKeys[] = {"type",     "position", "direction",   "ambient", "diffuse",
-                                           "specular", "attenuation", "cutoff", "exponent"};
+                                           "specular", "attenuation", "cutoff", "exponent", "inner_cutoff"};
 constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
-                                              "emission", "opacity", "bsdf", "roughness", "ior"};
+                                              "emission", "opacity", "bsdf", "roughness", "ior", "metallic"};
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
-                                            "divisions", "major",   "minor",     "sides",        "tessellation"};
+                                            "divisions", "major",   "minor",     "sides",        "tessellation",
+                                            "texcoords", "uv_scale", "uv_axis"};
 constexpr std::string_view kPrimitives[] = {"sphere", "uv-sphere", "plane", "cube", "torus", "teapot"};
 
 // Output size limits: a 16384-pixel side, and 8192^2 = 64 Mi pixels in all.
@@ -49,60 +58,6 @@ constexpr int64_t kMaxSide = 16384;
 constexpr int64_t kMaxPixels = int64_t(8192) * 8192;
 // Upper bounds on tessellation counts, so a typo cannot ask for billions of triangles.
 constexpr int64_t kMaxSegments = 1024;
-
-int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
-int line_of(const toml::key& key) { return static_cast<int>(key.source().begin.line); }
-
-// Built piecewise: "'" + std::string(s) trips a false -Wrestrict in GCC 12 at -O3 (GCC PR 105651).
-std::string in_quotes(std::string_view s) {
-    std::string r(1, '\'');
-    r += s;
-    r += '\'';
-    return r;
-}
-
-// Shortest round-trip spelling of a number for messages ("0.1", "180", "nan"); floats as
-// floats, so the -0.1 a user wrote is not shown as -0.10000000149011612.
-template <typename T>
-std::string number_text(T v) {
-    char buffer[64];
-    auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return ec == std::errc() ? std::string(buffer, end) : std::to_string(v);
-}
-
-std::string type_text(toml::node_type type) {
-    switch (type) {
-        case toml::node_type::string: return "a string";
-        case toml::node_type::integer: return "an integer";
-        case toml::node_type::floating_point: return "a floating-point number";
-        case toml::node_type::boolean: return "a boolean";
-        case toml::node_type::array: return "an array";
-        case toml::node_type::table: return "a table";
-        case toml::node_type::date: return "a date";
-        case toml::node_type::time: return "a time";
-        case toml::node_type::date_time: return "a date-time";
-        default: return "nothing";
-    }
-}
-
-// "a", "a or b", "a, b or c", each in double quotes: the choices of an enumerated key.
-std::string choices_text(Keys names) {
-    std::string s;
-    for (size_t i = 0; i < names.size(); ++i) {
-        if (i > 0) s += i + 1 == names.size() ? " or " : ", ";
-        // Appended piecewise for the same GCC 12 false warning as in_quotes.
-        s += '"';
-        s += names[i];
-        s += '"';
-    }
-    return s;
-}
-
-std::string keys_text(Keys names) {
-    std::string s;
-    for (size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + std::string(names[i]);
-    return s;
-}
 
 // A numeric range for messages and checks: "in [0, 90]", "> 0", "> 0 and < 180", ">= 0".
 struct Range {
@@ -149,21 +104,7 @@ public:
     std::string label(std::string_view key) const { return in_quotes(key) + " in " + where_; }
 
     // Unknown keys are errors, the earliest in the file first, with the nearest valid key.
-    void allow_only(Keys valid) const {
-        const toml::key* earliest = nullptr;
-        for (auto&& [key, value] : table_) {
-            (void)value;
-            if (std::find(valid.begin(), valid.end(), key.str()) != valid.end()) continue;
-            if (!earliest || line_of(key) < line_of(*earliest)) earliest = &key;
-        }
-        if (!earliest) return;
-        std::string message = "unknown key " + in_quotes(earliest->str()) + " in " + where_;
-        if (auto suggestion = nearest_key(earliest->str(), valid))
-            message += "; did you mean " + in_quotes(*suggestion) + "?";
-        else
-            message += " (valid keys: " + keys_text(valid) + ")";
-        fail(line_of(*earliest), message);
-    }
+    void allow_only(Keys valid) const { reject_unknown_keys(table_, valid, where_, file_); }
 
     [[noreturn]] void wrong_type(std::string_view key, const toml::node& n, const std::string& expected) const {
         fail(line_of(n), label(key) + " must be " + expected + ", not " + type_text(n.type()));
@@ -311,6 +252,7 @@ public:
         }
         if (auto t = table("shading")) read_shading(*t);
         if (auto t = table("fog")) read_fog(*t);
+        if (auto t = table("environment")) read_environment(*t);
         for (const toml::table* t : tables("light")) read_light(Section(path_, *t, "[[light]]"));
         for (const toml::table* t : tables("material")) read_material(Section(path_, *t, "[[material]]"));
         file_materials_ = scene_.materials.size();
@@ -342,7 +284,7 @@ private:
             // A key written above its table, like width = 640 before [output].
             struct Owner { std::string_view table; Keys keys; };
             const Owner owners[] = {{"output", kOutputKeys}, {"camera", kCameraKeys}, {"shading", kShadingKeys},
-                                    {"fog", kFogKeys}};
+                                    {"fog", kFogKeys}, {"environment", kEnvironmentKeys}};
             for (const Owner& o : owners)
                 if (std::find(o.keys.begin(), o.keys.end(), name) != o.keys.end()) {
                     message += "; did you mean to put it under [" + std::string(o.table) + "]?";
@@ -399,6 +341,13 @@ private:
                 s.fail("samples", s.label("samples") + " must be 1, 4 or 16 (got " + std::to_string(*samples) + ")");
             o.samples = static_cast<int>(*samples);
         }
+        // Exposure in stops and the tone map of 8-bit outputs (core/tone_map.h).
+        o.tone_mapping.exposure = s.number("exposure", o.tone_mapping.exposure, Range{-64, 64});
+        static constexpr std::string_view tone_maps[] = {"clamp", "reinhard", "reinhard-white", "aces", "filmic"};
+        static constexpr ToneMapOperator tone_map_values[] = {ToneMapOperator::Clamp, ToneMapOperator::Reinhard,
+                                                              ToneMapOperator::ReinhardWhite, ToneMapOperator::Aces,
+                                                              ToneMapOperator::Filmic};
+        o.tone_mapping.op = s.choice("tone_map", o.tone_mapping.op, tone_maps, tone_map_values);
     }
 
     void read_camera(const Section& s) {
@@ -451,8 +400,9 @@ private:
     void read_fog(const Section& s) {
         s.allow_only(kFogKeys);
         Fog& f = scene_.fog;
-        static constexpr std::string_view modes[] = {"none", "linear", "exp", "exp2"};
-        static constexpr FogMode mode_values[] = {FogMode::None, FogMode::Linear, FogMode::Exp, FogMode::Exp2};
+        static constexpr std::string_view modes[] = {"none", "linear", "exp", "exp2", "height"};
+        static constexpr FogMode mode_values[] = {FogMode::None, FogMode::Linear, FogMode::Exp, FogMode::Exp2,
+                                                  FogMode::Height};
         f.mode = s.choice("mode", f.mode, modes, mode_values);
         f.start = s.number("start", f.start);
         f.end = s.number("end", f.end);
@@ -461,10 +411,64 @@ private:
         static constexpr std::string_view distances[] = {"planar", "radial"};
         static constexpr FogDistance distance_values[] = {FogDistance::Planar, FogDistance::Radial};
         f.distance = s.choice("distance", f.distance, distances, distance_values);
+        const bool height = f.mode == FogMode::Height;
+        for (std::string_view key : {std::string_view("height"), std::string_view("falloff")})
+            if (s.has(key) && !height)
+                s.fail(key, in_quotes(key) + " in [fog] applies to mode = \"height\" only");
+        if (height) {
+            for (std::string_view key : {std::string_view("start"), std::string_view("end"), std::string_view("distance")})
+                if (s.has(key))
+                    s.fail(key, in_quotes(key) + " in [fog] does not apply to height fog (it integrates its density "
+                                                 "along the whole ray to the eye)");
+            f.height = s.number("height", f.height);
+            f.falloff = s.number("falloff", f.falloff, kNonNegative);
+        }
         // Linear fog divides by end - start.
         if (f.mode == FogMode::Linear && f.end == f.start)
             s.fail(s.has("end") ? "end" : (s.has("start") ? "start" : "mode"),
                    "'end' and 'start' in [fog] must differ for linear fog (both " + number_text(f.start) + ")");
+    }
+
+    // [environment]: a constant sky (color) or a latitude-longitude image, scaled and turned.
+    void read_environment(const Section& s) {
+        s.allow_only(kEnvironmentKeys);
+        Environment e;
+        const bool has_color = s.has("color"), has_image = s.has("image");
+        if (has_color && has_image)
+            s.fail(std::max(s.line("color"), s.line("image")),
+                   "[environment] takes either 'color' or 'image', not both");
+        if (!has_color && !has_image)
+            s.fail(s.line(), "[environment] needs 'color = [r, g, b]' (a constant sky) or 'image = \"FILE\"' (a map)");
+        e.color = s.colour("color", e.color);
+        e.intensity = s.number("intensity", e.intensity, kNonNegative);
+        e.rotation_degrees = s.number("rotation", e.rotation_degrees);
+        if (has_image) {
+            const std::string name = *s.string("image");
+            const std::string ext = lowercase_extension(name);
+            constexpr std::string_view kImageTypes[] = {".hdr", ".exr", ".png", ".jpg", ".jpeg"};
+            if (std::find(std::begin(kImageTypes), std::end(kImageTypes), ext) == std::end(kImageTypes))
+                s.fail("image", "'image' in [environment] must be an .hdr, .exr, .png or .jpg file (got \"" + name + "\")");
+            const fs::path resolved = fs::path(path_).parent_path() / name;
+            std::error_code ec;
+            if (!fs::is_regular_file(resolved, ec))
+                s.fail("image", "cannot open environment image '" + name + "' (looked for " + resolved.string() + ")");
+            e.image_path = resolved.string();
+            try {
+                // 8-bit maps are sRGB-encoded, as PNG and JPEG files almost always are.
+                e.image = read_image(e.image_path, OutputEncoding::Srgb);
+            } catch (const InputError& error) {
+                s.fail("image", "cannot read environment image '" + name + "': " + error.message());
+            }
+            // Radiance is finite and never negative; a float file may hold anything.
+            for (size_t i = 0; i < e.image.pixels.size(); ++i) {
+                const Color& c = e.image.pixels[i];
+                if (!is_finite(c) || c.x < 0 || c.y < 0 || c.z < 0)
+                    s.fail("image", "environment image '" + name + "' has a negative or non-finite value at pixel (" +
+                                        std::to_string(i % size_t(e.image.width)) + ", " +
+                                        std::to_string(i / size_t(e.image.width)) + ")");
+            }
+        }
+        scene_.environment = std::move(e);
     }
 
     void read_light(const Section& s) {
@@ -491,6 +495,7 @@ private:
         if (!spot) {
             does_not_apply("cutoff", "only spot lights have a cone");
             does_not_apply("exponent", "only spot lights have a cone");
+            does_not_apply("inner_cutoff", "only spot lights have a cone");
         }
         auto require = [&](std::string_view key) {
             if (!s.has(key)) s.fail(s.line(), "a " + type_name + " light needs a " + in_quotes(key));
@@ -519,6 +524,12 @@ private:
         if (spot) {
             light.cutoff_degrees = s.number("cutoff", 30.0f, Range{0, 90});
             light.exponent = s.number("exponent", 0.0f, Range{0, 128});
+            if (s.has("inner_cutoff")) {
+                light.inner_cutoff_degrees = s.number("inner_cutoff", 0.0f, Range{0, 90});
+                if (!(light.inner_cutoff_degrees < light.cutoff_degrees))
+                    s.fail("inner_cutoff", s.label("inner_cutoff") + " must be smaller than 'cutoff' (" +
+                                               number_text(light.cutoff_degrees) + "): the penumbra lies between them");
+            }
         }
         scene_.lights.push_back(light);
     }
@@ -533,21 +544,34 @@ private:
             s.fail("name", "duplicate material name '" + *name + "' (first defined on line " + std::to_string(it->second) + ")");
         material_lines_[*name] = s.line("name");
         m.name = *name;
-        m.ambient = s.colour("ambient", m.ambient);
-        m.diffuse = s.colour("diffuse", m.diffuse);
-        m.specular = s.colour("specular", m.specular);
-        m.shininess = s.number("shininess", m.shininess, kNonNegative);
-        m.emission = s.colour("emission", m.emission);
+        // A parameter given as a table is a texture node (docs/textures.md); the constant then
+        // keeps its default and the node gives the value at each point (shading/surface.h).
+        auto textured = [&](std::string_view key) -> TextureNodePtr {
+            const toml::node* n = s.node(key);
+            if (!n || !n->is_table()) return nullptr;
+            const TextureParseContext context{path_, fs::path(path_).parent_path(), &texture_cache_};
+            return parse_texture_node(*n, s.label(key), context);
+        };
+        MaterialTextures& t = m.textures;
+        if (!(t.ambient = textured("ambient"))) m.ambient = s.colour("ambient", m.ambient);
+        if (!(t.diffuse = textured("diffuse"))) m.diffuse = s.colour("diffuse", m.diffuse);
+        if (!(t.specular = textured("specular"))) m.specular = s.colour("specular", m.specular);
+        if (!(t.shininess = textured("shininess"))) m.shininess = s.number("shininess", m.shininess, kNonNegative);
+        if (!(t.emission = textured("emission"))) m.emission = s.colour("emission", m.emission);
         m.opacity = s.number("opacity", m.opacity, Range{0, 1});
-        static constexpr std::string_view models[] = {"auto",  "lambert",   "phong",  "mirror",
-                                                      "glass", "conductor", "plastic"};
-        static constexpr ScatteringModel model_values[] = {ScatteringModel::Auto,     ScatteringModel::Lambert,
-                                                           ScatteringModel::Phong,    ScatteringModel::Mirror,
-                                                           ScatteringModel::Glass,    ScatteringModel::Conductor,
-                                                           ScatteringModel::Plastic};
+        static constexpr std::string_view models[] = {"auto",    "lambert",    "phong",
+                                                      "mirror",  "glass",      "conductor",
+                                                      "plastic", "oren-nayar", "metallic-roughness"};
+        static constexpr ScatteringModel model_values[] = {
+            ScatteringModel::Auto,    ScatteringModel::Lambert,   ScatteringModel::Phong,
+            ScatteringModel::Mirror,  ScatteringModel::Glass,     ScatteringModel::Conductor,
+            ScatteringModel::Plastic, ScatteringModel::OrenNayar, ScatteringModel::MetallicRoughness};
         m.bsdf = s.choice("bsdf", m.bsdf, models, model_values);
-        m.roughness = s.number("roughness", m.roughness, Range{0, 1});
+        if (!(t.roughness = textured("roughness"))) m.roughness = s.number("roughness", m.roughness, Range{0, 1});
         m.ior = s.number("ior", m.ior, Range{1, 4});
+        if (!(t.metallic = textured("metallic"))) m.metallic = s.number("metallic", m.metallic, Range{0, 1});
+        if (s.has("metallic") && m.bsdf != ScatteringModel::MetallicRoughness)
+            s.fail("metallic", "'metallic' applies to bsdf = \"metallic-roughness\" only (glTF's model)");
         scene_.materials.push_back(m);
     }
 
@@ -647,6 +671,19 @@ private:
         float crease = s.number("crease", 60.0f, Range{0, 180});
         Mat4 transform = object_transform(s);
 
+        // Texture coordinates: the mesh's own ("file", the default), or a projection.
+        static constexpr std::string_view texcoord_modes[] = {"file", "planar", "spherical", "cylindrical"};
+        enum class Texcoords { Own, Planar, Spherical, Cylindrical };
+        static constexpr Texcoords texcoord_values[] = {Texcoords::Own, Texcoords::Planar, Texcoords::Spherical,
+                                                        Texcoords::Cylindrical};
+        Texcoords texcoords = s.choice("texcoords", Texcoords::Own, texcoord_modes, texcoord_values);
+        static constexpr std::string_view axis_names[] = {"x", "y", "z"};
+        static constexpr int axis_values[] = {0, 1, 2};
+        int uv_axis = s.choice("uv_axis", 1, axis_names, axis_values);
+        if (s.has("uv_axis") && texcoords == Texcoords::Own)
+            s.fail("uv_axis", s.label("uv_axis") + " only applies with texcoords = \"planar\", \"spherical\" or \"cylindrical\"");
+        std::optional<Vec2> uv_scale = texcoord_scale(s);
+
         Mesh mesh;
         if (primitive) {
             mesh = make_primitive(s, *mesh_name);
@@ -654,6 +691,24 @@ private:
             mesh.material_ids.assign(mesh.triangle_count(), id);
         } else {
             mesh = load_file_mesh(s, *mesh_name, material);
+        }
+
+        // Projections work in object space, about the mesh's own bounds, so they move with the object.
+        switch (texcoords) {
+            case Texcoords::Own:
+                if (s.has("texcoords") && !mesh.has_texcoords())
+                    s.fail("texcoords", "texcoords = \"file\" but mesh \"" + *mesh_name +
+                                            "\" has no texture coordinates (no vt); use \"planar\", \"spherical\" or \"cylindrical\"");
+                break;
+            case Texcoords::Planar: project_texcoords(mesh, TexcoordProjection::Planar, uv_axis); break;
+            case Texcoords::Spherical: project_texcoords(mesh, TexcoordProjection::Spherical, uv_axis); break;
+            case Texcoords::Cylindrical: project_texcoords(mesh, TexcoordProjection::Cylindrical, uv_axis); break;
+        }
+        if (uv_scale) {
+            if (!mesh.has_texcoords())
+                s.fail("uv_scale", s.label("uv_scale") + " needs texture coordinates, and mesh \"" + *mesh_name +
+                                       "\" has none; give it texcoords = \"planar\", \"spherical\" or \"cylindrical\"");
+            scale_texcoords(mesh, uv_scale->x, uv_scale->y);
         }
 
         transform_mesh(mesh, transform);
@@ -666,31 +721,72 @@ private:
                                                             : NormalWeighting::Angle;
             compute_vertex_normals(mesh, w, crease);
         }
+        // Tangents last: they are built against the final, world-space normals.
+        compute_tangents(mesh);
         append_mesh(scene_.mesh, mesh);
+    }
+
+    // uv_scale: one number for both u and v, or [u, v]; finite and not zero (negative mirrors).
+    static std::optional<Vec2> texcoord_scale(const Section& s) {
+        const toml::node* n = s.node("uv_scale");
+        if (!n) return std::nullopt;
+        const char* expected = "a number or an array of 2 numbers";
+        Vec2 scale;
+        if (n->is_number()) {
+            scale.x = scale.y = s.to_float("uv_scale", *n, expected);
+        } else if (const toml::array* array = n->as_array()) {
+            if (array->size() != 2)
+                s.fail(line_of(*n), s.label("uv_scale") + " must be " + expected + " (got " + std::to_string(array->size()) +
+                                        (array->size() == 1 ? " element)" : " elements)"));
+            for (size_t i = 0; i < 2; ++i) {
+                const toml::node& e = *array->get(i);
+                if (!e.is_number()) s.wrong_type("uv_scale", e, "a number");
+                (i == 0 ? scale.x : scale.y) = s.to_float("uv_scale", e, "a number");
+            }
+        } else {
+            s.wrong_type("uv_scale", *n, expected);
+        }
+        if (scale.x == 0 || scale.y == 0) s.fail("uv_scale", s.label("uv_scale") + " must not be zero in either component");
+        return scale;
     }
 
     Mesh load_file_mesh(const Section& s, const std::string& name, std::optional<uint32_t> material) {
         std::string ext = lowercase_extension(name);
-        if (ext != ".obj") {
+        const bool gltf = ext == ".gltf" || ext == ".glb";
+        if (ext != ".obj" && !gltf) {
             std::string message = "unknown mesh \"" + name + "\"";
             if (auto suggestion = nearest_key(name, kPrimitives)) message += "; did you mean \"" + *suggestion + "\"?";
-            else message += " (a built-in primitive: " + keys_text(kPrimitives) + "; or the path of an .obj file)";
+            else message += " (a built-in primitive: " + keys_text(kPrimitives) + "; or the path of an .obj, .gltf or .glb file)";
             s.fail("mesh", message);
         }
         fs::path resolved = fs::path(path_).parent_path() / name;
         std::error_code ec;
         if (!fs::is_regular_file(resolved, ec))
             s.fail("mesh", "cannot open mesh file '" + name + "' (looked for " + resolved.string() + ")");
+        if (gltf) {
+            // A glTF model as an object: its meshes (under their node transforms) and materials;
+            // its cameras and lights belong to a whole scene and are left out here.
+            GltfModel model = load_gltf(resolved.string());
+            for (const std::string& w : model.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
+            if (model.camera || !model.lights.empty())
+                scene_.warnings.push_back(resolved.string() + ": its cameras and lights are ignored in an [[object]]");
+            return adopt_materials(std::move(model.mesh), model.materials, material);
+        }
         ObjModel model = load_obj(resolved.string());
         for (const std::string& w : model.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
         Mesh mesh = std::move(model.mesh);
         if (!model.normals_from_file) mesh.normals.clear();
+        return adopt_materials(std::move(mesh), model.materials, material);
+    }
+
+    // The [[object]]'s material for every triangle, or else the file's own materials joining the
+    // scene's list, renamed where a name is taken.
+    Mesh adopt_materials(Mesh mesh, const std::vector<Material>& file_materials, std::optional<uint32_t> material) {
         if (material) {
             mesh.material_ids.assign(mesh.triangle_count(), *material);
         } else {
-            // The file's own materials join the scene's list, renamed where a name is taken.
             uint32_t base = static_cast<uint32_t>(scene_.materials.size());
-            for (Material m : model.materials) {
+            for (Material m : file_materials) {
                 m.name = unique_material_name(scene_.materials, m.name);
                 scene_.materials.push_back(std::move(m));
             }
@@ -705,6 +801,7 @@ private:
     size_t file_materials_ = 0;  // the [[material]] tables come first in scene_.materials
     std::optional<uint32_t> fallback_material_;
     std::unordered_map<std::string, int> material_lines_;
+    TextureCache texture_cache_;  // image textures read once per file, shared by every node naming them
 };
 
 }  // namespace
@@ -713,7 +810,8 @@ Scene load_scene(const std::string& path) {
     std::string ext = lowercase_extension(path);
     if (ext == ".toml") return load_scene_file(path);
     if (ext == ".obj") return load_mesh_as_scene(path);
-    throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene or an .obj mesh)");
+    if (ext == ".gltf" || ext == ".glb") return load_gltf_as_scene(path);
+    throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
 }
 
 Scene load_scene_file(const std::string& path) {
@@ -736,9 +834,34 @@ Scene load_mesh_as_scene(const std::string& path) {
     scene.materials = std::move(model.materials);
     if (scene.materials.empty()) scene.materials.push_back(default_material());
     if (!model.normals_from_file) compute_vertex_normals(scene.mesh, NormalWeighting::Angle, 60.0f);
+    compute_tangents(scene.mesh);
     scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
     frame_camera(scene);
+    add_three_point_lights(scene);
+    return scene;
+}
 
+Scene load_gltf_as_scene(const std::string& path) {
+    GltfModel model = load_gltf(path);
+    Scene scene;
+    scene.source = path;
+    for (const std::string& w : model.warnings) scene.warnings.push_back(path + ": " + w);
+    scene.mesh = std::move(model.mesh);
+    scene.materials = std::move(model.materials);
+    scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
+    scene.shading.two_sided = model.double_sided;
+    if (model.aspect) scene.output.height = std::max(1, int(std::lround(scene.output.width / *model.aspect)));
+    if (model.camera) {
+        scene.camera = *model.camera;
+    } else {
+        frame_camera(scene);
+    }
+    scene.lights = std::move(model.lights);
+    if (scene.lights.empty()) add_three_point_lights(scene);
+    return scene;
+}
+
+void add_three_point_lights(Scene& scene) {
     // Three-point lighting placed relative to the camera, so the mesh is lit the same whichever
     // way the framing looks: offsets are where each light sits as seen from the camera.
     const Camera& c = scene.camera;
@@ -756,7 +879,6 @@ Scene load_mesh_as_scene(const std::string& path) {
     light_from(right + up - forward, 1.0f, 1.0f);                 // key: upper front right, white
     light_from(-right + up * 0.25f - forward * 0.5f, 0.35f, 0.0f); // fill: from the left, dimmer, no highlight
     light_from(up + forward, 0.5f, 0.5f);                          // back: rim light from behind, above
-    return scene;
 }
 
 void frame_camera(Scene& scene) {

@@ -8,12 +8,17 @@
 namespace senca {
 
 // Loads INPUT by its extension: .toml is a scene file (docs/scene-format.md); .obj is a bare
-// mesh, framed by a default camera and lit by a key/fill/back light set.
+// mesh, framed by a default camera and lit by a key/fill/back light set; .gltf and .glb are
+// glTF 2.0 models with their own camera and lights where they have them (else the same defaults).
 // Throws InputError ("FILE:LINE: what is wrong") on any bad input.
 Scene load_scene(const std::string& path);
 
 Scene load_scene_file(const std::string& path);
 Scene load_mesh_as_scene(const std::string& path);
+Scene load_gltf_as_scene(const std::string& path);
+
+// The key/fill/back directional lights of a bare mesh, placed relative to the scene's camera.
+void add_three_point_lights(Scene& scene);
 
 // Points the camera at the bounding sphere of the scene's mesh so it fills the view,
 // and sets near/far to enclose it.

@@ -10,14 +10,15 @@
 // Layout of the result, which the tests rely on: the patches in table order, each as a
 // tessellation x tessellation grid of quads cut into two triangles, except that the quads on the
 // collapsed pole row of the 8 pole patches (lid knob and bottom) keep only their non-degenerate
-// triangle, so there are 32 * 2 n^2 - 8 n triangles.
+// triangle, so there are 32 * 2 n^2 - 8 n triangles. Each patch has its own grid of (n + 1)^2
+// vertices, since its texcoords are its own parameters, in row-major order (i along u, j along v)
+// after the previous patch's, except the pole vertices that no kept triangle uses. Shared patch
+// edges still evaluate to bit-identical positions (see mix), so the surface is watertight.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "scene/primitives.h"
@@ -229,40 +230,13 @@ Patch load_patch(int index) {
     return p;
 }
 
-// Merges vertices at bit-identical positions whose normals agree, so the patches join into one
-// connected mesh (shared patch edges evaluate identically, see mix) while real creases keep a
-// vertex per side.
-class VertexWelder {
-public:
-    explicit VertexWelder(Mesh& mesh) : mesh_(mesh) {}
-
-    uint32_t add(const Vec3& p, const Vec3& n) {
-        auto range = index_.equal_range(key(p));
-        for (auto it = range.first; it != range.second; ++it)
-            if (mesh_.positions[it->second] == p && dot(mesh_.normals[it->second], n) >= kSameNormal) return it->second;
-        uint32_t id = static_cast<uint32_t>(mesh_.positions.size());
-        mesh_.positions.push_back(p);
-        mesh_.normals.push_back(n);
-        index_.emplace(key(p), id);
-        return id;
-    }
-
-private:
-    static constexpr float kSameNormal = 0.99999f;  // about 0.26 degrees
-
-    static uint64_t key(const Vec3& p) {
-        uint32_t b[3];
-        for (int i = 0; i < 3; ++i) {
-            float c = p[i] == 0.0f ? 0.0f : p[i];  // -0 and +0 are the same position
-            std::memcpy(&b[i], &c, sizeof c);
-        }
-        return (static_cast<uint64_t>(b[0]) * 0x9E3779B97F4A7C15ull) ^ (static_cast<uint64_t>(b[1]) << 21) ^
-               (static_cast<uint64_t>(b[2]) * 0xC2B2AE3D27D4EB4Full);
-    }
-
-    Mesh& mesh_;
-    std::unordered_multimap<uint64_t, uint32_t> index_;
-};
+// A patch point's texcoord: its parameters (s, t) = (1 - v, 1 - u), [0, 1]^2 per patch. In this data
+// v runs around the teapot and u down its profile, and dP/dv x dP/du is outward, so (1 - v, 1 - u)
+// keeps the texture unmirrored and on the rim, body and lid puts s to the right and t up, seen
+// from outside (primitives_test checks the tangent frames). The complements are exact (computed
+// from the integers), so t = 1 - u is as exact as u.
+// su = 1 - u and sv = 1 - v as make_teapot computes them.
+Vec2 patch_texcoord(float su, float sv) { return {sv, su}; }
 
 // The smallest agreement between a triangle's geometric normal and its three vertex normals;
 // -2 for a triangle with two vertices at one position (it is dropped).
@@ -271,6 +245,27 @@ float agreement(const Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
     if (pa == pb || pb == pc || pa == pc) return -2.0f;
     Vec3 g = normalize(cross(pb - pa, pc - pa));
     return std::min({dot(g, mesh.normals[a]), dot(g, mesh.normals[b]), dot(g, mesh.normals[c])});
+}
+
+// Removes the vertices no triangle uses, keeping the others in order: on a pole row only one
+// triangle per quad is kept, and it uses one of the quad's two pole vertices, so some pole
+// vertices are left over (a renderer lights every vertex with its triangle's material).
+void drop_unused_vertices(Mesh& mesh) {
+    std::vector<uint32_t> new_index(mesh.vertex_count(), 0);
+    for (uint32_t i : mesh.indices) new_index[i] = 1;
+    uint32_t kept = 0;
+    for (size_t v = 0; v < mesh.vertex_count(); ++v) {
+        if (!new_index[v]) continue;
+        new_index[v] = kept;
+        mesh.positions[kept] = mesh.positions[v];
+        mesh.normals[kept] = mesh.normals[v];
+        mesh.texcoords[kept] = mesh.texcoords[v];
+        ++kept;
+    }
+    for (uint32_t& i : mesh.indices) i = new_index[i];
+    mesh.positions.resize(kept);
+    mesh.normals.resize(kept);
+    mesh.texcoords.resize(kept);
 }
 
 void add_triangle(Mesh& mesh, uint32_t a, uint32_t b, uint32_t c) {
@@ -288,7 +283,6 @@ Mesh make_teapot(int tessellation) {
     const int n = tessellation;
 
     Mesh mesh;
-    VertexWelder welder(mesh);
     std::vector<uint32_t> grid(static_cast<size_t>(n + 1) * (n + 1));
     for (int index = 0; index < 32; ++index) {
         const Patch patch = load_patch(index);
@@ -297,8 +291,10 @@ Mesh make_teapot(int tessellation) {
                 // Parameters from the integers, with 1 - t computed exactly, so neighbours agree bit for bit.
                 float u = static_cast<float>(i) / n, su = static_cast<float>(n - i) / n;
                 float v = static_cast<float>(j) / n, sv = static_cast<float>(n - j) / n;
-                Vec3 p = patch.eval(u, su, v, sv).p;
-                grid[i * (n + 1) + j] = welder.add(p, patch.normal(u, su, v, sv));
+                grid[i * (n + 1) + j] = static_cast<uint32_t>(mesh.positions.size());
+                mesh.positions.push_back(patch.eval(u, su, v, sv).p);
+                mesh.normals.push_back(patch.normal(u, su, v, sv));
+                mesh.texcoords.push_back(patch_texcoord(su, sv));
             }
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) {
@@ -322,6 +318,7 @@ Mesh make_teapot(int tessellation) {
                 }
             }
     }
+    drop_unused_vertices(mesh);
     return mesh;
 }
 

@@ -142,7 +142,11 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
 
     // Each vertex keeps its index for the first normal it receives; a corner that needs a different
     // normal gets a copy of the vertex (the crease split), shared by all corners wanting that normal.
+    // A copy takes every other attribute of its vertex along: the same texcoord, so a split at a
+    // crease leaves the texture continuous.
+    const bool texcoords = mesh.has_texcoords();
     std::vector<Vec3> positions = mesh.positions;
+    std::vector<Vec2> uvs = texcoords ? mesh.texcoords : std::vector<Vec2>{};
     std::vector<Vec3> normals(vertex_count);
     std::vector<bool> assigned(vertex_count, false);
     std::vector<std::vector<uint32_t>> copies(vertex_count);
@@ -169,6 +173,7 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
         if (!found) {
             copy = static_cast<uint32_t>(positions.size());
             positions.push_back(mesh.positions[v]);
+            if (texcoords) uvs.push_back(mesh.texcoords[v]);
             normals.push_back(n);
             copies[v].push_back(copy);
         }
@@ -185,6 +190,9 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
 
     mesh.positions = std::move(positions);
     mesh.normals = std::move(normals);
+    if (texcoords) mesh.texcoords = std::move(uvs);
+    else mesh.texcoords.clear();
+    mesh.tangents.clear();  // they were orthogonal to the old normals: compute_tangents again
 }
 
 }  // namespace senca

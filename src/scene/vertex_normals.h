@@ -21,6 +21,8 @@ Vec3 face_normal(const Mesh& mesh, size_t t);
 // corner's face normal; where the faces around a position fall into several such groups
 // the vertex is split, so a cube with crease 30 keeps its sharp edges and a sphere is smooth.
 // crease_degrees >= 180 smooths everything. Degenerate faces contribute nothing.
+// A split vertex keeps its texture coordinate. Tangents are cleared, since they are built
+// against the normals: call compute_tangents (scene/tangents.h) afterwards.
 void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_degrees);
 
 }  // namespace senca

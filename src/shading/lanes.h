@@ -33,6 +33,8 @@ inline float select(bool m, float a, float b) { return m ? a : b; }
 inline FloatLanes select(MaskLanes m, FloatLanes a, FloatLanes b) { return m ? a : b; }
 inline float max_of(float a, float b) { return std::max(a, b); }
 inline FloatLanes max_of(FloatLanes a, FloatLanes b) { return a > b ? a : b; }
+inline float min_of(float a, float b) { return std::min(a, b); }
+inline FloatLanes min_of(FloatLanes a, FloatLanes b) { return a < b ? a : b; }
 inline float square_root(float a) { return std::sqrt(a); }
 inline FloatLanes square_root(FloatLanes a) {
     FloatLanes r{};

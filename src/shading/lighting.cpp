@@ -1,4 +1,8 @@
 #include "shading/lighting.h"
+#include "shading/reflectance.h"
+
+#include <algorithm>
+#include <cmath>
 
 namespace senca {
 
@@ -27,11 +31,26 @@ float attenuation(const Light& light, float distance) {
                    light.quadratic_attenuation * distance * distance);
 }
 
+PenumbraRamp penumbra_ramp(const Light& light) {
+    if (!light.has_penumbra()) return {0.0f, 1.0f};
+    const float cos_outer = std::cos(radians(light.cutoff_degrees));
+    const float cos_inner = std::cos(radians(light.inner_cutoff_degrees));
+    // The loader keeps inner < outer; the floor guards a ramp of zero width as glTF's sample code does.
+    const float scale = 1.0f / std::max(1e-4f, cos_inner - cos_outer);
+    return {scale, -cos_outer * scale};
+}
+
 float spot_factor(const Light& light, float cos_cutoff, const Vec3& l) {
     if (light.type != LightType::Spot || light.cutoff_degrees >= 180.0f) return 1.0f;
     float cos_angle = dot(-l, light.direction);  // -l is the direction from the light to the point
     if (cos_angle < cos_cutoff) return 0.0f;     // outside the cone
-    return power(std::max(0.0f, cos_angle), light.exponent);
+    float factor = power(std::max(0.0f, cos_angle), light.exponent);
+    if (light.has_penumbra()) {
+        const PenumbraRamp ramp = penumbra_ramp(light);
+        const float t = std::clamp(cos_angle * ramp.scale + ramp.offset, 0.0f, 1.0f);
+        factor *= t * t;
+    }
+    return factor;
 }
 
 LightingModel::LightingModel(const Scene& scene) : LightingModel(scene.lights, scene.shading, scene.camera) {}
@@ -45,7 +64,8 @@ LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSett
       toward_viewer_(-camera.forward()) {
     for (const Light& light : lights) {
         bool is_spot = light.type == LightType::Spot && light.cutoff_degrees < 180.0f;
-        lights_.push_back({light, std::cos(radians(light.cutoff_degrees)), is_spot});
+        const PenumbraRamp ramp = penumbra_ramp(light);
+        lights_.push_back({light, std::cos(radians(light.cutoff_degrees)), is_spot, ramp.scale, ramp.offset});
     }
 }
 
@@ -57,6 +77,10 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
     t.ambient = splat3(m.ambient * global_ambient_, zero);
     t.diffuse = t.specular = splat3(Vec3{}, zero);
     const Vec3Of<F> v = local_viewer_ ? normalize(splat3(eye_, zero) - p) : splat3(toward_viewer_, zero);
+
+    // The BRDF models' parameters (reflectance.h); unused by the classic model.
+    const MicrofacetParameters mf = microfacet_parameters(m);
+    const OrenNayarCoefficients on = oren_nayar_coefficients(m.roughness);
 
     for (const PreparedLight& prepared : lights_) {
         const Light& light = prepared.light;
@@ -74,6 +98,10 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
         if (prepared.is_spot) {
             F cos_angle = -dot(l, splat3(light.direction, zero));  // from the light to the point, against the axis
             spot = select(cos_angle >= prepared.cos_cutoff, power(max_of(cos_angle, zero), light.exponent), zero);
+            if (light.has_penumbra()) {
+                const F t = min_of(max_of(cos_angle * prepared.penumbra_scale + prepared.penumbra_offset, zero), one);
+                spot = spot * (t * t);
+            }
         }
         const F scale = att * spot;
         if (!any(scale != 0.0f)) continue;
@@ -83,17 +111,76 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
         const F n_dot_l = dot(n, l);
         const Mask<F> lit = n_dot_l > 0.0f;  // Lambert's max(0, .) and OpenGL's f_i
         if (!any(lit)) continue;
-        add_to(t.diffuse, times(light.diffuse * m.diffuse, select(lit, scale * n_dot_l, zero)));
+        const F lit_scale = select(lit, scale * n_dot_l, zero);  // att spot max(0, n.l)
 
-        F cos_spec;
-        if (specular_ == SpecularModel::Blinn) {
-            cos_spec = dot(n, normalize(l + v));
-        } else {
-            Vec3Of<F> r = n * (2.0f * n_dot_l) - l;
-            cos_spec = dot(r, v);
+        if (m.bsdf == ScatteringModel::Auto || m.bsdf == ScatteringModel::Mirror || m.bsdf == ScatteringModel::Glass) {
+            // The classic model.
+            add_to(t.diffuse, times(light.diffuse * m.diffuse, lit_scale));
+            F cos_spec;
+            if (specular_ == SpecularModel::Blinn) {
+                cos_spec = dot(n, normalize(l + v));
+            } else {
+                Vec3Of<F> r = n * (2.0f * n_dot_l) - l;
+                cos_spec = dot(r, v);
+            }
+            F spec = power(max_of(cos_spec, zero), m.shininess);
+            add_to(t.specular, times(light.specular * m.specular, select(lit, scale * spec, zero)));
+            continue;
         }
-        F spec = power(max_of(cos_spec, zero), m.shininess);
-        add_to(t.specular, times(light.specular * m.specular, select(lit, scale * spec, zero)));
+
+        // The BRDF models: pi f I att spot max(0, n.l) per term (material.h says why pi).
+        // n.v is kept just above 0 so that normals interpolated past the silhouette stay lit.
+        const F n_dot_v = max_of(dot(n, v), splat(1e-4f, zero));
+        switch (m.bsdf) {
+            case ScatteringModel::Lambert:
+                add_to(t.diffuse, times(light.diffuse * m.diffuse, lit_scale));
+                break;
+            case ScatteringModel::OrenNayar: {
+                const F factor = oren_nayar_factor_of(n_dot_l, n_dot_v, dot(l, v), on);
+                add_to(t.diffuse, times(light.diffuse * m.diffuse, lit_scale * factor));
+                break;
+            }
+            case ScatteringModel::Phong: {
+                // Lafortune-Willems: pi (p_d / pi + p_s lobe(r.v)).
+                add_to(t.diffuse, times(light.diffuse * m.diffuse, lit_scale));
+                const Vec3Of<F> r = n * (2.0f * n_dot_l) - l;
+                const F lobe = kReflectancePi * phong_lobe_of(dot(r, v), m.shininess);
+                add_to(t.specular, times(light.specular * m.specular, lit_scale * lobe));
+                break;
+            }
+            default: {
+                // A GGX coat over a Lambert base (reflectance.h): conductor, plastic, metallic-roughness.
+                const Vec3Of<F> sum = l + v;
+                const F sum_length = square_root(dot(sum, sum));
+                const Vec3Of<F> h = sum * select(sum_length > 0.0f, 1.0f / sum_length, zero);
+                const F n_dot_h = dot(n, h);
+                const Vec3Of<F> nxh{n.y * h.z - n.z * h.y, n.z * h.x - n.x * h.z, n.x * h.y - n.y * h.x};
+                const F d = select(n_dot_h > 0.0f, ggx_d_of(n_dot_h, dot(nxh, nxh), mf.alpha), zero);
+                const F g2 = ggx_g2_of(n_dot_l, n_dot_v, mf.alpha);
+                const F cos_oh = min_of(0.5f * sum_length, one);  // v.h = l.h = |l + v| / 2
+                // pi F D G2 / (4 n.l n.v) times n.l, per channel of F = F0 + (1 - F0) w.
+                const F w = schlick_weight_of(cos_oh);
+                // (Lanes where n.l <= 0 would give 0 / 0: they are selected out.)
+                const F common =
+                    select(lit, lit_scale * (kReflectancePi * 0.25f) * d * g2 / (n_dot_l * n_dot_v), zero);
+                const Color f0 = mf.coat_f0;
+                const Vec3Of<F> fresnel{f0.x + (1.0f - f0.x) * w, f0.y + (1.0f - f0.y) * w, f0.z + (1.0f - f0.z) * w};
+                const Color is = light.specular;
+                add_to(t.specular, Vec3Of<F>{fresnel.x * (is.x * common), fresnel.y * (is.y * common),
+                                             fresnel.z * (is.z * common)});
+                if (mf.base.x > 0 || mf.base.y > 0 || mf.base.z > 0) {
+                    // base (1 - F(n.l)) (1 - F(n.v)), the smaller cosine first as the path tracer does.
+                    const F w_lo = schlick_weight_of(min_of(n_dot_l, n_dot_v));
+                    const F w_hi = schlick_weight_of(max_of(n_dot_l, n_dot_v));
+                    auto transmitted = [&](float c) { return (1.0f - (c + (1.0f - c) * w_lo)) * (1.0f - (c + (1.0f - c) * w_hi)); };
+                    const Color base = light.diffuse * mf.base;
+                    add_to(t.diffuse, Vec3Of<F>{transmitted(f0.x) * (base.x * lit_scale),
+                                                transmitted(f0.y) * (base.y * lit_scale),
+                                                transmitted(f0.z) * (base.z * lit_scale)});
+                }
+                break;
+            }
+        }
     }
     return t;
 }

@@ -9,7 +9,14 @@
 //   and spec_i = 0 where n.l_i <= 0 (a light behind the surface makes no highlight; OpenGL's f_i).
 //   att_i  = 1 / (k_c + k_l d + k_q d^2) for point and spot lights, 1 for directional ones.
 //   spot_i = max(0, -l_i.s_i)^exponent inside the cone (-l_i.s_i >= cos cutoff), 0 outside,
-//            1 for a light that is not a spot.
+//            1 for a light that is not a spot;
+//            with a penumbra (an inner cone) also times t^2, t = clamp((c - cos outer) / (cos inner - cos outer)),
+//            c = -l_i.s_i: glTF KHR_lights_punctual's smooth angular attenuation, 1 inside the inner cone.
+//
+// That is the classic model, a material's bsdf = "auto". The other models (Material::bsdf:
+// Lambert, energy-conserving Phong, Oren-Nayar, GGX conductor, plastic, glTF metallic-roughness)
+// replace the diffuse and specular parts by pi f(v, l_i) I_sd,i / I_sp,i max(0, n.l_i), with the
+// BRDF f of shading/reflectance.h, the same formulas the path tracer's BSDFs evaluate.
 //
 // Flat, Gouraud and Phong shading differ only in where the rasterizer calls evaluate().
 #pragma once
@@ -70,6 +77,8 @@ private:
         Light light;
         float cos_cutoff;  // the cone test's threshold; only for spots
         bool is_spot;
+        // The penumbra's ramp t = c * penumbra_scale + penumbra_offset (scale 0, offset 1: none).
+        float penumbra_scale, penumbra_offset;
     };
     std::vector<PreparedLight> lights_;
     Color global_ambient_;
@@ -85,5 +94,12 @@ float attenuation(const Light& light, float distance);
 
 // The spotlight factor for unit vector l from the surface toward the light.
 float spot_factor(const Light& light, float cos_cutoff, const Vec3& l);
+
+// The penumbra's linear ramp in c = cos(angle to the axis): t = c * scale + offset, 1 at the inner
+// cone and 0 at the outer one ({0, 1}: a light without a penumbra).
+struct PenumbraRamp {
+    float scale, offset;
+};
+PenumbraRamp penumbra_ramp(const Light& light);
 
 }  // namespace senca

@@ -24,6 +24,13 @@ const char* error_name(RTCError e) {
     return "error";
 }
 
+// This thread's counter slot: threads are numbered in the order they first trace a ray.
+unsigned thread_slot(unsigned slots) {
+    static std::atomic<unsigned> next_thread{0};
+    thread_local const unsigned index = next_thread.fetch_add(1, std::memory_order_relaxed);
+    return index % slots;
+}
+
 }  // namespace
 
 void Accelerator::check(const char* what) const {
@@ -31,7 +38,7 @@ void Accelerator::check(const char* what) const {
     if (e != RTC_ERROR_NONE) throw RenderError(std::string("Embree: ") + what + ": " + error_name(e));
 }
 
-Accelerator::Accelerator(const Mesh& mesh) {
+Accelerator::Accelerator(const Mesh& mesh) : counters_(std::make_unique<CounterSlot[]>(kCounterSlots)) {
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw RenderError(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
     try {
@@ -98,6 +105,7 @@ std::optional<Hit> Accelerator::intersect(const Vec3& o, const Vec3& d, float t_
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(scene_, &context, &rh);
+    counters_[thread_slot(kCounterSlots)].intersect.fetch_add(1, std::memory_order_relaxed);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
     return Hit{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
 }
@@ -119,7 +127,24 @@ bool Accelerator::occluded(const Vec3& o, const Vec3& d, float t_min, float t_ma
     ray.id = 0;
     ray.flags = 0;
     rtcOccluded1(scene_, &context, &ray);
+    counters_[thread_slot(kCounterSlots)].occluded.fetch_add(1, std::memory_order_relaxed);
     return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+RayCounts Accelerator::ray_counts() const {
+    RayCounts counts;
+    for (unsigned i = 0; i < kCounterSlots; ++i) {
+        counts.intersect += counters_[i].intersect.load(std::memory_order_relaxed);
+        counts.occluded += counters_[i].occluded.load(std::memory_order_relaxed);
+    }
+    return counts;
+}
+
+void Accelerator::reset_ray_counts() const {
+    for (unsigned i = 0; i < kCounterSlots; ++i) {
+        counters_[i].intersect.store(0, std::memory_order_relaxed);
+        counters_[i].occluded.store(0, std::memory_order_relaxed);
+    }
 }
 
 }  // namespace senca::trace

@@ -63,10 +63,12 @@ Color Bsdf::f(const Vec3& wo, const Vec3& wi) const {
     switch (type) {
         case BsdfType::Lambert:
             return diffuse * kInvPi;
+        case BsdfType::OrenNayar:
+            return diffuse * (kInvPi * oren_nayar_factor_of(wi.z, wo.z, dot(wi, wo), oren_nayar_coefficients(roughness)));
         case BsdfType::Phong: {
             // Lafortune and Willems 1994, eq. 6: p_d / pi + p_s (n + 2) / (2 pi) cos^n(alpha).
             float n = phong_exponent(*this);
-            float lobe = (n + 2.0f) * kInv2Pi * std::pow(phong_cos_alpha(wo, wi), n);
+            float lobe = phong_lobe_of(phong_cos_alpha(wo, wi), n);
             return diffuse * kInvPi + specular * lobe;
         }
         case BsdfType::GgxConductor:
@@ -96,6 +98,7 @@ float Bsdf::pdf(const Vec3& wo, const Vec3& wi) const {
     if (is_delta() || !same_upper_side(wo, wi)) return 0.0f;
     switch (type) {
         case BsdfType::Lambert:
+        case BsdfType::OrenNayar:
             return cosine_hemisphere_pdf(wi.z);
         case BsdfType::Phong: {
             float ps = phong_specular_probability(*this);
@@ -121,6 +124,7 @@ std::optional<BsdfSample> Bsdf::sample(const Vec3& wo, Vec2 u2, float u1) const 
     Vec3 wi;
     switch (type) {
         case BsdfType::Lambert:
+        case BsdfType::OrenNayar:
             wi = sample_cosine_hemisphere(u2);
             break;
         case BsdfType::Phong:

@@ -19,6 +19,8 @@
 //   except Mirror by specular.
 // - GGX: alpha = clamp(roughness^2, 1e-3, 1); Smith height-correlated G2 (Heitz 2014 eq. 99);
 //   Schlick F with F0 = specular; wi sampled from the visible normals (Heitz 2018).
+// - Oren-Nayar: the qualitative model of Oren and Nayar 1994 (shading/reflectance.h), sampled
+//   like Lambert (cosine-weighted); sigma = roughness.
 // - Energy: Lambert albedo p_d; Phong's is at most p_d + p_s (exactly that at normal
 //   incidence), so p_d + p_s <= 1 per channel conserves energy (not enforced: the caller may
 //   scale). GGX single scattering loses energy at high roughness (no multiple scattering).
@@ -38,7 +40,7 @@ struct BsdfSample {
     bool delta = false; // a specular (Dirac) lobe: not reachable by light sampling
 };
 
-enum class BsdfType { Lambert, Phong, GgxConductor, GgxPlastic, Mirror, Dielectric };
+enum class BsdfType { Lambert, OrenNayar, Phong, GgxConductor, GgxPlastic, Mirror, Dielectric };
 
 // One BSDF, as plain data (no allocation per hit).
 struct Bsdf {
@@ -46,7 +48,7 @@ struct Bsdf {
     Color diffuse{0.8f, 0.8f, 0.8f};  // Lambert p_d, Phong p_d, plastic diffuse base
     Color specular{0, 0, 0};          // Phong p_s, conductor F0, plastic F0 (dielectric coat), mirror reflectance
     float exponent = 1;               // Phong shininess f
-    float roughness = 0.5f;           // GGX alpha = roughness^2 (glTF's convention)
+    float roughness = 0.5f;           // GGX alpha = roughness^2 (glTF's convention); Oren-Nayar sigma (radians)
     float eta = 1.5f;                 // dielectric: index of refraction inside / outside
 
     Color f(const Vec3& wo, const Vec3& wi) const;

@@ -9,7 +9,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/error.h"
 #include "shading/lighting.h"
+#include "shading/reflectance.h"
+#include "shading/surface.h"
 #include "trace/accelerator.h"
 #include "trace/pixel_sampler.h"
 
@@ -64,12 +67,25 @@ Bsdf bsdf_for(const Material& m) {
         case ScatteringModel::Glass: b.type = BsdfType::Dielectric; break;       // index ior
         case ScatteringModel::Conductor: b.type = BsdfType::GgxConductor; break; // F0 p_s, roughness
         case ScatteringModel::Plastic: b.type = BsdfType::GgxPlastic; break;     // base p_d, coat F0 p_s
+        case ScatteringModel::OrenNayar: b.type = BsdfType::OrenNayar; break;    // p_d, sigma = roughness
+        case ScatteringModel::MetallicRoughness: {
+            // glTF's model as one coat over a base (shading/reflectance.h), as the rasterizer draws it.
+            const MicrofacetParameters mp = microfacet_parameters(m);
+            b.type = BsdfType::GgxPlastic;
+            b.specular = mp.coat_f0;
+            b.diffuse = mp.base;
+            break;
+        }
     }
     return b;
 }
 
 PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
-    : scene_(scene), settings_(settings), accelerator_(std::make_unique<Accelerator>(scene.mesh)) {
+    : scene_(scene),
+      settings_(settings),
+      accelerator_(std::make_unique<Accelerator>(scene.mesh)),
+      environment_(scene),
+      sample_environment_(settings.sample_environment && !environment_.is_black()) {
     for (const Material& m : scene.materials) bsdfs_.push_back(bsdf_for(m));
     const Mesh& mesh = scene.mesh;
     const size_t n = mesh.triangle_count();
@@ -127,18 +143,32 @@ PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
 Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
     const Mesh& mesh = scene_.mesh;
     const Vec2 film = sampler.next_2d();
-    Ray ray = camera_ray(float(x) + film.x, float(y) + film.y);
+    Ray ray;
+    if (settings_.filter == PixelFilter::Box) {
+        ray = camera_ray(float(x) + film.x, float(y) + film.y);
+    } else {
+        const Vec2 d = filter_offset(settings_.filter, film);
+        ray = camera_ray(float(x) + 0.5f + d.x, float(y) + 0.5f + d.y);
+    }
 
     Color radiance{0, 0, 0};
     Color beta{1, 1, 1};
     float previous_pdf = 0;  // solid-angle density of the BSDF sample that led here
     bool previous_delta = true;
+    Vec3 previous_normal{0, 0, 1};  // the shading normal of the vertex the ray left
     for (int depth = 0;; ++depth) {
         const std::optional<Hit> hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
         if (!hit) {
-            // The background is a constant sky: radiance [output] background from every direction
-            // nothing blocks. It is not light-sampled, so what BSDF sampling finds counts whole.
-            radiance += beta * scene_.output.background;
+            // The environment: whole for camera rays and after a delta bounce, else MIS-weighted
+            // against having sampled this direction as a light at the previous vertex.
+            const Color le = environment_.radiance(ray.direction);
+            if (!is_black(le)) {
+                const float weight =
+                    previous_delta || !sample_environment_
+                        ? 1.0f
+                        : power_heuristic(previous_pdf, environment_.pdf(ray.direction, previous_normal));
+                radiance += beta * le * weight;
+            }
             break;
         }
         const uint32_t tri = hit->triangle;
@@ -155,7 +185,21 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         }
         const Vec3 wo = -ray.direction;
         const bool front = dot(ng, wo) > 0;
-        const Bsdf& bsdf = bsdfs_[mesh.material_ids[tri]];
+        const Material& material = scene_.materials[mesh.material_ids[tri]];
+        // A textured material's BSDF at this point (shading/surface.h), its textures point-sampled
+        // on the base level: the samples of a pixel filter them. Emission stays the constant the
+        // light lists were built from, so that light sampling and hitting a light agree.
+        Bsdf textured_bsdf;
+        const Bsdf* bsdf_here = &bsdfs_[mesh.material_ids[tri]];
+        if (!material.textures.empty()) {
+            ShadingPoint point;
+            point.object_position = p;
+            if (mesh.triangle_has_texcoords(tri))
+                point.lookup.uv = mesh.texcoords[i0] * w0 + mesh.texcoords[i1] * hit->u + mesh.texcoords[i2] * hit->v;
+            textured_bsdf = bsdf_for(material_at(material, point));
+            bsdf_here = &textured_bsdf;
+        }
+        const Bsdf& bsdf = *bsdf_here;
         // Glass tells inside from outside by the side wo is on, so its normals keep their
         // outward orientation; every other surface reflects on the side it is seen from.
         const bool transmits = bsdf.type == BsdfType::Dielectric;
@@ -163,7 +207,6 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
             ng = -ng;
             ns = -ns;
         }
-        const Material& material = scene_.materials[mesh.material_ids[tri]];
 
         // Emission seen by this ray: whole after the camera or a delta bounce, else MIS-weighted
         // against having sampled this triangle as a light from the previous vertex.
@@ -188,6 +231,8 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         const Vec2 u_choice = sampler.next_2d();  // x: which emitter, y: the BSDF's lobe
         const Vec2 u_bsdf = sampler.next_2d();
         const float u_roulette = sampler.next_1d();
+        // Drawn only where there is a sky to sample, so scenes without one keep their numbers.
+        const Vec2 u_environment = sample_environment_ ? sampler.next_2d() : Vec2{};
 
         if (!bsdf.is_delta()) {
             // Point, spot and directional lights.
@@ -248,6 +293,20 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
                     }
                 }
             }
+            // The environment: a direction by its own density, a shadow ray to infinity.
+            if (sample_environment_) {
+                if (const std::optional<EnvironmentSample> e = environment_.sample(u_environment, ns)) {
+                    const float cos_i = dot(ns, e->wi);
+                    if (cos_i > 0 && dot(ng, e->wi) > 0 && !is_black(e->radiance)) {
+                        const Vec3 wi_local = frame.to_local(e->wi);
+                        const Color f = bsdf.f(wo_local, wi_local);
+                        if (!is_black(f) && !accelerator_->occluded(origin, e->wi, 0.0f, kInfinity)) {
+                            const float weight = power_heuristic(e->pdf, bsdf.pdf(wo_local, wi_local));
+                            radiance += beta * f * e->radiance * (cos_i * weight / e->pdf);
+                        }
+                    }
+                }
+            }
         }
 
         // Continue the path by sampling the BSDF.
@@ -259,6 +318,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         beta = beta * s->f * (std::abs(s->wi.z) / s->pdf);
         previous_pdf = s->pdf;
         previous_delta = s->delta;
+        previous_normal = ns;
         if (depth + 1 >= settings_.roulette_depth) {
             const float q = std::min(0.95f, max_component(beta));
             if (!(u_roulette < q)) break;
@@ -270,24 +330,33 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
     return radiance;
 }
 
-Color PathTracer::render_pixel(int x, int y) const {
-    PixelSampler sampler(x, y, settings_.seed);
-    Color sum{0, 0, 0};
+void PathTracer::clamp_sample_range(int& begin, int& end) const {
     const int n = std::max(1, settings_.samples_per_pixel);
-    const int begin = std::clamp(settings_.sample_begin, 0, n - 1);
-    const int end = settings_.sample_end < 0 ? n : std::clamp(settings_.sample_end, begin + 1, n);
+    begin = std::clamp(begin, 0, n - 1);
+    end = end < 0 ? n : std::clamp(end, begin + 1, n);
+}
+
+void PathTracer::add_samples(int x, int y, int begin, int end, Color& sum) const {
+    PixelSampler sampler(x, y, settings_.seed);
     for (int i = begin; i < end; ++i) {
         sampler.start(uint32_t(i));
         const Color c = trace_sample(x, y, sampler);
         if (is_finite(c)) sum += c;
     }
+}
+
+Color PathTracer::render_pixel(int x, int y) const {
+    int begin = settings_.sample_begin, end = settings_.sample_end;
+    clamp_sample_range(begin, end);
+    Color sum{0, 0, 0};
+    add_samples(x, y, begin, end, sum);
     return sum / float(end - begin);
 }
 
-RenderOutput PathTracer::render(const RenderOptions& options) const {
+void PathTracer::accumulate(const RenderOptions& options, int begin, int end, Image& sums) const {
     const int w = scene_.output.width, h = scene_.output.height;
-    RenderOutput out;
-    out.color = Image(w, h);
+    if (sums.width != w || sums.height != h) throw RenderError("PathTracer::accumulate: the sum image is not the render's size");
+    clamp_sample_range(begin, end);
     const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
     std::atomic<int> done{0};
@@ -297,13 +366,26 @@ RenderOutput PathTracer::render(const RenderOptions& options) const {
             for (int tile = range.begin(); tile != range.end(); ++tile) {
                 const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
                 for (int y = y0; y < std::min(h, y0 + kTile); ++y)
-                    for (int x = x0; x < std::min(w, x0 + kTile); ++x) out.color.at(x, y) = render_pixel(x, y);
+                    for (int x = x0; x < std::min(w, x0 + kTile); ++x) add_samples(x, y, begin, end, sums.at(x, y));
                 const int finished = ++done;
                 if (options.progress) options.progress(float(finished) / float(tiles));
             }
         });
     });
+}
+
+RenderOutput PathTracer::render(const RenderOptions& options, int begin, int end) const {
+    clamp_sample_range(begin, end);
+    RenderOutput out;
+    out.color = Image(scene_.output.width, scene_.output.height);
+    accumulate(options, begin, end, out.color);
+    const float count = float(end - begin);
+    for (Color& c : out.color.pixels) c = c / count;
     return out;
+}
+
+RenderOutput PathTracer::render(const RenderOptions& options) const {
+    return render(options, settings_.sample_begin, settings_.sample_end);
 }
 
 }  // namespace senca::trace

@@ -3,8 +3,9 @@
 //   L(p, wo) = Le(p, wo) + integral f(p, wo, wi) L(p', -wi) cos(theta_i) dwi
 //
 // Camera rays from senca's Camera with the rasterizer's image geometry (pixel (x, y) covers
-// [x, x+1) x [y, y+1), row 0 at the top, the near and far planes clip), a box filter over the
-// pixel. At every vertex, next-event estimation:
+// [x, x+1) x [y, y+1), row 0 at the top, the near and far planes clip), their offsets drawn
+// from the pixel filter (box or gaussian, src/trace/pixel_filter.h). At every vertex,
+// next-event estimation:
 //   - point and spot lights (delta lights), with the raster backend's conventions: the light's
 //     diffuse colour I_sd is its intensity and att * spot its falloff, so the reflected radiance
 //     is f(wo, wi) I_sd att(d) spot cos(theta_i); with attenuation [0, 0, 1] att = 1/d^2, the
@@ -16,11 +17,15 @@
 //   - emissive triangles (material emission > 0) are area lights of radiance Le = emission,
 //     from their front face only; one is chosen by power (area x mean Le) and sampled uniformly
 //     by area, combined with BSDF sampling by multiple importance sampling (power heuristic).
+//   - the environment (src/trace/environment_light.h): the scene's [environment] map or colour,
+//     else the constant [output] background, an infinitely distant light; one sample per vertex
+//     (the map by luminance x sin theta, a constant sky by the cosine), a shadow ray to
+//     infinity, MIS (power heuristic) against the BSDF-sampled rays that escape.
+// Delta BSDFs (mirror, glass) take no light samples: what they see counts whole.
 // The BSDF is Lambert (p_d) for a material without specular colour, else the energy-conserving
 // Phong lobe (trace::Bsdf). Surfaces reflect from both sides (the shading frame turns to the
 // viewer); emission is one-sided. Russian roulette from the third bounce on, at most
-// max_depth bounces. A camera ray that hits nothing sees [output] background; rays that
-// escape after a bounce carry no light (no sky light in this milestone).
+// max_depth bounces. A camera ray that hits nothing sees the environment.
 //
 // Tiles of 16x16 pixels are the parallel work (TBB); every pixel's random numbers come from
 // its own seed (trace::PixelSampler), so the image is the same for any thread count.
@@ -33,6 +38,8 @@
 #include "raster/rasterizer.h"
 #include "scene/scene.h"
 #include "trace/bsdf.h"
+#include "trace/environment_light.h"
+#include "trace/pixel_filter.h"
 
 namespace senca::trace {
 
@@ -50,6 +57,11 @@ struct TraceSettings {
     // render's estimate up to float rounding (`senca render --sample-range`, `senca merge`).
     int sample_begin = 0;
     int sample_end = -1;
+    // How each camera sample's position in its pixel is drawn (`senca render --filter`).
+    PixelFilter filter = PixelFilter::Box;
+    // Light samples toward the environment; false leaves it to BSDF sampling alone (a
+    // baseline to measure importance sampling against, not for rendering).
+    bool sample_environment = true;
 };
 
 // The BSDF of a classic material: Lambert without a specular colour, else Phong.
@@ -65,6 +77,17 @@ public:
 
     // Renders one frame: linear radiance in RenderOutput::color (no passes).
     RenderOutput render(const RenderOptions& options) const;
+    // Renders samples [begin, end) of every pixel, 0 <= begin < end <= samples_per_pixel (each
+    // with its random numbers of the full render), their mean in RenderOutput::color; the
+    // acceleration structure is reused, so a range costs only its samples.
+    RenderOutput render(const RenderOptions& options, int begin, int end) const;
+    // Adds samples [begin, end) of every pixel to sums (width x height), one after another in
+    // index order. Ranges [0, a), [a, b), ... accumulated into one image and divided by the
+    // count give an --spp render of that count bit for bit: the same floats added in the same
+    // order (`senca render --time` renders so, pass after pass).
+    void accumulate(const RenderOptions& options, int begin, int end, Image& sums) const;
+    // The ray queries (nearest hits, shadow rays) traced so far, for rays/s measurements.
+    const Accelerator& accelerator() const { return *accelerator_; }
     // The estimate of one pixel (the average of its samples in the settings' sample range).
     Color render_pixel(int x, int y) const;
 
@@ -75,6 +98,10 @@ private:
     };
     Ray camera_ray(float px, float py) const;
     Color trace_sample(int x, int y, class PixelSampler& sampler) const;
+    // Clamps a sample range to 0..samples_per_pixel (end < 0: to the end), at least one sample.
+    void clamp_sample_range(int& begin, int& end) const;
+    // Adds samples [begin, end) of pixel (x, y) to sum, in index order (non-finite ones as 0).
+    void add_samples(int x, int y, int begin, int end, Color& sum) const;
 
     const Scene& scene_;
     TraceSettings settings_;
@@ -87,6 +114,8 @@ private:
     std::vector<float> triangle_pmf_;
     std::vector<float> triangle_area_;
     std::vector<float> spot_cos_cutoff_;
+    EnvironmentLight environment_;
+    bool sample_environment_ = false;  // the environment is a light worth sampling
     // The camera frame.
     Vec3 right_, up_, forward_;
     float half_width_, half_height_;  // of the image plane at distance 1 (perspective) or in world units

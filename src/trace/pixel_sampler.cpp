@@ -46,11 +46,23 @@ uint32_t sobol_0(uint32_t i) { return reverse_bits(i); }
 
 // The second Sobol' dimension (primitive polynomial x + 1, all m_k = 1): direction numbers
 // v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1), the Pascal matrix mod 2.
+// The value is linear over GF(2) in the bits of i, so it is the XOR of one precomputed entry per
+// byte of i: four loads instead of a branch per bit (the sampler's hot spot in a profile).
+struct Sobol1Tables {
+    uint32_t byte[4][256];
+};
+constexpr Sobol1Tables make_sobol_1_tables() {
+    Sobol1Tables t{};
+    uint32_t v = 1u << 31;
+    for (int bit = 0; bit < 32; ++bit, v ^= v >> 1)
+        for (int b = 0; b < 256; ++b)
+            if (b & (1 << (bit % 8))) t.byte[bit / 8][b] ^= v;
+    return t;
+}
+constexpr Sobol1Tables kSobol1 = make_sobol_1_tables();
 uint32_t sobol_1(uint32_t i) {
-    uint32_t x = 0;
-    for (uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
-        if (i & 1u) x ^= v;
-    return x;
+    return kSobol1.byte[0][i & 0xffu] ^ kSobol1.byte[1][(i >> 8) & 0xffu] ^ kSobol1.byte[2][(i >> 16) & 0xffu] ^
+           kSobol1.byte[3][i >> 24];
 }
 
 PixelSampler::PixelSampler(int x, int y, uint32_t seed)
@@ -59,7 +71,8 @@ PixelSampler::PixelSampler(int x, int y, uint32_t seed)
 Vec2 PixelSampler::point(uint32_t index, uint32_t pair, uint32_t pixel_seed) {
     const uint32_t s = hash_combine(pixel_seed, pair);
     const uint32_t i = nested_uniform_scramble(index, s);  // Burley's shuffle of the sample order
-    const uint32_t a = nested_uniform_scramble(sobol_0(i), hash_combine(s, 0x68bc21ebu));
+    // nested_uniform_scramble(sobol_0(i), .) without its two bit reversals that cancel.
+    const uint32_t a = reverse_bits(laine_karras_permutation(i, hash_combine(s, 0x68bc21ebu)));
     const uint32_t b = nested_uniform_scramble(sobol_1(i), hash_combine(s, 0x02e5be93u));
     return {to_unit_float(a), to_unit_float(b)};
 }

@@ -9,6 +9,7 @@
 
 #include "core/color.h"
 #include "core/math.h"
+#include "shading/reflectance.h"
 
 namespace senca::trace {
 
@@ -115,13 +116,8 @@ inline bool refract(const Vec3& w, const Vec3& n, float eta, Vec3& wt) {
 
 // ---- Fresnel ------------------------------------------------------------------------------
 
-// Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering", eq. 24:
-// F = F0 + (1 - F0)(1 - cos)^5, per channel; cos is clamped to [0, 1].
-inline float schlick_weight(float cos_theta) {
-    float m = 1.0f - clamp01(cos_theta);
-    float m2 = m * m;
-    return m2 * m2 * m;
-}
+// Schlick's Fresnel weight (1 - cos)^5: shading/reflectance.h.
+inline float schlick_weight(float cos_theta) { return schlick_weight_of(cos_theta); }
 inline Color fresnel_schlick(const Color& f0, float cos_theta) {
     float w = schlick_weight(cos_theta);
     return f0 + (Color(1.0f) - f0) * w;
@@ -147,47 +143,20 @@ inline float fresnel_dielectric(float cos_i, float eta) {
 
 // ---- GGX / Trowbridge-Reitz microfacets (isotropic) --------------------------------------
 
-// The smallest alpha: below it D overflows float and the lobe is a delta in all but name.
-constexpr float kMinAlpha = 1e-3f;
-// glTF's perceptual roughness to alpha: alpha = roughness^2, clamped to [kMinAlpha, 1].
-inline float roughness_to_alpha(float roughness) {
-    return std::clamp(roughness * roughness, kMinAlpha, 1.0f);
-}
+// kMinAlpha, roughness_to_alpha and the formulas of D, Lambda, G1 and G2 are in
+// shading/reflectance.h (shared with the rasterizer); these take local-frame vectors.
 
-// The normal distribution, Walter, Marschner, Li, Torrance 2007, "Microfacet Models for
-// Refraction through Rough Surfaces", eq. 33, written as alpha^2 / (pi (alpha^2 cos^2 + sin^2)^2)
-// (= (alpha^2 - 1) cos^2 + 1 for unit m): no tan, so no division by cos at grazing m, and
-// sin^2 = x^2 + y^2 rather than 1 - cos^2, which would cancel near the peak of a narrow lobe
-// (alpha = 1e-3 puts the peak at 1e-6). 0 for m below the surface.
+// D(m), 0 for m below the surface; sin^2 = x^2 + y^2 rather than 1 - cos^2 (no cancellation
+// near the peak of a narrow lobe).
 inline float ggx_d(const Vec3& m, float alpha) {
     if (m.z <= 0.0f) return 0.0f;
-    float a2 = alpha * alpha;
-    float t = a2 * m.z * m.z + (m.x * m.x + m.y * m.y);
-    return a2 / (kPi * t * t);
+    return ggx_d_of(m.z, m.x * m.x + m.y * m.y, alpha);
 }
-
-// Smith's Lambda for GGX: (sqrt(1 + alpha^2 tan^2) - 1) / 2, Heitz 2014, "Understanding the
-// Masking-Shadowing Function in Microfacet-Based BRDFs", JCGT 3(2), eq. 72, as
-// x / (2 (sqrt(1 + x) + 1)), x = alpha^2 tan^2, which does not cancel for small x. Depends on
-// w.z only (w a unit vector). Infinite at grazing.
-inline float ggx_lambda(const Vec3& w, float alpha) {
-    float c2 = w.z * w.z;
-    if (c2 <= 0.0f) return INFINITY;
-    float x = alpha * alpha * std::max(0.0f, 1.0f - c2) / c2;
-    return x / (2.0f * (std::sqrt(1.0f + x) + 1.0f));
-}
-// Smith masking G1 = 1 / (1 + Lambda) (Heitz 2014, eq. 43); 0 at grazing.
-inline float ggx_g1(const Vec3& w, float alpha) { return 1.0f / (1.0f + ggx_lambda(w, alpha)); }
-// Height-correlated masking-shadowing G2 = 1 / (1 + Lambda(wo) + Lambda(wi)) (Heitz 2014,
-// eq. 99), for wo and wi on the same side. Symmetric in its arguments (reciprocity) and never
-// below the separable G1(wo) G1(wi).
-inline float ggx_g2(const Vec3& wo, const Vec3& wi, float alpha) {
-    // Lambda depends on w.z alone; evaluating the smaller cosine first makes G2(wo, wi) and
-    // G2(wi, wo) the same float operations even where the compiler fuses them into FMAs
-    // differently at the two inlined call sites.
-    Vec3 lo{0, 0, std::min(wo.z, wi.z)}, hi{0, 0, std::max(wo.z, wi.z)};
-    return 1.0f / (1.0f + (ggx_lambda(lo, alpha) + ggx_lambda(hi, alpha)));
-}
+// Smith's Lambda and G1 for GGX; depend on w.z only (w a unit vector).
+inline float ggx_lambda(const Vec3& w, float alpha) { return ggx_lambda_of(w.z, alpha); }
+inline float ggx_g1(const Vec3& w, float alpha) { return ggx_g1_of(w.z, alpha); }
+// Height-correlated G2, symmetric in its arguments (reciprocity), never below G1(wo) G1(wi).
+inline float ggx_g2(const Vec3& wo, const Vec3& wi, float alpha) { return ggx_g2_of(wo.z, wi.z, alpha); }
 
 // A microfacet normal from the distribution of normals visible from wo (wo.z > 0), density
 // G1(wo) max(0, wo.m) D(m) / wo.z: Heitz 2018, "Sampling the GGX Distribution of Visible

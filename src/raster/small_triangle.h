@@ -1,0 +1,183 @@
+// Coverage of a small triangle in one step: the 16 sample points of a block (4x4 pixels at one
+// sample per pixel, 2x2 at four, one pixel at sixteen) tested against the three edge functions
+// at once on SIMD lanes (GCC/Clang vector extensions), with the same top-left rule as
+// for_each_covered_sample and so exactly the same samples covered.
+//
+// Most triangles of a dense mesh cover a pixel or two; for them the per-row and per-pixel
+// loop of the general path costs more than the test itself (llvmpipe has the same special
+// case for triangles within a 4x4 or 16x16 block).
+#pragma once
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdint>
+
+#include "raster/edge_functions.h"
+#include "raster/sample_pattern.h"
+
+namespace senca {
+
+constexpr int kBlockLanes = 16;  // sample points per block, for every pattern
+// The block is held in parts of the target's native vector width: GCC lowers a vector
+// comparison wider than the hardware's to scalar code.
+#if defined(__AVX512F__)
+constexpr int kPartLanes = 16;
+#elif defined(__AVX2__)
+constexpr int kPartLanes = 8;
+#else
+constexpr int kPartLanes = 4;
+#endif
+constexpr int kBlockParts = kBlockLanes / kPartLanes;
+typedef int32_t PartInts __attribute__((vector_size(kPartLanes * sizeof(int32_t))));
+typedef float PartFloats __attribute__((vector_size(kPartLanes * sizeof(float))));
+
+// kBlockLanes values, lane l in part l / kPartLanes.
+template <class Part>
+struct BlockOf {
+    Part part[kBlockParts];
+    auto operator[](int lane) const { return part[lane / kPartLanes][lane % kPartLanes]; }
+    void set(int lane, decltype(Part{}[0]) value) { part[lane / kPartLanes][lane % kPartLanes] = value; }
+};
+using BlockInts = BlockOf<PartInts>;
+using BlockFloats = BlockOf<PartFloats>;
+
+// Vertices spread over less than this many 1/256-pixel units (64 pixels) in x and in y keep
+// every edge value at a block's sample points within int32: |A|, |B| < 2^14 and the points
+// lie within 2^14 + 5 * 256 units of every vertex, so |E| < 2 * 2^14 * 1.08 * 2^14 < 2^30.
+constexpr int32_t kSmallTriangleExtent = 64 << kSubpixelBits;
+
+// The block geometry of a sample pattern: kBlockPixels x kBlockPixels pixels, each with its
+// samples on consecutive lanes, so a block row is kBlockLanes / kBlockPixels consecutive
+// entries of a row-major, sample-interleaved buffer.
+constexpr int block_pixels(int samples) { return samples == 1 ? 4 : samples == 4 ? 2 : 1; }
+
+// Where each lane's sample point lies relative to the block's top-left corner (1/256 pixel),
+// and which pixel of the block it belongs to.
+struct BlockLayout {
+    BlockInts offset_x, offset_y;  // sample position from the block corner
+    // rect[lo][hi]: -1 on lanes whose pixel column (or row) within the block is in [lo, hi]
+    BlockInts columns[4][4], rows[4][4];
+    int samples;
+    int pixels;  // the block is pixels x pixels
+
+    explicit BlockLayout(const SamplePattern& pattern) : samples(pattern.count), pixels(block_pixels(pattern.count)) {
+        for (int lane = 0; lane < kBlockLanes; ++lane) {
+            const int sample = lane % samples, pixel = lane / samples;
+            const int column = pixel % pixels, row = pixel / pixels;
+            offset_x.set(lane, column * kSubpixelScale + pattern.offsets[sample].x);
+            offset_y.set(lane, row * kSubpixelScale + pattern.offsets[sample].y);
+            for (int lo = 0; lo < 4; ++lo)
+                for (int hi = 0; hi < 4; ++hi) {
+                    columns[lo][hi].set(lane, column >= lo && column <= hi ? -1 : 0);
+                    rows[lo][hi].set(lane, row >= lo && row <= hi ? -1 : 0);
+                }
+        }
+    }
+};
+
+// A triangle's edge functions relative to a pixel origin, in int32. The triangle (x, y in
+// 1/256 pixel, positive area) must spread less than kSmallTriangleExtent in x and y, and the
+// origin and every block evaluated must lie within its bounding box widened by a block.
+struct BlockEdges {
+    int32_t at_origin[3];  // E_k at the origin pixel's top-left corner
+    int32_t a[3], b[3];    // A_k, B_k (EdgeFunctions' coefficients)
+    int32_t bias[3];       // the top-left rule, as EdgeFunctions::bias
+
+    BlockEdges(const int32_t x[3], const int32_t y[3], int origin_x, int origin_y) {
+        // Vertices relative to the origin: every product then fits int32, and
+        // E_k = A_k (p.x - v.x) + B_k (p.y - v.y) is exactly EdgeFunctions' int64 value.
+        const int32_t corner_x = origin_x * kSubpixelScale, corner_y = origin_y * kSubpixelScale;
+        for (int k = 0; k < 3; ++k) {
+            const int from = (k + 1) % 3, to = (k + 2) % 3;
+            const int32_t dx = x[to] - x[from], dy = y[to] - y[from];
+            a[k] = -dy;
+            b[k] = dx;
+            at_origin[k] = -(a[k] * (x[from] - corner_x) + b[k] * (y[from] - corner_y));
+            bias[k] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1;
+        }
+    }
+};
+
+// The samples of one block inside a triangle: inside is -1 on lanes whose sample lies in the
+// triangle (top-left rule) and whose pixel column within the block is in [column_lo,
+// column_hi] and row in [row_lo, row_hi], 0 elsewhere; e1, e2 are the unbiased edge values
+// E_1, E_2 there (the barycentric weights of vertices 1 and 2 times the area), equal to those
+// of EdgeFunctions and for_each_covered_sample. The block's top-left pixel is (dx, dy)
+// pixels from the edges' origin.
+struct BlockCoverage {
+    BlockInts inside, e1, e2;
+};
+
+inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_corner[3], const BlockLayout& layout,
+                                    int column_lo, int column_hi, int row_lo, int row_hi);
+
+inline BlockCoverage cover_block(const BlockEdges& edges, const BlockLayout& layout, int dx, int dy, int column_lo,
+                                 int column_hi, int row_lo, int row_hi) {
+    int32_t at_corner[3];
+    for (int k = 0; k < 3; ++k)
+        at_corner[k] = edges.at_origin[k] + edges.a[k] * (dx * kSubpixelScale) + edges.b[k] * (dy * kSubpixelScale);
+    return cover_block_at(edges, at_corner, layout, column_lo, column_hi, row_lo, row_hi);
+}
+
+// The same with the edge values at the block's corner given.
+inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_corner[3], const BlockLayout& layout,
+                                    int column_lo, int column_hi, int row_lo, int row_hi) {
+    const BlockInts& columns = layout.columns[column_lo][column_hi];
+    const BlockInts& rows = layout.rows[row_lo][row_hi];
+    BlockCoverage cover;
+    for (int p = 0; p < kBlockParts; ++p) {
+        const PartInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
+        const PartInts e0 = at_corner[0] + edges.a[0] * ox + edges.b[0] * oy;
+        const PartInts e1 = at_corner[1] + edges.a[1] * ox + edges.b[1] * oy;
+        const PartInts e2 = at_corner[2] + edges.a[2] * ox + edges.b[2] * oy;
+        const PartInts biased_or = (e0 + edges.bias[0]) | (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
+        cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
+        cover.e1.part[p] = e1;
+        cover.e2.part[p] = e2;
+    }
+    return cover;
+}
+
+// Covers pixels [x0, x1] x [y0, y1] of a triangle block by block: calls
+// block(cover, block_x, block_y) for each block, whose top-left pixel (block_x, block_y)
+// keeps the block's pixels below end_x and end_y (a block at the buffer's edge is shifted
+// back, its lanes already covered by the previous block masked off). Conditions as for
+// BlockEdges, with x1 < end_x, y1 < end_y and end_x - x0, end_y - y0 at least a block.
+template <class Block>
+inline void for_each_block(const int32_t x[3], const int32_t y[3], const BlockLayout& layout, int x0, int x1, int y0,
+                           int y1, int end_x, int end_y, Block&& block) {
+    const int size = layout.pixels;
+    if (x1 - x0 < size && y1 - y0 < size) {
+        // Most triangles: one block, with the edges set up at its corner.
+        const int block_x = std::min(x0, end_x - size), block_y = std::min(y0, end_y - size);
+        const BlockEdges edges(x, y, block_x, block_y);
+        block(cover_block_at(edges, edges.at_origin, layout, x0 - block_x, x1 - block_x, y0 - block_y, y1 - block_y),
+              block_x, block_y);
+        return;
+    }
+    const BlockEdges edges(x, y, x0, y0);
+    for (int by = y0; by <= y1; by += size) {
+        const int block_y = std::min(by, end_y - size);
+        const int row_lo = by - block_y, row_hi = std::min(y1, by + size - 1) - block_y;
+        for (int bx = x0; bx <= x1; bx += size) {
+            const int block_x = std::min(bx, end_x - size);
+            const int column_lo = bx - block_x, column_hi = std::min(x1, bx + size - 1) - block_x;
+            block(cover_block(edges, layout, block_x - x0, block_y - y0, column_lo, column_hi, row_lo, row_hi),
+                  block_x, block_y);
+        }
+    }
+}
+
+// Whether any lane of a mask part is set.
+inline bool any_lane(const PartInts& mask) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi32_mask(__m512i(mask), __m512i(mask)) != 0;
+#elif defined(__AVX2__)
+    return !_mm256_testz_si256(__m256i(mask), __m256i(mask));
+#else
+    return _mm_movemask_epi8(__m128i(mask)) != 0;
+#endif
+}
+
+}  // namespace senca

@@ -1,0 +1,559 @@
+#include "scene/gltf_loader.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+
+#include <stb/stb_image.h>  // the implementation is compiled in core/image_file.cpp
+
+#include <map>
+
+#include "core/color.h"
+#include "core/error.h"
+#include "scene/tangents.h"
+#include "texture/node.h"
+
+namespace senca {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+// Bounds a malformed file cannot push past (a glTF of a billion triangles is a mistake here).
+constexpr size_t kMaxElements = size_t(1) << 28;
+
+std::string lowercase_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+// Keeps encoded images as they are (decoded later, when a renderer binds the texture), so that
+// loading a model does not decode images nobody draws. tinygltf calls this for every image with
+// its encoded bytes, from a URI or a buffer view.
+bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                        const unsigned char* bytes, int size, void*) {
+    image->image.assign(bytes, bytes + size);
+    image->as_is = true;
+    return true;
+}
+
+class GltfReader {
+public:
+    GltfReader(const std::string& path, const tinygltf::Model& model) : path_(path), model_(model) {}
+
+    GltfModel read() {
+        for (const tinygltf::Material& m : model_.materials) out_.materials.push_back(material(m));
+        const int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
+        if (model_.scenes.empty()) {
+            // No scene: glTF allows a file of bare nodes; draw every root node.
+            std::vector<bool> is_child(model_.nodes.size(), false);
+            for (const tinygltf::Node& n : model_.nodes)
+                for (int c : n.children)
+                    if (c >= 0 && size_t(c) < is_child.size()) is_child[size_t(c)] = true;
+            for (size_t i = 0; i < model_.nodes.size(); ++i)
+                if (!is_child[i]) visit(int(i), Mat4::identity(), 0);
+        } else {
+            if (size_t(scene_index) >= model_.scenes.size()) fail("the default scene " + std::to_string(scene_index) + " does not exist");
+            for (int root : model_.scenes[size_t(scene_index)].nodes) visit(root, Mat4::identity(), 0);
+        }
+        if (out_.mesh.triangle_count() == 0) fail("the default scene has no triangles to draw");
+        if (needs_default_material_) {
+            Material m;
+            m.name = "gltf-default";
+            m.bsdf = ScatteringModel::MetallicRoughness;
+            m.diffuse = m.ambient = Color(1.0f);  // glTF's default material: white, metallic 1, roughness 1
+            m.metallic = 1.0f;
+            m.roughness = 1.0f;
+            const uint32_t id = uint32_t(out_.materials.size());
+            out_.materials.push_back(m);
+            for (uint32_t& mid : out_.mesh.material_ids)
+                if (mid == kDefaultMaterial) mid = id;
+        }
+        if (out_.mesh.has_texcoords()) compute_tangents(out_.mesh);
+        return std::move(out_);
+    }
+
+private:
+    static constexpr uint32_t kDefaultMaterial = 0xffffffffu;
+
+    [[noreturn]] void fail(const std::string& message) const { throw InputError(path_, 0, message); }
+    void warn(const std::string& message) {
+        if (std::find(out_.warnings.begin(), out_.warnings.end(), message) == out_.warnings.end())
+            out_.warnings.push_back(message);
+    }
+
+    // The node's local transform: its matrix (column-major) or T R S.
+    Mat4 local_transform(const tinygltf::Node& node, int index) const {
+        Mat4 m;
+        if (node.matrix.size() == 16) {
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r) m.m[r][c] = float(node.matrix[size_t(c * 4 + r)]);
+            return m;
+        }
+        if (!node.matrix.empty()) fail("node " + std::to_string(index) + ": 'matrix' needs 16 numbers");
+        Mat4 t = Mat4::identity(), r = Mat4::identity(), s = Mat4::identity();
+        if (node.translation.size() == 3)
+            t = Mat4::translate({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
+        if (node.scale.size() == 3) s = Mat4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
+        if (node.rotation.size() == 4) {
+            // A unit quaternion (x, y, z, w) as a rotation matrix (glTF 2.0 section 3.5.2).
+            double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+            const double len = std::sqrt(x * x + y * y + z * z + w * w);
+            if (!(len > 0) || !std::isfinite(len)) fail("node " + std::to_string(index) + ": its rotation is not a quaternion");
+            x /= len, y /= len, z /= len, w /= len;
+            const double rows[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                                       {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                                       {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j) r.m[i][j] = float(rows[i][j]);
+        }
+        return t * r * s;
+    }
+
+    void visit(int index, const Mat4& parent, int depth) {
+        if (index < 0 || size_t(index) >= model_.nodes.size()) fail("a node index " + std::to_string(index) + " is out of range");
+        if (depth > 256) fail("the node hierarchy is deeper than 256 (a cycle?)");
+        const tinygltf::Node& node = model_.nodes[size_t(index)];
+        const Mat4 world = parent * local_transform(node, index);
+        if (node.mesh >= 0) {
+            if (size_t(node.mesh) >= model_.meshes.size()) fail("node " + std::to_string(index) + ": mesh " + std::to_string(node.mesh) + " does not exist");
+            add_mesh(model_.meshes[size_t(node.mesh)], world);
+        }
+        if (node.camera >= 0 && !out_.camera) camera(node, world);
+        if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end()) light(it->second, world);
+        if (node.skin >= 0) warn("skins are ignored (the bind pose is drawn)");
+        for (int child : node.children) visit(child, world, depth + 1);
+    }
+
+    // Reads an accessor as floats, `components` per element (glTF 2.0 section 3.6.2): any
+    // component type, normalized integers mapped to [0, 1] or [-1, 1], strided buffer views.
+    std::vector<float> floats(int accessor_index, int components, const char* what) const {
+        const tinygltf::Accessor& a = accessor(accessor_index, what);
+        if (tinygltf::GetNumComponentsInType(uint32_t(a.type)) != components)
+            fail(std::string(what) + ": accessor " + std::to_string(accessor_index) + " has " +
+                 std::to_string(tinygltf::GetNumComponentsInType(uint32_t(a.type))) + " components, expected " +
+                 std::to_string(components));
+        std::vector<float> out(a.count * size_t(components));
+        for_each_component(a, accessor_index, what, [&](size_t i, const unsigned char* p) {
+            float v = 0;
+            switch (a.componentType) {
+                case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, p, 4); break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = a.normalized ? *p / 255.0f : float(*p); break;
+                case TINYGLTF_COMPONENT_TYPE_BYTE: {
+                    const float s = float(static_cast<int8_t>(*p));
+                    v = a.normalized ? std::max(s / 127.0f, -1.0f) : s;
+                    break;
+                }
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                    uint16_t u;
+                    std::memcpy(&u, p, 2);
+                    v = a.normalized ? u / 65535.0f : float(u);
+                    break;
+                }
+                case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                    int16_t s;
+                    std::memcpy(&s, p, 2);
+                    v = a.normalized ? std::max(s / 32767.0f, -1.0f) : float(s);
+                    break;
+                }
+                default: fail(std::string(what) + ": accessor " + std::to_string(accessor_index) + " has an unsupported component type");
+            }
+            if (!std::isfinite(v)) fail(std::string(what) + ": accessor " + std::to_string(accessor_index) + " holds a NaN or infinity");
+            out[i] = v;
+        });
+        return out;
+    }
+
+    std::vector<uint32_t> indices(int accessor_index) const {
+        const tinygltf::Accessor& a = accessor(accessor_index, "indices");
+        if (a.type != TINYGLTF_TYPE_SCALAR) fail("indices: accessor " + std::to_string(accessor_index) + " is not scalar");
+        std::vector<uint32_t> out(a.count);
+        for_each_component(a, accessor_index, "indices", [&](size_t i, const unsigned char* p) {
+            switch (a.componentType) {
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = *p; break;
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                    uint16_t u;
+                    std::memcpy(&u, p, 2);
+                    out[i] = u;
+                    break;
+                }
+                case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
+                default: fail("indices: accessor " + std::to_string(accessor_index) + " is not of unsigned integers");
+            }
+        });
+        return out;
+    }
+
+    const tinygltf::Accessor& accessor(int index, const char* what) const {
+        if (index < 0 || size_t(index) >= model_.accessors.size())
+            fail(std::string(what) + ": accessor " + std::to_string(index) + " does not exist");
+        const tinygltf::Accessor& a = model_.accessors[size_t(index)];
+        if (a.sparse.isSparse) fail(std::string(what) + ": accessor " + std::to_string(index) + " is sparse, which senca does not read");
+        if (a.count > kMaxElements) fail(std::string(what) + ": accessor " + std::to_string(index) + " has an absurd count");
+        return a;
+    }
+
+    // Calls f(flat component index, pointer to its bytes) for every component, with bounds checked.
+    template <class F>
+    void for_each_component(const tinygltf::Accessor& a, int index, const char* what, F&& f) const {
+        if (a.bufferView < 0 || size_t(a.bufferView) >= model_.bufferViews.size())
+            fail(std::string(what) + ": accessor " + std::to_string(index) + " has no buffer view");
+        const tinygltf::BufferView& view = model_.bufferViews[size_t(a.bufferView)];
+        if (view.buffer < 0 || size_t(view.buffer) >= model_.buffers.size())
+            fail(std::string(what) + ": buffer view " + std::to_string(a.bufferView) + " names no buffer");
+        const std::vector<unsigned char>& data = model_.buffers[size_t(view.buffer)].data;
+        const int components = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+        const int component_size = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+        if (components <= 0 || component_size <= 0)
+            fail(std::string(what) + ": accessor " + std::to_string(index) + " has an unknown type");
+        const size_t element_size = size_t(components) * size_t(component_size);
+        const size_t stride = view.byteStride > 0 ? view.byteStride : element_size;
+        const size_t start = view.byteOffset + a.byteOffset;
+        if (a.count > 0) {
+            const size_t end = start + (a.count - 1) * stride + element_size;
+            if (end > view.byteOffset + view.byteLength || end > data.size())
+                fail(std::string(what) + ": accessor " + std::to_string(index) + " reads past the end of its buffer");
+        }
+        for (size_t e = 0; e < a.count; ++e)
+            for (int c = 0; c < components; ++c)
+                f(e * size_t(components) + size_t(c), data.data() + start + e * stride + size_t(c) * size_t(component_size));
+    }
+
+    void add_mesh(const tinygltf::Mesh& gltf_mesh, const Mat4& world) {
+        for (const tinygltf::Primitive& prim : gltf_mesh.primitives) {
+            const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                warn("points and lines are not drawn (mesh '" + gltf_mesh.name + "')");
+                continue;
+            }
+            auto attribute = [&](const char* name) {
+                auto it = prim.attributes.find(name);
+                return it == prim.attributes.end() ? -1 : it->second;
+            };
+            const int position_accessor = attribute("POSITION");
+            if (position_accessor < 0) fail("mesh '" + gltf_mesh.name + "': a primitive has no POSITION");
+            Mesh part;
+            const std::vector<float> p = floats(position_accessor, 3, "POSITION");
+            const size_t n = p.size() / 3;
+            for (size_t i = 0; i < n; ++i) part.positions.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]});
+            if (const int a = attribute("NORMAL"); a >= 0) {
+                const std::vector<float> v = floats(a, 3, "NORMAL");
+                if (v.size() != p.size()) fail("mesh '" + gltf_mesh.name + "': NORMAL and POSITION counts differ");
+                for (size_t i = 0; i < n; ++i) {
+                    Vec3 nv{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+                    part.normals.push_back(length(nv) > 0 ? normalize(nv) : Vec3{0, 0, 1});
+                }
+            }
+            if (const int a = attribute("TEXCOORD_0"); a >= 0) {
+                const std::vector<float> v = floats(a, 2, "TEXCOORD_0");
+                if (v.size() / 2 != n) fail("mesh '" + gltf_mesh.name + "': TEXCOORD_0 and POSITION counts differ");
+                // glTF's (0, 0) is the image's top-left corner, senca's (OBJ's) its bottom-left.
+                for (size_t i = 0; i < n; ++i) part.texcoords.push_back({v[2 * i], 1.0f - v[2 * i + 1]});
+            }
+            std::vector<uint32_t> order;
+            if (prim.indices >= 0) {
+                order = indices(prim.indices);
+            } else {
+                order.resize(n);
+                for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
+            }
+            for (uint32_t i : order)
+                if (i >= n) fail("mesh '" + gltf_mesh.name + "': an index (" + std::to_string(i) + ") is past the last vertex");
+            triangles(order, mode, part.indices);
+
+            uint32_t material = kDefaultMaterial;
+            if (prim.material >= 0) {
+                if (size_t(prim.material) >= out_.materials.size()) fail("mesh '" + gltf_mesh.name + "': material " + std::to_string(prim.material) + " does not exist");
+                material = uint32_t(prim.material);
+            } else {
+                needs_default_material_ = true;
+            }
+            part.material_ids.assign(part.triangle_count(), material);
+            if (!part.has_normals()) flat_normals(part);
+            if (part.triangle_count() == 0) continue;
+            transform_mesh(part, world);
+            append_mesh(out_.mesh, part);
+        }
+    }
+
+    // Triangle lists from lists, strips and fans (glTF 2.0 section 3.7.2.1), keeping the winding.
+    static void triangles(const std::vector<uint32_t>& v, int mode, std::vector<uint32_t>& out) {
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            for (size_t i = 0; i + 2 < v.size(); i += 3) out.insert(out.end(), {v[i], v[i + 1], v[i + 2]});
+        } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            for (size_t i = 0; i + 2 < v.size(); ++i) {
+                if (i % 2 == 0) out.insert(out.end(), {v[i], v[i + 1], v[i + 2]});
+                else out.insert(out.end(), {v[i + 1], v[i], v[i + 2]});
+            }
+        } else {  // fan
+            for (size_t i = 1; i + 1 < v.size(); ++i) out.insert(out.end(), {v[0], v[i], v[i + 1]});
+        }
+    }
+
+    // glTF: "When normals are not specified, client implementations MUST calculate flat normals."
+    // Every triangle gets its own three vertices with its face normal.
+    static void flat_normals(Mesh& m) {
+        Mesh flat;
+        const bool uv = m.has_texcoords();
+        for (size_t t = 0; t < m.triangle_count(); ++t) {
+            const uint32_t a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
+            Vec3 n = cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
+            n = length(n) > 0 ? normalize(n) : Vec3{0, 0, 1};
+            for (uint32_t v : {a, b, c}) {
+                flat.indices.push_back(uint32_t(flat.positions.size()));
+                flat.positions.push_back(m.positions[v]);
+                flat.normals.push_back(n);
+                if (uv) flat.texcoords.push_back(m.texcoords[v]);
+            }
+        }
+        flat.material_ids = m.material_ids;
+        m = std::move(flat);
+    }
+
+    Color factor3(const std::vector<double>& v, Color fallback) const {
+        if (v.size() < 3) return fallback;
+        return {float(v[0]), float(v[1]), float(v[2])};
+    }
+
+    Material material(const tinygltf::Material& g) {
+        Material m;
+        m.name = g.name.empty() ? "gltf-material-" + std::to_string(out_.materials.size()) : g.name;
+        m.bsdf = ScatteringModel::MetallicRoughness;
+        const tinygltf::PbrMetallicRoughness& pbr = g.pbrMetallicRoughness;
+        m.diffuse = factor3(pbr.baseColorFactor, Color(1.0f));
+        m.ambient = m.diffuse;  // the classic ambient term lights the base colour
+        if (pbr.baseColorFactor.size() == 4) m.opacity = std::clamp(float(pbr.baseColorFactor[3]), 0.0f, 1.0f);
+        m.metallic = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
+        m.roughness = std::clamp(float(pbr.roughnessFactor), 0.0f, 1.0f);
+        float strength = 1.0f;
+        if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end() &&
+                                                                             it->second.Has("emissiveStrength"))
+            strength = float(it->second.Get("emissiveStrength").GetNumberAsDouble());
+        m.emission = factor3(g.emissiveFactor, Color(0.0f)) * std::max(0.0f, strength);
+        // Textures multiply their factors (glTF 2.0 section 3.9.2); colour textures are sRGB,
+        // the metallic-roughness texture linear data (roughness in green, metalness in blue).
+        if (TextureNodePtr base = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                          pbr.baseColorTexture.extensions, TextureColorSpace::Srgb)) {
+            m.textures.diffuse = std::make_shared<ScaleNode>(base, std::make_shared<ConstantNode>(m.diffuse));
+            m.textures.ambient = m.textures.diffuse;
+        }
+        if (TextureNodePtr mr = texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                                        pbr.metallicRoughnessTexture.extensions, TextureColorSpace::Linear)) {
+            m.textures.roughness = std::make_shared<ScaleNode>(std::make_shared<ChannelNode>(mr, 1),
+                                                               std::make_shared<ConstantNode>(Color(m.roughness)));
+            m.textures.metallic = std::make_shared<ScaleNode>(std::make_shared<ChannelNode>(mr, 2),
+                                                              std::make_shared<ConstantNode>(Color(m.metallic)));
+        }
+        if (TextureNodePtr emissive = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
+                                              g.emissiveTexture.extensions, TextureColorSpace::Srgb))
+            m.textures.emission = std::make_shared<ScaleNode>(emissive, std::make_shared<ConstantNode>(m.emission));
+        if (g.normalTexture.index >= 0) warn("normal textures are not drawn yet");
+        if (g.occlusionTexture.index >= 0) warn("occlusion textures are ignored");
+        if (g.doubleSided) out_.double_sided = true;
+        if (g.alphaMode == "BLEND" || g.alphaMode == "MASK") warn("alpha blending and masking are not drawn (opaque instead)");
+        for (const char* extension : {"KHR_materials_transmission", "KHR_materials_clearcoat", "KHR_materials_sheen",
+                                      "KHR_materials_volume", "KHR_materials_pbrSpecularGlossiness"})
+            if (g.extensions.count(extension)) warn(std::string(extension) + " is ignored");
+        return m;
+    }
+
+    // Cameras look down their node's -z with +y up (glTF 2.0 section 3.10).
+    void camera(const tinygltf::Node& node, const Mat4& world) {
+        if (size_t(node.camera) >= model_.cameras.size()) fail("camera " + std::to_string(node.camera) + " does not exist");
+        const tinygltf::Camera& g = model_.cameras[size_t(node.camera)];
+        Camera c;
+        c.position = transform_point(world, {0, 0, 0});
+        const Vec3 forward = transform_direction(world, {0, 0, -1}), up = transform_direction(world, {0, 1, 0});
+        if (!(length(forward) > 0) || !(length(up) > 0)) fail("camera " + std::to_string(node.camera) + ": its node's transform is degenerate");
+        c.look_at = c.position + normalize(forward);
+        c.up = normalize(up);
+        if (g.type == "orthographic") {
+            c.projection = Projection::Orthographic;
+            c.ortho_height = float(2.0 * g.orthographic.ymag);
+            c.near = float(g.orthographic.znear);
+            c.far = float(g.orthographic.zfar);
+            if (g.orthographic.ymag > 0 && g.orthographic.xmag > 0) out_.aspect = float(g.orthographic.xmag / g.orthographic.ymag);
+        } else {
+            c.fov_y_degrees = float(g.perspective.yfov * kDegreesPerRadian);
+            c.near = float(g.perspective.znear);
+            // An infinite projection (no zfar): far enough for the model.
+            c.far = g.perspective.zfar > 0 ? float(g.perspective.zfar) : c.near * 1e5f;
+            if (g.perspective.aspectRatio > 0) out_.aspect = float(g.perspective.aspectRatio);
+        }
+        if (!(c.near > 0) || !(c.far > c.near) || !(c.fov_y_degrees > 0 && c.fov_y_degrees < 180) || !(c.ortho_height > 0))
+            fail("camera " + std::to_string(node.camera) + " has an invalid projection");
+        out_.camera = c;
+    }
+
+    void light(const tinygltf::Value& extension, const Mat4& world) {
+        if (!extension.Has("light")) return;
+        const int index = extension.Get("light").GetNumberAsInt();
+        if (index < 0 || size_t(index) >= model_.lights.size()) fail("light " + std::to_string(index) + " does not exist");
+        const tinygltf::Light& g = model_.lights[size_t(index)];
+        Light l;
+        const Color colour = factor3(g.color, Color(1.0f)) * float(std::max(0.0, g.intensity));
+        l.diffuse = l.specular = colour;
+        l.ambient = Color(0.0f);
+        const Vec3 axis = transform_direction(world, {0, 0, -1});
+        if (g.type == "directional") {
+            l.type = LightType::Directional;
+        } else {
+            l.type = g.type == "spot" ? LightType::Spot : LightType::Point;
+            if (g.type != "spot" && g.type != "point") fail("light " + std::to_string(index) + " has an unknown type '" + g.type + "'");
+            l.position = transform_point(world, {0, 0, 0});
+            l.constant_attenuation = 0, l.linear_attenuation = 0, l.quadratic_attenuation = 1;  // 1/d^2
+            if (g.range > 0) warn("light ranges are ignored (the falloff is 1/d^2 everywhere)");
+        }
+        if (l.type != LightType::Point) {
+            if (!(length(axis) > 0)) fail("light " + std::to_string(index) + ": its node's transform is degenerate");
+            l.direction = normalize(axis);
+        }
+        if (l.type == LightType::Spot) {
+            const double outer = std::clamp(g.spot.outerConeAngle, 0.0, 3.14159265358979 / 2);
+            const double inner = std::clamp(g.spot.innerConeAngle, 0.0, outer);
+            l.cutoff_degrees = float(outer * kDegreesPerRadian);
+            if (inner < outer) l.inner_cutoff_degrees = float(inner * kDegreesPerRadian);
+        }
+        out_.lights.push_back(l);
+    }
+
+    // The texture node of a glTF texture reference (or null for index -1): its image decoded once
+    // per colour space, its sampler's wrap modes, KHR_texture_transform's offset and scale.
+    TextureNodePtr texture(int index, int texcoord, const tinygltf::ExtensionMap& extensions, TextureColorSpace space) {
+        if (index < 0) return nullptr;
+        if (size_t(index) >= model_.textures.size()) fail("texture " + std::to_string(index) + " does not exist");
+        const tinygltf::Texture& t = model_.textures[size_t(index)];
+        if (t.source < 0 || size_t(t.source) >= model_.images.size()) {
+            warn("texture " + std::to_string(index) + " has no image (ignored)");
+            return nullptr;
+        }
+        ImageSampler sampler;
+        sampler.filter = TextureFilter::Trilinear;
+        if (t.sampler >= 0 && size_t(t.sampler) < model_.samplers.size()) {
+            const tinygltf::Sampler& gs = model_.samplers[size_t(t.sampler)];
+            sampler.wrap_u = wrap_mode(gs.wrapS);
+            sampler.wrap_v = wrap_mode(gs.wrapT);
+        }
+        // v is already flipped into senca's v-up convention (see add_mesh), so the image is read
+        // as stored, row 0 at the top = v 1.
+        UvTransform transform;
+        if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+            const tinygltf::Value& x = it->second;
+            Vec2 offset{0, 0}, scale{1, 1};
+            auto pair = [&](const char* key, Vec2& out) {
+                if (!x.Has(key)) return;
+                const tinygltf::Value& v = x.Get(key);
+                if (v.IsArray() && v.ArrayLen() == 2)
+                    out = {float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble())};
+            };
+            pair("offset", offset);
+            pair("scale", scale);
+            if (x.Has("rotation") && x.Get("rotation").GetNumberAsDouble() != 0.0)
+                warn("KHR_texture_transform rotation is ignored");
+            if (x.Has("texCoord")) texcoord = x.Get("texCoord").GetNumberAsInt();
+            // In glTF's v-down coordinates v' = v s + o; with v = 1 - v_senca that is
+            // v'_senca = v_senca s + (1 - s - o).
+            transform.scale = scale;
+            transform.offset = {offset.x, 1.0f - scale.y - offset.y};
+        }
+        if (texcoord != 0) warn("only TEXCOORD_0 is read; textures on other sets use it instead");
+        return std::make_shared<ImageNode>(ImageTexture(pyramid(t.source, space), sampler), transform);
+    }
+
+    static WrapMode wrap_mode(int gl_wrap) {
+        switch (gl_wrap) {
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return WrapMode::Clamp;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return WrapMode::Mirror;
+            default: return WrapMode::Repeat;
+        }
+    }
+
+    // The image's pyramid, decoded from its encoded bytes (a file, a data URI or a buffer view).
+    std::shared_ptr<const MipPyramid> pyramid(int image, TextureColorSpace space) {
+        auto key = std::make_pair(image, space);
+        if (auto it = pyramids_.find(key); it != pyramids_.end()) return it->second;
+        const tinygltf::Image& g = model_.images[size_t(image)];
+        std::vector<unsigned char> bytes = g.image;
+        if (bytes.empty() && g.bufferView >= 0 && size_t(g.bufferView) < model_.bufferViews.size()) {
+            const tinygltf::BufferView& view = model_.bufferViews[size_t(g.bufferView)];
+            if (view.buffer >= 0 && size_t(view.buffer) < model_.buffers.size()) {
+                const std::vector<unsigned char>& data = model_.buffers[size_t(view.buffer)].data;
+                if (view.byteOffset + view.byteLength <= data.size())
+                    bytes.assign(data.begin() + long(view.byteOffset), data.begin() + long(view.byteOffset + view.byteLength));
+            }
+        }
+        const std::string name = "image " + std::to_string(image) + (g.uri.empty() ? "" : " ('" + g.uri + "')");
+        if (bytes.empty() || bytes.size() > size_t(1) << 30) fail(name + " has no data");
+        int w = 0, h = 0, channels = 0;
+        unsigned char* pixels = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &channels, 4);
+        if (!pixels) fail(name + " cannot be decoded: " + std::string(stbi_failure_reason()));
+        if (int64_t(w) * h > (int64_t(1) << 28)) {
+            stbi_image_free(pixels);
+            fail(name + " is absurdly large");
+        }
+        Image rgb(w, h);
+        std::vector<float> alpha(size_t(w) * size_t(h));
+        for (size_t i = 0; i < alpha.size(); ++i) {
+            auto decode = [&](unsigned char c) {
+                return space == TextureColorSpace::Srgb ? srgb_to_linear(c / 255.0f) : c / 255.0f;
+            };
+            rgb.pixels[i] = {decode(pixels[4 * i]), decode(pixels[4 * i + 1]), decode(pixels[4 * i + 2])};
+            alpha[i] = pixels[4 * i + 3] / 255.0f;
+        }
+        stbi_image_free(pixels);
+        auto result = std::make_shared<const MipPyramid>(rgb, &alpha);
+        pyramids_[key] = result;
+        return result;
+    }
+
+    static Vec3 transform_point(const Mat4& m, const Vec3& p) {
+        Vec4 r = m * Vec4{p.x, p.y, p.z, 1.0f};
+        return {r.x, r.y, r.z};
+    }
+    static Vec3 transform_direction(const Mat4& m, const Vec3& d) {
+        Vec4 r = m * Vec4{d.x, d.y, d.z, 0.0f};
+        return {r.x, r.y, r.z};
+    }
+
+    std::string path_;
+    const tinygltf::Model& model_;
+    GltfModel out_;
+    bool needs_default_material_ = false;
+    std::map<std::pair<int, TextureColorSpace>, std::shared_ptr<const MipPyramid>> pyramids_;
+};
+
+}  // namespace
+
+GltfModel load_gltf(const std::string& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open the glTF file");
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(keep_encoded_image, nullptr);
+    tinygltf::Model model;
+    std::string error, warning;
+    const std::string ext = lowercase_extension(path);
+    bool ok = false;
+    try {
+        ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
+                           : loader.LoadASCIIFromFile(&model, &error, &warning, path);
+    } catch (const std::exception& e) {
+        throw InputError(path, 0, std::string("malformed glTF: ") + e.what());
+    }
+    if (!ok) {
+        std::string first = error.substr(0, error.find('\n'));
+        throw InputError(path, 0, "cannot read the glTF file: " + (first.empty() ? std::string("unknown error") : first));
+    }
+    for (const std::string& required : model.extensionsRequired)
+        if (required != "KHR_lights_punctual" && required != "KHR_materials_emissive_strength" &&
+            required != "KHR_texture_transform")
+            throw InputError(path, 0, "the file requires the extension " + required + ", which senca does not support");
+    GltfModel out = GltfReader(path, model).read();
+    return out;
+}
+
+}  // namespace senca

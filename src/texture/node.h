@@ -1,0 +1,175 @@
+// Texture nodes: a small graph whose every node gives a colour (or a scalar) at a shading
+// point. A material parameter is one node: a constant, a texture, or a combination of
+// other nodes (scale, mix, ramp). Nodes are immutable once built and safe to evaluate from
+// many threads at once.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "core/color.h"
+#include "texture/lookup.h"
+#include "texture/noise.h"
+#include "texture/procedural.h"
+#include "texture/solid.h"
+#include "texture/texture_image.h"
+
+namespace senca {
+
+class TextureNode {
+public:
+    virtual ~TextureNode() = default;
+    virtual Color evaluate(const ShadingPoint& point) const = 0;
+    // The node as a number (a mix factor, a ramp's input): the mean of its three channels.
+    virtual float evaluate_scalar(const ShadingPoint& point) const;
+    // The value of a node that does not vary, so a renderer can skip evaluating it.
+    virtual std::optional<Color> constant_value() const { return std::nullopt; }
+};
+
+using TextureNodePtr = std::shared_ptr<const TextureNode>;
+
+class ConstantNode final : public TextureNode {
+public:
+    explicit ConstantNode(Color value) : value_(value) {}
+    Color evaluate(const ShadingPoint&) const override { return value_; }
+    std::optional<Color> constant_value() const override { return value_; }
+
+private:
+    Color value_;
+};
+
+// uv' = uv * scale + offset; the derivatives scale with it.
+struct UvTransform {
+    Vec2 scale{1.0f, 1.0f};
+    Vec2 offset{0.0f, 0.0f};
+    TextureLookup apply(const TextureLookup& lookup) const;
+};
+
+// p' = p * scale + offset (component-wise); the footprint scales by the largest |scale|.
+struct SolidTransform {
+    Vec3 scale{1.0f, 1.0f, 1.0f};
+    Vec3 offset{0.0f, 0.0f, 0.0f};
+    Vec3 point(const ShadingPoint& p) const { return p.object_position * scale + offset; }
+    float footprint(const ShadingPoint& p) const;
+};
+
+// An image texture's RGB (its alpha is not part of a colour).
+class ImageNode final : public TextureNode {
+public:
+    ImageNode(ImageTexture texture, UvTransform transform) : texture_(std::move(texture)), transform_(transform) {}
+    Color evaluate(const ShadingPoint& point) const override;
+    const ImageTexture& texture() const { return texture_; }
+
+private:
+    ImageTexture texture_;
+    UvTransform transform_;
+};
+
+// The two-input patterns: the result is a + (b - a) t, t in [0, 1] the pattern's weight.
+class PatternNode : public TextureNode {
+public:
+    PatternNode(TextureNodePtr a, TextureNodePtr b) : a_(std::move(a)), b_(std::move(b)) {}
+    Color evaluate(const ShadingPoint& point) const override;
+    // The pattern's weight at the point, filtered over its footprint.
+    virtual float weight(const ShadingPoint& point) const = 0;
+
+private:
+    TextureNodePtr a_, b_;
+};
+
+enum class PatternKind2D { Checker, Stripes, Grid, Bricks };
+
+// checker, stripes, grid and bricks over uv' (procedural.h).
+class Pattern2DNode final : public PatternNode {
+public:
+    struct Parameters {
+        PatternKind2D kind = PatternKind2D::Checker;
+        UvTransform transform;
+        float width = 0.5f;          // stripes: the fraction of a period that is b; grid: line width
+        bool along_v = false;        // stripes: bands of constant v instead of u
+        BrickLayout bricks;
+    };
+    Pattern2DNode(Parameters parameters, TextureNodePtr a, TextureNodePtr b)
+        : PatternNode(std::move(a), std::move(b)), p_(parameters) {}
+    float weight(const ShadingPoint& point) const override;
+
+private:
+    Parameters p_;
+};
+
+enum class SolidKind { Noise, Fbm, Turbulence, Marble, Wood, Granite };
+
+// The solid textures of noise.h and solid.h at p'. noise: t = 1/2 + 1/2 noise; fbm:
+// t = 1/2 + 1/2 fbm / (sum of amplitudes); turbulence: t = turbulence / (sum of amplitudes);
+// marble, wood, granite: their patterns.
+class SolidNode final : public PatternNode {
+public:
+    struct Parameters {
+        SolidKind kind = SolidKind::Noise;
+        SolidTransform transform;
+        OctaveParameters octaves;
+        MarbleParameters marble;
+        WoodParameters wood;
+        GraniteParameters granite;
+    };
+    SolidNode(Parameters parameters, TextureNodePtr a, TextureNodePtr b)
+        : PatternNode(std::move(a), std::move(b)), p_(parameters) {}
+    float weight(const ShadingPoint& point) const override;
+
+private:
+    Parameters p_;
+};
+
+// a * b, channel by channel.
+class ScaleNode final : public TextureNode {
+public:
+    ScaleNode(TextureNodePtr a, TextureNodePtr b) : a_(std::move(a)), b_(std::move(b)) {}
+    Color evaluate(const ShadingPoint& point) const override { return a_->evaluate(point) * b_->evaluate(point); }
+
+private:
+    TextureNodePtr a_, b_;
+};
+
+// One channel (0 red, 1 green, 2 blue) of a node, as a grey value: glTF packs roughness in the
+// green and metalness in the blue channel of one texture, MTL's -imfchan picks one for a scalar map.
+class ChannelNode final : public TextureNode {
+public:
+    ChannelNode(TextureNodePtr input, int channel) : input_(std::move(input)), channel_(channel) {}
+    Color evaluate(const ShadingPoint& point) const override;
+
+private:
+    TextureNodePtr input_;
+    int channel_;
+};
+
+// a + (b - a) factor, the factor a scalar node (not clamped: a factor outside [0, 1] extrapolates).
+class MixNode final : public TextureNode {
+public:
+    MixNode(TextureNodePtr a, TextureNodePtr b, TextureNodePtr factor)
+        : a_(std::move(a)), b_(std::move(b)), factor_(std::move(factor)) {}
+    Color evaluate(const ShadingPoint& point) const override;
+
+private:
+    TextureNodePtr a_, b_, factor_;
+};
+
+// A scalar input remapped through colour stops: linear between neighbouring stops, the end
+// colours beyond them.
+struct RampStop {
+    float position = 0.0f;
+    Color color;
+};
+class RampNode final : public TextureNode {
+public:
+    // stops: at least one, sorted by position.
+    RampNode(TextureNodePtr input, std::vector<RampStop> stops) : input_(std::move(input)), stops_(std::move(stops)) {}
+    Color evaluate(const ShadingPoint& point) const override;
+    Color at(float t) const;
+
+private:
+    TextureNodePtr input_;
+    std::vector<RampStop> stops_;
+};
+
+}  // namespace senca

@@ -1,0 +1,252 @@
+// Texture nodes from TOML: composition, evaluation against the hand-composed functions,
+// shared image loading, every error path with its line, and `senca texture`.
+#include "texture/node_parser.h"
+
+#include <gtest/gtest.h>
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "core/image_file.h"
+#include "test_support.h"
+
+using namespace senca;
+
+namespace {
+
+// Parses `diffuse` of a TOML text standing for FILE (its folder: relative image paths).
+TextureNodePtr parse(const std::string& text, TextureCache& cache, const std::string& file = "scene.toml") {
+    const toml::table root = toml::parse(text, std::string_view(file));
+    const toml::node* node = root.get("diffuse");
+    if (!node) throw std::logic_error("no diffuse in test text");
+    const TextureParseContext context{file, std::filesystem::path(file).parent_path(), &cache};
+    return parse_texture_node(*node, "diffuse", context);
+}
+
+// The one-line message of the InputError the text raises, or "" when it parses.
+std::string error_of(const std::string& text) {
+    TextureCache cache;
+    try {
+        parse(text, cache);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+ShadingPoint shading_point(Vec2 uv, Vec3 object, float footprint) {
+    ShadingPoint p;
+    p.lookup = {uv, {footprint, 0.0f}, {0.0f, footprint}};
+    p.object_position = object;
+    p.object_footprint = footprint;
+    return p;
+}
+
+void expect_color_near(const Color& a, const Color& b, float tolerance) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+}  // namespace
+
+TEST(TextureNodes, NestedNodesEvaluateAsComposedByHand) {
+    TextureCache cache;
+    const TextureNodePtr node = parse(
+        R"(diffuse = { texture = "checker", scale = 8, a = [0.9, 0.9, 0.9], b = { texture = "marble", scale = 4 } })",
+        cache);
+    const Color a(0.9f), marble_a(0.92f, 0.9f, 0.86f), marble_b(0.2f, 0.2f, 0.25f);  // marble's default colours
+    for (const ShadingPoint& p : {shading_point({0.1f, 0.2f}, {0.1f, 0.2f, 0}, 0.0f),
+                                  shading_point({0.13f, 0.63f}, {0.13f, 0.63f, 0}, 0.01f),
+                                  shading_point({0.49f, 0.51f}, {0.3f, -0.7f, 2}, 0.03f)}) {
+        const Vec2 fw = footprint_width(p.lookup);
+        const float t = checker_pattern({p.lookup.uv.x * 8, p.lookup.uv.y * 8}, {fw.x * 8, fw.y * 8});
+        const Color marble = lerp(marble_a, marble_b, marble_pattern(p.object_position * 4.0f, {}, 4 * p.object_footprint));
+        const Color expected = t <= 0 ? a : t >= 1 ? marble : lerp(a, marble, t);
+        // The same float operations in the same order: equal but for fused multiply-adds, 1e-6.
+        expect_color_near(node->evaluate(p), expected, 1e-6f);
+    }
+}
+
+TEST(TextureNodes, ConstantsMixScaleAndRamp) {
+    TextureCache cache;
+    const ShadingPoint p = shading_point({0.3f, 0.3f}, {0.3f, 0.3f, 0}, 0.0f);
+    EXPECT_EQ(parse("diffuse = 0.25", cache)->constant_value(), Color(0.25f));
+    EXPECT_EQ(parse("diffuse = [0.1, 0.2, 0.3]", cache)->evaluate(p), Color(0.1f, 0.2f, 0.3f));
+    EXPECT_EQ(parse(R"(diffuse = { texture = "constant", value = [1, 2, 3] })", cache)->evaluate(p), Color(1, 2, 3));
+    // mix: a + (b - a) factor.
+    expect_color_near(parse(R"(diffuse = { texture = "mix", a = [1, 0, 0], b = [0, 0, 1], factor = 0.25 })", cache)->evaluate(p),
+                      {0.75f, 0.0f, 0.25f}, 1e-7f);
+    // scale: channel products; the checker is 0 (its a) in square (0, 0) and 1 (b) in square (1, 0).
+    const TextureNodePtr scaled =
+        parse(R"(diffuse = { texture = "scale", a = [0.5, 1, 2], b = { texture = "checker", scale = 2, a = 0.5, b = 4 } })", cache);
+    EXPECT_EQ(scaled->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(0.25f, 0.5f, 1.0f));
+    EXPECT_EQ(scaled->evaluate(shading_point({0.75f, 0.25f}, {}, 0)), Color(2.0f, 4.0f, 8.0f));
+    // ramp: linear between stops, the end colours outside.
+    const std::string ramp =
+        R"(texture = "ramp", stops = [{ at = 0, color = [0, 0, 0] }, { at = 0.5, color = [1, 0, 0] }, { at = 1, color = [1, 1, 1] }])";
+    expect_color_near(parse("diffuse = { input = 0.25, " + ramp + " }", cache)->evaluate(p), {0.5f, 0, 0}, 1e-7f);
+    expect_color_near(parse("diffuse = { input = 0.75, " + ramp + " }", cache)->evaluate(p), {1, 0.5f, 0.5f}, 1e-7f);
+    expect_color_near(parse("diffuse = { input = -3, " + ramp + " }", cache)->evaluate(p), {0, 0, 0}, 0);
+    expect_color_near(parse("diffuse = { input = 7, " + ramp + " }", cache)->evaluate(p), {1, 1, 1}, 0);
+    // A colour input is read as the mean of its channels: [0.2, 0.3, 0.4] -> 0.3 -> 0.6 of red.
+    expect_color_near(parse("diffuse = { input = [0.2, 0.3, 0.4], " + ramp + " }", cache)->evaluate(p), {0.6f, 0, 0}, 1e-6f);
+    // A noise input: the ramp of t = 1/2 + 1/2 noise(p * 3).
+    const TextureNodePtr noisy = parse(R"(diffuse = { input = { texture = "noise", scale = 3 }, )" + ramp + " }", cache);
+    const ShadingPoint q = shading_point({0, 0}, {0.37f, 0.81f, 0.05f}, 0.0f);
+    const float t = 0.5f + 0.5f * perlin_noise(q.object_position * 3.0f);
+    const Color expected = t < 0.5f ? lerp(Color(0), Color(1, 0, 0), t / 0.5f) : lerp(Color(1, 0, 0), Color(1), (t - 0.5f) / 0.5f);
+    expect_color_near(noisy->evaluate(q), expected, 1e-5f);
+}
+
+TEST(TextureNodes, ImagesAreLoadedOnceAndRelativeToTheSceneFile) {
+    const std::string dir = test::scratch_dir();
+    Image image(2, 2);
+    image.at(0, 0) = Color(1, 0, 0);  // top left
+    image.at(1, 0) = Color(0, 1, 0);
+    image.at(0, 1) = Color(0, 0, 1);  // bottom left
+    image.at(1, 1) = Color(1, 1, 1);
+    write_image(dir + "/tiles.png", image, OutputEncoding::Linear);
+    const std::string scene = dir + "/scene.toml";
+    TextureCache cache;
+    const TextureNodePtr a = parse(R"(diffuse = { texture = "image", file = "tiles.png", filter = "nearest" })", cache, scene);
+    const TextureNodePtr b = parse(R"(diffuse = { texture = "image", file = "./tiles.png", wrap = "clamp" })", cache, scene);
+    EXPECT_EQ(cache.size(), 1u);  // the same file, the same colour space: one pyramid
+    parse(R"(diffuse = { texture = "image", file = "tiles.png", color_space = "linear" })", cache, scene);
+    EXPECT_EQ(cache.size(), 2u);
+    // v up: (0.25, 0.25) is the bottom-left texel; flip_v makes it the top left. sRGB decoding
+    // of codes 0 and 255 is exact.
+    EXPECT_EQ(a->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(0, 0, 1));
+    EXPECT_EQ(a->evaluate(shading_point({0.75f, 0.75f}, {}, 0)), Color(0, 1, 0));
+    const TextureNodePtr flipped =
+        parse(R"(diffuse = { texture = "image", file = "tiles.png", filter = "nearest", flip_v = true })", cache, scene);
+    EXPECT_EQ(flipped->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(1, 0, 0));
+    // uv scale and offset: uv' = (0.1, 0.3) * 2 + (0.5, 0) = (0.7, 0.6), the top-right texel.
+    const TextureNodePtr tiled = parse(
+        R"(diffuse = { texture = "image", file = "tiles.png", filter = "nearest", scale = 2, offset = [0.5, 0] })", cache, scene);
+    EXPECT_EQ(tiled->evaluate(shading_point({0.1f, 0.3f}, {}, 0)), Color(0, 1, 0));
+    // Trilinear without a footprint at a texel centre is that texel.
+    EXPECT_EQ(b->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(0, 0, 1));
+}
+
+TEST(TextureNodes, EveryErrorNamesItsLine) {
+    struct Case {
+        std::string text;
+        std::string expected;  // the whole message after "scene.toml:"
+    };
+    const Case cases[] = {
+        {"\ndiffuse = { scale = 8 }",
+         "2: 'diffuse' needs 'texture', the kind of node: \"constant\", \"image\", \"checker\", \"stripes\", \"grid\", "
+         "\"bricks\", \"noise\", \"fbm\", \"turbulence\", \"marble\", \"wood\", \"granite\", \"scale\", \"mix\" or \"ramp\""},
+        {"\n\ndiffuse = { texture = \"chekcer\" }", "3: unknown texture 'chekcer' in 'diffuse'; did you mean 'checker'?"},
+        {"diffuse = { texture = 3 }", "1: 'texture' in 'diffuse' must be a string, not an integer"},
+        {"diffuse = { texture = \"checker\", scael = 4 }",
+         "1: unknown key 'scael' in the 'checker' texture 'diffuse'; did you mean 'scale'?"},
+        {"diffuse = { texture = \"checker\", scale = \"big\" }",
+         "1: 'scale' in the 'checker' texture 'diffuse' must be a number or an array of 2 numbers, not a string"},
+        {"diffuse = { texture = \"checker\", scale = [1, 2, 3] }",
+         "1: 'scale' in the 'checker' texture 'diffuse' must be a number or an array of 2 numbers (got 3 elements)"},
+        {"diffuse = { texture = \"checker\", scale = 0 }",
+         "1: 'scale' in the 'checker' texture 'diffuse' must not be 0 (it would collapse the texture to a point)"},
+        {"diffuse = { texture = \"fbm\", octaves = 0 }",
+         "1: 'octaves' in the 'fbm' texture 'diffuse' must be an integer in 1..16 (got 0)"},
+        {"diffuse = { texture = \"fbm\", gain = 1.5 }", "1: 'gain' in the 'fbm' texture 'diffuse' must be in (0, 1] (got 1.5)"},
+        {"diffuse = { texture = \"stripes\", direction = \"uu\" }",
+         "1: 'direction' in the 'stripes' texture 'diffuse' must be \"u\" or \"v\" (got \"uu\"); did you mean \"u\"?"},
+        {"diffuse = { texture = \"image\" }",
+         "1: the 'image' texture 'diffuse' needs 'file' (an image path, relative to scene.toml)"},
+        {"diffuse = { texture = \"image\", file = \"nope.png\" }", "1: cannot read texture image nope.png (no such file)"},
+        {"diffuse = { texture = \"image\", file = \"x.png\", wrap = \"repeet\" }",
+         "1: 'wrap' in the 'image' texture 'diffuse' must be \"repeat\", \"clamp\" or \"mirror\" (got \"repeet\"); did you "
+         "mean \"repeat\"?"},
+        {"diffuse = { texture = \"mix\", a = 0, b = 1 }", "1: the 'mix' texture 'diffuse' needs 'factor'"},
+        {"diffuse = { texture = \"checker\", a = \"red\" }",
+         "1: 'a' of 'checker' must be a number, [R, G, B] or a texture table, not a string"},
+        {"diffuse = { texture = \"checker\", b = [1, 2] }",
+         "1: 'b' of 'checker' must be a number, [R, G, B] or a texture table (got an array of 2)"},
+        {"diffuse = [1, 2, \"x\"]", "1: 'diffuse': element 3 must be a finite number, not a string"},
+        {"diffuse = { texture = \"ramp\", input = 0.5 }",
+         "1: the 'ramp' texture 'diffuse' needs 'stops', e.g. [{ at = 0, color = [0, 0, 0] }, { at = 1, color = [1, 1, 1] }]"},
+        {"diffuse = { texture = \"ramp\", input = 0.5, stops = [] }",
+         "1: 'stops' in the 'ramp' texture 'diffuse' must be a non-empty array of { at = NUMBER, color = [R, G, B] }"},
+        {"diffuse = { texture = \"ramp\", input = 0.5, stops = [{ at = 1, color = 0 }, { at = 0, color = 1 }] }",
+         "1: the stops of the 'ramp' texture 'diffuse' must be in increasing order of 'at' (0 after 1)"},
+        {"diffuse = { texture = \"ramp\", input = 0.5, stops = [{ at = 1 }] }",
+         "1: a stop of the 'ramp' texture 'diffuse' needs 'color'"},
+        {"diffuse = { texture = \"ramp\", input = 0.5, stops = [{ at = 1, colour = 1 }] }",
+         "1: unknown key 'colour' in a stop of the 'ramp' texture 'diffuse'; did you mean 'color'?"},
+        {"diffuse = { texture = \"bricks\", size = [0.2, 0.1], mortar = 0.5 }",
+         "1: 'mortar' in the 'bricks' texture 'diffuse' must be in [0, 0.1] (got 0.5)"},
+        {"diffuse = true", "1: 'diffuse' must be a number, [R, G, B] or a texture table, not a boolean"},
+        // A nested node in standard tables: the line of the nested key.
+        {"[diffuse]\ntexture = \"checker\"\n\n[diffuse.b]\ntexture = \"marble\"\nfrequency = -1\n",
+         "6: 'frequency' in the 'marble' texture 'b' of 'checker' must be > 0 (got -1)"},
+    };
+    for (const Case& c : cases) EXPECT_EQ(error_of(c.text), "scene.toml:" + c.expected) << c.text;
+}
+
+TEST(TextureNodes, NodeFilesAndTheCommand) {
+    const std::string dir = test::scratch_dir();
+    const std::string good = test::write_file(dir, "checker.toml", "texture = \"checker\"\nscale = 2\na = 0\nb = 1\n");
+    const std::string out = dir + "/checker.png";
+    test::CommandResult r = test::run_senca("texture " + good + " -o " + out + " --size 32");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Image image = read_image(out, OutputEncoding::Srgb);
+    ASSERT_EQ(image.width, 32);
+    ASSERT_EQ(image.height, 32);
+    // Row 0 is v = 1 - 1/64: square (0, 1) is odd, b = 1; square (1, 1) even, a = 0. Codes 0 and 255 decode exactly.
+    EXPECT_EQ(image.at(0, 0), Color(1.0f));
+    EXPECT_EQ(image.at(31, 0), Color(0.0f));
+    EXPECT_EQ(image.at(0, 31), Color(0.0f));
+    // At the edge u = 1/2 the pixel straddling it would be grey; pixel 15 ends exactly on it: pure.
+    EXPECT_EQ(image.at(15, 0), Color(1.0f));
+
+    r = test::run_senca("texture " + good + " -o " + dir + "/sphere.png --size 24 --preview sphere");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const Image sphere = read_image(dir + "/sphere.png", OutputEncoding::Srgb);
+    EXPECT_NEAR(sphere.at(0, 0).x, 0.05f, 0.01f);  // the background (8-bit code of 0.05: 1e-2)
+
+    // Band-limiting at a small size: 150 squares across 128 pixels. Point samples alias into a
+    // full-contrast false pattern (standard deviation ~0.42 of the 0.05..0.9 range); the box
+    // filter leaves a faint residue (~0.095, the box's response above Nyquist), both about the
+    // mean 0.475. Bounds halfway between keep the check robust to 8-bit rounding.
+    const std::string fine = test::write_file(dir, "fine.toml", "texture = \"checker\"\nscale = 150\na = 0.9\nb = 0.05\n");
+    const auto deviation = [&](const std::string& extra) {
+        const std::string path = dir + "/fine.png";
+        const test::CommandResult run = test::run_senca("texture " + fine + " -o " + path + " --size 128" + extra);
+        EXPECT_EQ(run.exit_code, 0) << run.output;
+        const Image picture = read_image(path, OutputEncoding::Srgb);
+        double sum = 0, square = 0;
+        for (const Color& c : picture.pixels) {
+            sum += c.x;
+            square += double(c.x) * c.x;
+        }
+        const double mean = sum / double(picture.pixels.size());
+        EXPECT_NEAR(mean, 0.475, 0.01);
+        return std::sqrt(square / double(picture.pixels.size()) - mean * mean);
+    };
+    EXPECT_LT(deviation(""), 0.2);
+    EXPECT_GT(deviation(" --unfiltered"), 0.35);
+
+    const std::string bad = test::write_file(dir, "bad.toml", "texture = \"marble\"\nfrequncy = 3\n");
+    r = test::run_senca("texture " + bad + " -o " + dir + "/bad.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find(bad + ":2: unknown key 'frequncy' in the 'marble' texture of " + bad + "; did you mean 'frequency'?"),
+              std::string::npos)
+        << r.output;
+    EXPECT_FALSE(test::file_exists(dir + "/bad.png"));
+
+    const std::string syntax = test::write_file(dir, "syntax.toml", "texture = \"noise\"\nscale = [1, 2\n");
+    r = test::run_senca("texture " + syntax + " -o " + dir + "/syntax.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find(syntax + ":"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("TOML syntax error"), std::string::npos) << r.output;
+
+    const std::string kindless = test::write_file(dir, "kindless.toml", "scale = 2\n");
+    r = test::run_senca("texture " + kindless + " -o " + dir + "/kindless.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.output.find(kindless + ":1: a node file needs 'texture'"), std::string::npos) << r.output;
+}
