@@ -217,6 +217,13 @@ TEST(GltfLoader, KhronosSampleModels) {
         const Bounds b = mesh_bounds(box.mesh);
         EXPECT_NEAR(b.extent().x, 1.0f, 1e-5f) << file;
     }
+    // ClearCoatTest: 19 materials; "BaseNorm_Base" (material 9) has a normal texture, material 0 none.
+    GltfModel coat = load_gltf(kSamples + "ClearCoat-glTF/ClearCoatTest.gltf");
+    ASSERT_EQ(coat.materials.size(), 19u);
+    EXPECT_EQ(coat.materials[9].name, "BaseNorm_Base");
+    EXPECT_TRUE(coat.materials[9].textures.normal);
+    EXPECT_FLOAT_EQ(coat.materials[9].textures.normal_scale, 1.0f);
+    EXPECT_FALSE(coat.materials[0].textures.normal);
     // Two cameras: the first one met is used.
     GltfModel cameras = load_gltf(kSamples + "cameras/Cameras.gltf");
     ASSERT_TRUE(cameras.camera.has_value());

@@ -1,8 +1,15 @@
 // The scan-conversion renderer on hand-built scenes whose images can be computed exactly.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "raster/rasterizer.h"
 #include "scene/primitives.h"
+#include "scene/scene_loader.h"
+#include "shading/lighting.h"
+#include "shading/surface.h"
+#include "test_support.h"
+#include "texture/node.h"
 
 using namespace senca;
 
@@ -344,5 +351,223 @@ TEST(Rasterizer, ScreenLinearInterpolationSurvivesGuardBandClipping) {
         float expected = (y_ndc + 1) / 301;
         // Tolerance: float rounding of the clipped vertices' screen weights, far below 1/255.
         EXPECT_NEAR(image.at(size / 2, y).x, expected, 2e-5f) << "row " << y;
+    }
+}
+
+// ---- Textured materials ----
+
+namespace {
+
+// The 2x2 checker plane of surface_test seen from straight above (orthographic, `height` world
+// units across a size x size image) under a sun straight down: diffuse 0.8 where (u, v) falls in
+// cells (0, 0) and (1, 1), 0.2 in the others. Pixel (x, y) sees u = (x + 0.5) / size and
+// v = 1 - (y + 0.5) / size when height = 2 (make_plane: u along +x, v along -z; image up is -z).
+Scene checker_plane(int size, float height, int checker_scale, int divisions = 1) {
+    const std::string dir = test::scratch_dir();
+    const std::string path = test::write_file(dir, "checker-plane.toml", R"([[light]]
+type = "directional"
+direction = [0, -1, 0]
+[[material]]
+name = "board"
+diffuse = { texture = "checker", scale = )" + std::to_string(checker_scale) + R"(, a = [0.8, 0.8, 0.8], b = [0.2, 0.2, 0.2] }
+[[object]]
+mesh = "plane"
+divisions = )" + std::to_string(divisions) + "\n");
+    Scene scene = load_scene(path);
+    scene.output.width = scene.output.height = size;
+    scene.camera = test::looking_down(height);
+    return scene;
+}
+
+// What the lighting model gives the plane's upward normal with the board's constant diffuse
+// grey `diffuse` in place of its texture.
+float lit_grey(const Scene& scene, float diffuse) {
+    Material m = scene.materials.at(0);
+    m.textures = {};
+    m.diffuse = Color(diffuse);
+    const LightingModel lighting(scene);
+    return lighting.finish(lighting.evaluate({0, 0, 0}, {0, 1, 0}, m)).x;
+}
+
+}  // namespace
+
+TEST(RasterizerTextures, PhongDrawsTheCheckerAtEverySample) {
+    const int size = 32;
+    Scene scene = checker_plane(size, 2, 2);
+    ASSERT_EQ(scene.shading.method, ShadingMethod::Phong);
+    const float light = lit_grey(scene, 0.8f), dark = lit_grey(scene, 0.2f);
+    ASSERT_GT(light - dark, 0.1f);
+    const Image image = render(scene).color;
+    // Top-left (u < 1/2, v > 1/2) is cell (0, 1): b; top-right cell (1, 1): a; and so on.
+    // Tolerance 1e-6: a pixel's footprint (1/32 in uv) lies wholly inside one cell away from
+    // the cell edges, where the filtered checker is exactly its input, so only float rounding
+    // of the same lighting formula remains.
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            if (std::abs(2 * x + 1 - size) < 4 || std::abs(2 * y + 1 - size) < 4) continue;  // next to a cell edge
+            const bool right = x >= size / 2, bottom = y >= size / 2;
+            const float expected = right != bottom ? light : dark;
+            ASSERT_NEAR(image.at(x, y).x, expected, 1e-6f) << x << ", " << y;
+        }
+}
+
+TEST(RasterizerTextures, TrianglesWithoutTextureCoordinatesUseTheOrigin) {
+    // The same plane with its texture coordinates removed: everywhere the checker at (0, 0), a.
+    Scene scene = checker_plane(16, 2, 2);
+    scene.mesh.texcoords.clear();
+    const float light = lit_grey(scene, 0.8f);
+    for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, light, 1e-6f);
+}
+
+TEST(RasterizerTextures, FineCheckerFiltersToItsMean) {
+    // 200 x 200 cells over 64 pixels (3.125 cells per pixel): the derivatives of uv widen the
+    // filtered checker's box to the pixel, so every pixel reads close to the mean albedo 0.5.
+    const int size = 64;
+    Scene scene = checker_plane(size, 2, 200);
+    const Image image = render(scene).color;
+    const float mean_grey = lit_grey(scene, 0.5f), contrast = lit_grey(scene, 0.8f) - lit_grey(scene, 0.2f);
+    double sum = 0, sum_sq = 0;
+    for (const Color& c : image.pixels) sum += c.x, sum_sq += double(c.x) * c.x;
+    const double mean = sum / image.pixels.size();
+    const double deviation = std::sqrt(std::max(0.0, sum_sq / image.pixels.size() - mean * mean));
+    // A box of 3.125 cells holds 3 whole cells and a part, so a pixel strays from the mean by
+    // the part's share at most; measured: the mean exact to 1e-6, the deviation 0.010 against
+    // 0.6 contrast. Bounds: the mean within 1% of the contrast, the deviation below 3% of it.
+    EXPECT_NEAR(mean, mean_grey, 0.01 * contrast);
+    EXPECT_LT(deviation, 0.03 * contrast);
+    // The same pixels point-sampled (no footprint) alias: their deviation is many times larger,
+    // so the bound above tells filtering from none.
+    double point_sum = 0, point_sum_sq = 0;
+    const LightingModel lighting(scene);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            ShadingPoint point;
+            point.lookup.uv = {(x + 0.5f) / size, 1 - (y + 0.5f) / size};
+            const float grey = lighting.finish(lighting.evaluate({0, 0, 0}, {0, 1, 0}, material_at(scene.materials[0], point))).x;
+            point_sum += grey, point_sum_sq += double(grey) * grey;
+        }
+    const double point_mean = point_sum / image.pixels.size();
+    EXPECT_GT(std::sqrt(point_sum_sq / image.pixels.size() - point_mean * point_mean), 0.2 * contrast);
+}
+
+TEST(RasterizerTextures, PerspectiveDerivativesFollowTheDepth) {
+    // The fine checker on a plane receding from a camera just above it: 200 x 200 cells of 0.01
+    // units, about one pixel across at the bottom of the image and a tenth of one at the
+    // horizon. Derivatives that follow the perspective division keep the near cells (a box
+    // about a cell wide leaves them much of their contrast) and average the far ones away.
+    // Screen-linear derivatives, constant over a triangle, would blur both alike (measured: a
+    // deviation of 0.010 in the near rows against 0.16 here).
+    const int size = 96;
+    Scene scene = checker_plane(size, 2, 200);
+    scene.camera = Camera{};
+    scene.camera.position = {0, 0.4f, 1.2f};
+    scene.camera.look_at = {0, 0, -0.6f};
+    scene.camera.fov_y_degrees = 60;
+    scene.output.background = {-1, -1, -1};  // tells the plane's pixels from the sky
+    const Image image = render(scene).color;
+    const float mean_grey = lit_grey(scene, 0.5f), contrast = lit_grey(scene, 0.8f) - lit_grey(scene, 0.2f);
+    // Mean and standard deviation of the plane's pixels in rows [y0, y1).
+    auto band = [&](int y0, int y1) {
+        double sum = 0, sum_sq = 0;
+        int count = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < size; ++x) {
+                const float c = image.at(x, y).x;
+                if (c < 0) continue;
+                sum += c, sum_sq += double(c) * c, ++count;
+            }
+        const double mean = sum / count;
+        return std::pair{mean, std::sqrt(std::max(0.0, sum_sq / count - mean * mean))};
+    };
+    int far_edge = 0;  // the first row of the plane
+    while (far_edge < size && image.at(size / 2, far_edge).x < 0) ++far_edge;
+    ASSERT_LT(far_edge, size / 2);
+    // Far (the plane's first 8 rows): measured deviation 0.001 of 0.6 contrast; bound 2%.
+    const auto [far_mean, far_deviation] = band(far_edge, far_edge + 8);
+    EXPECT_NEAR(far_mean, mean_grey, 0.01 * contrast);
+    EXPECT_LT(far_deviation, 0.02 * contrast);
+    // Near (the last 8 rows): measured 0.16; bound 10% of the contrast, far above the blurred 0.010.
+    const auto [near_mean, near_deviation] = band(size - 8, size);
+    EXPECT_NEAR(near_mean, mean_grey, 0.05 * contrast);
+    EXPECT_GT(near_deviation, 0.1 * contrast);
+}
+
+TEST(RasterizerTextures, GouraudLooksTexturesUpAtTheVertices) {
+    // A 4 x 4 plane, 33 pixels showing 2.0625 units: pixel i's centre is at -1 + i/16, so the
+    // vertices at x, z = -0.5, 0, 0.5 lie on the centres of pixels 8, 16, 24. The vertices with
+    // uv (1/4 or 3/4, 1/4 or 3/4) lie mid-cell of the 2x2 checker: at (-0.5, -0.5), uv (1/4, 3/4),
+    // b; at (0.5, -0.5) a; and so on. Their pixels are the vertices' colours.
+    Scene scene = checker_plane(33, 2.0625f, 2, 4);
+    scene.shading.method = ShadingMethod::Gouraud;
+    const float light = lit_grey(scene, 0.8f), dark = lit_grey(scene, 0.2f);
+    const Image image = render(scene).color;
+    // Tolerance 1e-5: the barycentrics of a vertex pixel are 1, 0, 0 up to float rounding.
+    EXPECT_NEAR(image.at(8, 8).x, dark, 1e-5f);
+    EXPECT_NEAR(image.at(24, 8).x, light, 1e-5f);
+    EXPECT_NEAR(image.at(8, 24).x, light, 1e-5f);
+    EXPECT_NEAR(image.at(24, 24).x, dark, 1e-5f);
+    // Colours, not textures, are interpolated: halfway along the edge from vertex (8, 8) to the
+    // vertex on the cell boundary at (16, 8) (u = 1/2: cell (1, 1), a) the colour is their mean,
+    // where Phong would draw the cell's own b.
+    const float edge_vertex = image.at(16, 8).x;
+    EXPECT_NEAR(edge_vertex, light, 1e-5f);
+    EXPECT_NEAR(image.at(12, 8).x, 0.5f * (dark + edge_vertex), 1e-5f);
+}
+
+TEST(RasterizerTextures, FlatLooksTexturesUpAtTheCentroid) {
+    // 2 x 2 plane over 32 pixels: each triangle's centroid lies in one cell, whose colour fills it.
+    Scene scene = checker_plane(32, 2, 2, 2);
+    scene.shading.method = ShadingMethod::Flat;
+    const float light = lit_grey(scene, 0.8f), dark = lit_grey(scene, 0.2f);
+    const Image image = render(scene).color;
+    // Quadrant centres: the triangles there have centroids in the quadrant's cell.
+    EXPECT_NEAR(image.at(4, 12).x, dark, 1e-6f);
+    EXPECT_NEAR(image.at(27, 12).x, light, 1e-6f);
+    EXPECT_NEAR(image.at(4, 20).x, light, 1e-6f);
+    EXPECT_NEAR(image.at(27, 20).x, dark, 1e-6f);
+}
+
+// A height rising along u: 0.25 u (no node kind is linear in u).
+class RampInU final : public TextureNode {
+public:
+    Color evaluate(const ShadingPoint& p) const override { return Color(0.25f * p.lookup.uv.x); }
+};
+
+TEST(RasterizerTextures, PhongTiltsTheNormalByTheBumpMap) {
+    // The plane (u = (x + 1) / 2) with heights bump_scale 4 x 0.25 u = x / 2 + const: the surface
+    // y = x / 2 has the normal (-0.5, 1, 0) / |.|. A sun from up and +x (towards (-1, -1, 0))
+    // tells the tilt from its mirror image (-0.5 against +0.5 in x) and from none.
+    Scene scene = checker_plane(16, 2, 2);
+    scene.lights.at(0).direction = normalize(Vec3{-1, -1, 0});
+    Material& board = scene.materials[0];
+    board.textures.diffuse = std::make_shared<ConstantNode>(Color(0.8f));
+    board.textures.bump = std::make_shared<RampInU>();
+    board.textures.bump_scale = 4;
+    Material flat = board;
+    flat.textures = {};
+    const LightingModel lighting(scene);
+    auto lit = [&](Vec3 n) { return lighting.finish(lighting.evaluate({0, 0, 0}, normalize(n), flat)).x; };
+    const float tilted = lit({-0.5f, 1, 0}), mirrored = lit({0.5f, 1, 0}), level = lit({0, 1, 0});
+    ASSERT_GT(level - tilted, 0.05f);
+    ASSERT_GT(mirrored - level, 0.05f);
+    // Tolerance 1e-3: the bump's central differences of float heights lose about 3 digits.
+    for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, tilted, 1e-3f);
+    // Gouraud and flat light with the mesh's normals.
+    for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Flat}) {
+        scene.shading.method = method;
+        for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, level, 1e-6f);
+    }
+}
+
+TEST(RasterizerTextures, SameImageForAnyThreadCount) {
+    // Every kind of textured material of scenes/textures.toml, in perspective, four samples.
+    Scene scene = load_scene(test::source_dir() + "/scenes/textures.toml");
+    scene.output.width = 200;
+    scene.output.height = 120;
+    scene.output.samples = 4;
+    for (ShadingMethod method : {ShadingMethod::Phong, ShadingMethod::Gouraud, ShadingMethod::Flat}) {
+        scene.shading.method = method;
+        const Image one = render(scene, 1).color, two = render(scene, 2).color;
+        EXPECT_TRUE(one.pixels == two.pixels) << int(method);
     }
 }

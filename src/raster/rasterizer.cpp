@@ -1,7 +1,10 @@
 #include "raster/rasterizer.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <unordered_map>
 
 #include <tbb/blocked_range.h>
@@ -16,6 +19,7 @@
 #include "raster/small_triangle.h"
 #include "shading/fog.h"
 #include "shading/lighting.h"
+#include "shading/surface.h"
 
 namespace senca {
 
@@ -101,6 +105,7 @@ struct TileBuffers {
     size_t visible_count = 0;
     std::vector<Vec3> position, normal;
     std::vector<uint32_t> material;
+    std::vector<ShadingPoint> point;  // Phong with textured materials: where their textures are looked up
     std::vector<Color> color;
     std::vector<LightingTerms> terms;
     // The tile-local pixel rectangle the last tile's triangles touched: only it needs clearing
@@ -162,6 +167,8 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make
                           std::to_string(kMaxTriangles) + ")");
     positions_ = mesh.positions;
     normals_ = mesh.normals;
+    texcoords_ = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
+    if (mesh.has_tangents()) tangents_ = mesh.tangents;
     indices_ = mesh.indices;
     vertex_material_.assign(mesh.vertex_count(), kNoTriangle);
     // Split vertices shared by triangles of different materials.
@@ -177,6 +184,8 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make
             if (inserted) {
                 positions_.push_back(positions_[v]);
                 normals_.push_back(normals_[v]);
+                texcoords_.push_back(texcoords_[v]);
+                if (!tangents_.empty()) tangents_.push_back(tangents_[v]);
                 vertex_material_.push_back(material);
             }
             v = it->second;
@@ -230,6 +239,12 @@ public:
             const SampleOffset& o = pattern_.offsets[i];
             sample_offset_min_ = {std::min(sample_offset_min_.x, o.x), std::min(sample_offset_min_.y, o.y)};
             sample_offset_max_ = {std::max(sample_offset_max_.x, o.x), std::max(sample_offset_max_.y, o.y)};
+        }
+        // Which materials have textures: only their samples leave the constant-material lanes.
+        textured_.resize(scene_.materials.size());
+        for (size_t m = 0; m < scene_.materials.size(); ++m) {
+            textured_[m] = !scene_.materials[m].textures.empty();
+            any_textured_ = any_textured_ || textured_[m];
         }
         ws_.clip.resize(vertex_count_);
         ws_.screen.resize(vertex_count_);
@@ -327,7 +342,7 @@ private:
     }
 
     // Gouraud: the lighting model at each vertex, clamped there as OpenGL does; eight at a
-    // time when the block has one material.
+    // time when the block has one untextured material.
     void light_vertices(size_t v_begin, size_t v_end) {
         const auto& positions = r_.positions_;
         const auto& normals = r_.normals_;
@@ -335,7 +350,7 @@ private:
         bool one_material = v_end - v_begin == size_t(kLanes);
         for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
             one_material = vertex_material[v] == vertex_material[v_begin];
-        one_material = one_material && vertex_material[v_begin] != kNoTriangle;
+        one_material = one_material && vertex_material[v_begin] != kNoTriangle && !textured_[vertex_material[v_begin]];
         if (one_material) {
             Vec3Of<FloatLanes> p, n;
             for (int i = 0; i < kLanes; ++i) {
@@ -356,7 +371,12 @@ private:
         }
         for (size_t v = v_begin; v < v_end; ++v) {
             if (vertex_material[v] == kNoTriangle) continue;  // in no triangle: never drawn, no material
-            const Material& material = scene_.materials[vertex_material[v]];
+            const Material& constants = scene_.materials[vertex_material[v]];
+            // Gouraud lights vertices, so a texture counts at the vertices alone: looked up at the
+            // vertex's texture coordinate as a point sample, and interpolated with the colour.
+            Material textured;
+            if (textured_[vertex_material[v]]) textured = material_at(constants, point_sample(r_.texcoords_[v], positions[v]));
+            const Material& material = textured_[vertex_material[v]] ? textured : constants;
             for (int side = 0; side < sides_; ++side) {
                 LightingTerms terms = lighting_.evaluate(positions[v], side == 0 ? normals[v] : -normals[v], material);
                 ws_.vertex_color[side][v] = lighting_.finish(terms);
@@ -526,6 +546,19 @@ private:
             n = normalize(cross(b - a, d - a));
         }
         if (two_sided_ && !front) n = -n;
+        if (textured_[scene_.mesh.material_ids[t]]) {
+            // One colour per triangle, so its textures are point-sampled where it is lit.
+            Vec2 uv{0, 0};
+            if (scene_.mesh.triangle_has_texcoords(t)) {
+                const auto& tc = r_.texcoords_;
+                uv = shading_.flat == FlatSource::ProvokingVertex ? tc[tri[2]]
+                                                                  : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
+            }
+            LightingTerms terms = lighting_.evaluate(p, n, material_at(material, point_sample(uv, p)));
+            ws_.flat_color[t] = lighting_.finish(terms);
+            if (passes_) ws_.flat_terms[t] = terms;
+            return;
+        }
         LightingTerms terms = lighting_.evaluate(p, n, material);
         ws_.flat_color[t] = lighting_.finish(terms);
         if (passes_) ws_.flat_terms[t] = terms;
@@ -549,6 +582,7 @@ private:
         if (method_ == ShadingMethod::Phong) {
             buffer.normal.resize(tile_samples);
             buffer.material.resize(tile_samples);
+            if (any_textured_) buffer.point.resize(tile_samples);
         }
         if (passes_) buffer.terms.resize(tile_samples);
     }
@@ -689,6 +723,107 @@ private:
             __builtin_memcpy(at + r * kRowStride, reinterpret_cast<const char*>(&lanes) + r * kRowBytes, kRowBytes);
     }
 
+    // A texture lookup at one point with no footprint (Gouraud's vertices, flat's one point).
+    static ShadingPoint point_sample(Vec2 uv, const Vec3& position) {
+        ShadingPoint point;
+        point.lookup.uv = uv;
+        point.object_position = position;
+        return point;
+    }
+
+    // Phong on a textured material: the sample's texture coordinate, interpolated as every other
+    // attribute, with its derivatives per pixel step in x and y taken exactly from the same
+    // interpolation, and the world-space width of the pixel there (meshes are in world space).
+    //   screen barycentrics are affine in the pixel position: b_1 = cross(p - v_0, v_2 - v_0) / A,
+    //   b_2 = cross(v_1 - v_0, p - v_0) / A, A = cross(v_1 - v_0, v_2 - v_0), so db/dx, db/dy are
+    //   constants of the triangle;
+    //   perspective-correct b'_k = q_k / Q with q_k = b_k / w_k, Q = sum q_k (Heckbert and Moreton,
+    //   "Interpolation for polygon texture mapping and shading", 1991), whose quotient rule gives
+    //   db'_k = (dq_k - b'_k dQ) / Q; screen-linear b' = b.
+    // The mesh triangle's weights, and so uv and the position, are linear in b'.
+    ShadingPoint textured_point(const Chunk& chunk, uint32_t local, const float screen_b[3], uint32_t t,
+                                const Vec3& position) const {
+        ShadingPoint point;
+        point.object_position = position;
+        if (!scene_.mesh.triangle_has_texcoords(t)) return point;  // uv (0, 0), everywhere alike
+        const RasterTriangle& r = chunk.raster[local];
+        const ShadeTriangle& s = chunk.shade[local];
+        const double ax = double(r.x[1]) - r.x[0], ay = double(r.y[1]) - r.y[0];
+        const double bx = double(r.x[2]) - r.x[0], by = double(r.y[2]) - r.y[0];
+        const double per_pixel = double(kSubpixelScale) / (ax * by - ay * bx);  // vertices are in 1/256 pixel
+        // d(b_0, b_1, b_2) per pixel step in x (index 0) and in y (index 1).
+        double db[2][3] = {{0, by * per_pixel, -ay * per_pixel}, {0, -bx * per_pixel, ax * per_pixel}};
+        for (auto& d : db) d[0] = -d[1] - d[2];
+        double b[3] = {screen_b[0], screen_b[1], screen_b[2]};
+        if (perspective_correct_) {
+            double q[3], dq[2][3], sum = 0, dsum[2] = {0, 0};
+            for (int k = 0; k < 3; ++k) {
+                q[k] = b[k] * s.inv_w[k];
+                sum += q[k];
+                for (int axis = 0; axis < 2; ++axis) {
+                    dq[axis][k] = db[axis][k] * s.inv_w[k];
+                    dsum[axis] += dq[axis][k];
+                }
+            }
+            for (int k = 0; k < 3; ++k) b[k] = q[k] / sum;
+            for (int axis = 0; axis < 2; ++axis)
+                for (int k = 0; k < 3; ++k) db[axis][k] = (dq[axis][k] - b[k] * dsum[axis]) / sum;
+        }
+        // From the screen triangle's vertices to the mesh triangle's (as interpolate_samples does).
+        auto source_weights = [&](const double w[3]) -> std::array<double, 3> {
+            if (s.clipped >= 0) {
+                const auto& cb = chunk.clipped_bary[s.clipped];
+                return {cb[0].x * w[0] + cb[1].x * w[1] + cb[2].x * w[2], cb[0].y * w[0] + cb[1].y * w[1] + cb[2].y * w[2],
+                        cb[0].z * w[0] + cb[1].z * w[1] + cb[2].z * w[2]};
+            }
+            if (s.source & ShadeTriangle::kSwapped) return {w[0], w[2], w[1]};
+            return {w[0], w[1], w[2]};
+        };
+        const uint32_t* tri = &r_.indices_[3 * t];
+        auto mix_uv = [&](const std::array<double, 3>& w) {
+            double u = 0, v = 0;
+            for (int j = 0; j < 3; ++j) u += w[j] * r_.texcoords_[tri[j]].x, v += w[j] * r_.texcoords_[tri[j]].y;
+            return Vec2{float(u), float(v)};
+        };
+        // The length of a position difference with weight differences w (which sum to 0).
+        auto span = [&](const std::array<double, 3>& w) {
+            double d[3] = {0, 0, 0};
+            for (int j = 0; j < 3; ++j) {
+                const Vec3& p = r_.positions_[tri[j]];
+                d[0] += w[j] * p.x, d[1] += w[j] * p.y, d[2] += w[j] * p.z;
+            }
+            return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        };
+        const std::array<double, 3> dx = source_weights(db[0]), dy = source_weights(db[1]);
+        point.lookup.uv = mix_uv(source_weights(b));
+        point.lookup.duv_dx = mix_uv(dx);
+        point.lookup.duv_dy = mix_uv(dy);
+        point.object_footprint = float(std::max(span(dx), span(dy)));
+        return point;
+    }
+
+    // Phong: the normal and bump maps tilt the interpolated (outward) normal n, in the frame the
+    // path tracer builds: dP/du, dP/dv of the mesh triangle, the tangent the mesh's interpolated
+    // one (or dP/du) made orthogonal to n.
+    Vec3 mapped_normal(const Material& material, const ShadingPoint& point, const Vec3& n, const uint32_t* tri,
+                       const Vec3& lambda) const {
+        const auto& p = r_.positions_;
+        const auto& tc = r_.texcoords_;
+        SurfaceFrame frame;
+        frame.normal = n;
+        position_derivatives(p[tri[0]], p[tri[1]], p[tri[2]], tc[tri[0]], tc[tri[1]], tc[tri[2]], frame.dp_du, frame.dp_dv);
+        Vec3 tangent = frame.dp_du;
+        if (!r_.tangents_.empty()) {
+            const Vec4 &t0 = r_.tangents_[tri[0]], &t1 = r_.tangents_[tri[1]], &t2 = r_.tangents_[tri[2]];
+            tangent = Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
+            frame.handedness = t0.w < 0 ? -1.0f : 1.0f;
+        }
+        tangent = tangent - n * dot(tangent, n);  // Gram-Schmidt against the normal
+        if (!(length(tangent) > 0)) return n;
+        frame.tangent = normalize(tangent);
+        return perturbed_normal(material, point, frame);
+    }
+
     // Interpolates at every visible sample: the Gouraud or flat colour, or for Phong the point
     // and normal to light next; the point also for fog.
     template <int kSamples>
@@ -717,6 +852,7 @@ private:
             // Screen-space barycentrics of the sample, from the raster stage's edge values.
             float b[3] = {0, buffer.w1[at] * s.inv_area, buffer.w2[at] * s.inv_area};
             b[0] = 1.0f - b[1] - b[2];
+            const float screen_b[3] = {b[0], b[1], b[2]};
             // Perspective-correct: interpolate b/w and renormalise (attributes are linear in
             // clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
             if (perspective_correct_) {
@@ -744,8 +880,16 @@ private:
                                       positions[tri[2]] * lambda.z;
             if (method_ == ShadingMethod::Phong) {
                 Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
+                const uint32_t material = scene_.mesh.material_ids[t];
+                buffer.material[at] = material;
+                if (any_textured_ && textured_[material]) {
+                    const ShadingPoint& point = buffer.point[at] =
+                        textured_point(chunk, id & ((1u << kLocalBits) - 1), screen_b, t, buffer.position[at]);
+                    const Material& constants = scene_.materials[material];
+                    if (constants.textures.perturbs_normal() && scene_.mesh.triangle_has_texcoords(t))
+                        n = mapped_normal(constants, point, n, tri, lambda);
+                }
                 buffer.normal[at] = back ? -n : n;
-                buffer.material[at] = scene_.mesh.material_ids[t];
             } else if (method_ == ShadingMethod::Gouraud) {
                 const int side = back ? 1 : 0;
                 const auto& vc = ws_.vertex_color[side];
@@ -766,7 +910,8 @@ private:
     }
 
     // Phong: the lighting model at kLanes samples of one material at a time (a short run is
-    // padded with copies of its last sample, whose results are dropped).
+    // padded with copies of its last sample, whose results are dropped); a textured material's
+    // samples one by one, each with its own parameters.
     void light_samples(TileBuffers& buffer) const {
         const size_t count = buffer.visible_count;
         for (size_t first = 0; first < count;) {
@@ -774,6 +919,19 @@ private:
             size_t last = first + 1;
             while (last < count && last - first < size_t(kLanes) && buffer.material[buffer.visible[last]] == material_id)
                 ++last;
+            const Material& material = scene_.materials[material_id];
+            if (textured_[material_id]) {
+                // Every sample has its own parameters: the lighting model one point at a time.
+                for (size_t v = first; v < last; ++v) {
+                    const uint32_t at = buffer.visible[v];
+                    LightingTerms terms =
+                        lighting_.evaluate(buffer.position[at], buffer.normal[at], material_at(material, buffer.point[at]));
+                    buffer.color[at] = lighting_.finish(terms);
+                    if (passes_) buffer.terms[at] = terms;
+                }
+                first = last;
+                continue;
+            }
             Vec3Of<FloatLanes> p, n;
             for (int i = 0; i < kLanes; ++i) {
                 uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
@@ -781,7 +939,7 @@ private:
                 p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
                 n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
             }
-            LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, n, scene_.materials[material_id]);
+            LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, n, material);
             for (size_t i = 0; i < last - first; ++i) {
                 uint32_t at = buffer.visible[first + i];
                 LightingTerms terms = lane(lanes, int(i));
@@ -868,6 +1026,8 @@ private:
     const size_t chunk_count_;
     const float guard_x_, guard_y_;
     SampleOffset sample_offset_min_{kSubpixelScale, kSubpixelScale}, sample_offset_max_{0, 0};
+    std::vector<uint8_t> textured_;  // per material: has texture nodes
+    bool any_textured_ = false;
     // Per setup thread: triangles per tile while a chunk is set up, then the sort's cursors.
     static thread_local std::vector<uint32_t> tile_counts_;
 };

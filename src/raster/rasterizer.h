@@ -8,7 +8,8 @@
 //            rule, depth test; the tile keeps the nearest triangle of every sample.
 //            Triangles under 64 pixels across are covered 16 samples at a time (a 4x4-pixel
 //            block at one sample per pixel) on SIMD lanes, exactly as the general scan would
-//   shade    per visible sample: interpolate, Phong: the lighting model per sample; fog
+//   shade    per visible sample: interpolate, Phong: the lighting model per sample (textured
+//            materials: their parameters at the sample's texture coordinate and footprint); fog
 //   resolve  average the samples of each pixel
 // Tiles are the unit of parallel work; the result does not depend on the thread count.
 #pragma once
@@ -70,6 +71,8 @@ private:
     // so a vertex lit once per frame (Gouraud) has exactly one material.
     std::vector<Vec3> positions_;
     std::vector<Vec3> normals_;
+    std::vector<Vec2> texcoords_;  // per vertex; (0, 0) where the mesh has none
+    std::vector<Vec4> tangents_;   // per vertex, or empty when the mesh has none
     std::vector<uint32_t> vertex_material_;
     std::vector<uint32_t> indices_;
 };

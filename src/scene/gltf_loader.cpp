@@ -352,7 +352,11 @@ private:
         if (TextureNodePtr emissive = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
                                               g.emissiveTexture.extensions, TextureColorSpace::Srgb))
             m.textures.emission = std::make_shared<ScaleNode>(emissive, std::make_shared<ConstantNode>(m.emission));
-        if (g.normalTexture.index >= 0) warn("normal textures are not drawn yet");
+        if (TextureNodePtr normal = texture(g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.extensions,
+                                            TextureColorSpace::Linear)) {
+            m.textures.normal = normal;  // tangent space, MikkTSpace convention (glTF 2.0 section 3.9.3)
+            m.textures.normal_scale = float(g.normalTexture.scale);
+        }
         if (g.occlusionTexture.index >= 0) warn("occlusion textures are ignored");
         if (g.doubleSided) out_.double_sided = true;
         if (g.alphaMode == "BLEND" || g.alphaMode == "MASK") warn("alpha blending and masking are not drawn (opaque instead)");

@@ -17,7 +17,16 @@ class TextureNode;  // texture/node.h
 // channels for the numbers). shading/surface.h applies them, for every backend.
 struct MaterialTextures {
     std::shared_ptr<const TextureNode> ambient, diffuse, specular, shininess, emission, roughness, metallic;
-    bool empty() const { return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic; }
+    // Shading-normal maps (shading/surface.h, perturbed_normal): a tangent-space normal map
+    // (colour c, normal 2c - 1; x and y scaled by normal_scale, glTF's normalTexture.scale) and a
+    // height field (the mean of its channels, times bump_scale world units; Blinn 1978).
+    std::shared_ptr<const TextureNode> normal, bump;
+    float normal_scale = 1.0f;
+    float bump_scale = 1.0f;
+    bool empty() const {
+        return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic && !normal && !bump;
+    }
+    bool perturbs_normal() const { return normal || bump; }
 };
 
 // How the material reflects light, in both backends (docs/scene-format.md, [[material]] bsdf).

@@ -46,7 +46,8 @@ constexpr std::string_view kEnvironmentKeys[] = {"color", "image", "intensity", 
 constexpr std::string_view kLightKeys[] = {"type",     "position", "direction",   "ambient", "diffuse",
                                            "specular", "attenuation", "cutoff", "exponent", "inner_cutoff"};
 constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
-                                              "emission", "opacity", "bsdf", "roughness", "ior", "metallic"};
+                                              "emission", "opacity", "bsdf", "roughness", "ior", "metallic",
+                                              "normal",   "normal_scale", "bump", "bump_scale"};
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
                                             "divisions", "major",   "minor",     "sides",        "tessellation",
@@ -569,6 +570,16 @@ private:
         m.bsdf = s.choice("bsdf", m.bsdf, models, model_values);
         if (!(t.roughness = textured("roughness"))) m.roughness = s.number("roughness", m.roughness, Range{0, 1});
         m.ior = s.number("ior", m.ior, Range{1, 4});
+        // Shading-normal maps: texture nodes only (a constant would change nothing).
+        for (std::string_view key : {std::string_view("normal"), std::string_view("bump")})
+            if (s.has(key) && !s.node(key)->is_table())
+                s.fail(key, s.label(key) + " must be a texture node (a table such as { texture = \"image\", file = ... })");
+        t.normal = textured("normal");
+        t.bump = textured("bump");
+        t.normal_scale = s.number("normal_scale", t.normal_scale);
+        t.bump_scale = s.number("bump_scale", t.bump_scale);
+        if (s.has("normal_scale") && !t.normal) s.fail("normal_scale", "'normal_scale' needs a 'normal' map");
+        if (s.has("bump_scale") && !t.bump) s.fail("bump_scale", "'bump_scale' needs a 'bump' map");
         if (!(t.metallic = textured("metallic"))) m.metallic = s.number("metallic", m.metallic, Range{0, 1});
         if (s.has("metallic") && m.bsdf != ScatteringModel::MetallicRoughness)
             s.fail("metallic", "'metallic' applies to bsdf = \"metallic-roughness\" only (glTF's model)");

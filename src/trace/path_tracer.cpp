@@ -13,6 +13,7 @@
 #include "shading/lighting.h"
 #include "shading/reflectance.h"
 #include "shading/surface.h"
+#include "texture/node.h"
 #include "trace/accelerator.h"
 #include "trace/pixel_sampler.h"
 
@@ -51,6 +52,20 @@ Vec3 offset(const Vec3& p, const Vec3& n) {
 }
 
 }  // namespace
+
+Color PathTracer::emitted(uint32_t triangle, float b1, float b2) const {
+    const Mesh& mesh = scene_.mesh;
+    const Material& m = scene_.materials[mesh.material_ids[triangle]];
+    if (!m.textures.emission) return m.emission;
+    const uint32_t i0 = mesh.indices[3 * triangle], i1 = mesh.indices[3 * triangle + 1], i2 = mesh.indices[3 * triangle + 2];
+    const float b0 = 1.0f - b1 - b2;
+    ShadingPoint point;
+    point.object_position = mesh.positions[i0] * b0 + mesh.positions[i1] * b1 + mesh.positions[i2] * b2;
+    if (mesh.triangle_has_texcoords(triangle))
+        point.lookup.uv = mesh.texcoords[i0] * b0 + mesh.texcoords[i1] * b1 + mesh.texcoords[i2] * b2;
+    const Color le = m.textures.emission->evaluate(point);
+    return {std::max(0.0f, le.x), std::max(0.0f, le.y), std::max(0.0f, le.z)};
+}
 
 Bsdf bsdf_for(const Material& m) {
     Bsdf b;
@@ -98,7 +113,13 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
         const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
         const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
         triangle_area_[t] = 0.5f * length(cross(b - a, c - a));
-        const Color& le = scene.materials[mesh.material_ids[t]].emission;
+        // A textured emission is estimated from its corners and centre; a floor keeps every
+        // triangle of a textured emitter selectable wherever its texture may be bright.
+        Color le = scene.materials[mesh.material_ids[t]].emission;
+        if (scene.materials[mesh.material_ids[t]].textures.emission) {
+            le = (emitted(uint32_t(t), 0, 0) + emitted(uint32_t(t), 1, 0) + emitted(uint32_t(t), 0, 1) +
+                  emitted(uint32_t(t), 1.0f / 3, 1.0f / 3)) * 0.25f + Color(1e-3f);
+        }
         const double w = double(triangle_area_[t]) * (double(le.x) + le.y + le.z) / 3.0;
         if (w > 0) {
             emitters_.push_back(uint32_t(t));
@@ -187,17 +208,35 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         const bool front = dot(ng, wo) > 0;
         const Material& material = scene_.materials[mesh.material_ids[tri]];
         // A textured material's BSDF at this point (shading/surface.h), its textures point-sampled
-        // on the base level: the samples of a pixel filter them. Emission stays the constant the
-        // light lists were built from, so that light sampling and hitting a light agree.
+        // on the base level: the samples of a pixel filter them. (A textured emission is
+        // evaluated where a light is hit or sampled: emitted().)
         Bsdf textured_bsdf;
         const Bsdf* bsdf_here = &bsdfs_[mesh.material_ids[tri]];
         if (!material.textures.empty()) {
             ShadingPoint point;
             point.object_position = p;
-            if (mesh.triangle_has_texcoords(tri))
-                point.lookup.uv = mesh.texcoords[i0] * w0 + mesh.texcoords[i1] * hit->u + mesh.texcoords[i2] * hit->v;
+            const bool has_uv = mesh.triangle_has_texcoords(tri);
+            if (has_uv) point.lookup.uv = mesh.texcoords[i0] * w0 + mesh.texcoords[i1] * hit->u + mesh.texcoords[i2] * hit->v;
             textured_bsdf = bsdf_for(material_at(material, point));
             bsdf_here = &textured_bsdf;
+            if (material.textures.perturbs_normal() && has_uv) {
+                // The normal and bump maps tilt the shading normal (outward, before it turns to the viewer).
+                SurfaceFrame frame;
+                frame.normal = ns;
+                position_derivatives(p0, p1, p2, mesh.texcoords[i0], mesh.texcoords[i1], mesh.texcoords[i2], frame.dp_du,
+                                     frame.dp_dv);
+                Vec3 tangent = frame.dp_du;
+                if (mesh.has_tangents()) {
+                    const Vec4 &t0 = mesh.tangents[i0], &t1 = mesh.tangents[i1], &t2 = mesh.tangents[i2];
+                    tangent = Vec3{t0.x, t0.y, t0.z} * w0 + Vec3{t1.x, t1.y, t1.z} * hit->u + Vec3{t2.x, t2.y, t2.z} * hit->v;
+                    frame.handedness = t0.w < 0 ? -1.0f : 1.0f;
+                }
+                tangent = tangent - ns * dot(tangent, ns);  // Gram-Schmidt against the shading normal
+                if (length(tangent) > 0) {
+                    frame.tangent = normalize(tangent);
+                    ns = perturbed_normal(material, point, frame);
+                }
+            }
         }
         const Bsdf& bsdf = *bsdf_here;
         // Glass tells inside from outside by the side wo is on, so its normals keep their
@@ -210,13 +249,14 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
 
         // Emission seen by this ray: whole after the camera or a delta bounce, else MIS-weighted
         // against having sampled this triangle as a light from the previous vertex.
-        if (front && !is_black(material.emission)) {
+        if (front && triangle_pmf_[tri] > 0) {
+            const Color le = emitted(tri, hit->u, hit->v);
             if (previous_delta) {
-                radiance += beta * material.emission;
+                radiance += beta * le;
             } else {
                 const float cos_light = dot(ng, wo);
                 const float light_pdf = triangle_pmf_[tri] / triangle_area_[tri] * hit->t * hit->t / cos_light;
-                radiance += beta * material.emission * power_heuristic(previous_pdf, light_pdf);
+                radiance += beta * le * power_heuristic(previous_pdf, light_pdf);
             }
         }
         // max_depth bounces: vertices 0..max_depth gather direct light; the BSDF ray from the
@@ -287,7 +327,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
                         if (!is_black(f) && light_pdf > 0 &&
                             !accelerator_->occluded(origin, wi, 0.0f, distance * (1.0f - 1e-4f))) {
                             const float weight = power_heuristic(light_pdf, bsdf.pdf(wo_local, wi_local));
-                            const Color le = scene_.materials[mesh.material_ids[lt]].emission;
+                            const Color le = emitted(lt, su, sv);
                             radiance += beta * f * le * (cos_i * weight / light_pdf);
                         }
                     }

@@ -98,6 +98,9 @@ private:
     };
     Ray camera_ray(float px, float py) const;
     Color trace_sample(int x, int y, class PixelSampler& sampler) const;
+    // The radiance a triangle emits at barycentrics (b1, b2): its material's emission, or its
+    // emission texture's value there (shading/surface.h's parameters; never negative).
+    Color emitted(uint32_t triangle, float b1, float b2) const;
     // Clamps a sample range to 0..samples_per_pixel (end < 0: to the end), at least one sample.
     void clamp_sample_range(int& begin, int& end) const;
     // Adds samples [begin, end) of pixel (x, y) to sum, in index order (non-finite ones as 0).
