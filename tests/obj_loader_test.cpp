@@ -9,6 +9,9 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/image_file.h"
+#include "shading/surface.h"
+#include "texture/node.h"
 #include "test_support.h"
 
 using namespace senca;
@@ -408,6 +411,18 @@ TEST(ObjLoaderErrors, BadTexcoords) {
 
 namespace {
 
+// A real 2x2 PNG (the loader now reads every map it binds): texels 0.25, 0.5 / 0.75, 1 grey.
+std::string write_png(const std::string& dir, const std::string& name) {
+    const std::string path = test::write_file(dir, name, "");
+    Image image(2, 2);
+    image.at(0, 0) = Color(0.25f);
+    image.at(1, 0) = Color(0.5f);
+    image.at(0, 1) = Color(0.75f);
+    image.at(1, 1) = Color(1.0f);
+    write_image(path, image, OutputEncoding::Linear);
+    return path;
+}
+
 // An OBJ using material `name` from sub/NAME.mtl (so paths resolve against the MTL's folder, not the OBJ's).
 ObjModel load_with_mtl(const std::string& dir, const std::string& name, const std::string& mtl) {
     test::write_file(dir, "sub/" + name + ".mtl", mtl);
@@ -420,7 +435,7 @@ ObjModel load_with_mtl(const std::string& dir, const std::string& name, const st
 
 TEST(ObjLoaderMaps, DiffuseMapWithScaleOffsetAndClamp) {
     std::string dir = test::scratch_dir();
-    test::write_file(dir, "sub/tex/wood.png", "not read yet");
+    write_png(dir, "sub/tex/wood.png");
     ObjModel m = load_with_mtl(dir, "wood", "newmtl m\nKd 1 1 1\n\nmap_Kd -s 2 3 1 -o 0.25 0.5 0 -clamp on tex/wood.png\n");
     ASSERT_EQ(m.materials.size(), 1u);
     EXPECT_TRUE(m.warnings.empty());
@@ -439,7 +454,7 @@ TEST(ObjLoaderMaps, DiffuseMapWithScaleOffsetAndClamp) {
 
 TEST(ObjLoaderMaps, DefaultsAreRepeatUnitScaleNoOffset) {
     std::string dir = test::scratch_dir();
-    test::write_file(dir, "sub/a.png", "");
+    write_png(dir, "sub/a.png");
     ObjModel m = load_with_mtl(dir, "plain", "newmtl m\nmap_Kd a.png\n");
     const auto& map = m.materials[0].maps.diffuse;
     ASSERT_TRUE(map.has_value());
@@ -451,15 +466,45 @@ TEST(ObjLoaderMaps, DefaultsAreRepeatUnitScaleNoOffset) {
     EXPECT_FALSE(map->sphere);
 }
 
+TEST(ObjLoaderMaps, DiffuseMapMultipliesKd) {
+    // map_Kd of the 2x2 PNG under Kd 0.5: at the centre of the top-left texel (uv (0.25, 0.75),
+    // v up) the diffuse colour is the texel, sRGB-decoded as a colour map, times 0.5.
+    std::string dir = test::scratch_dir();
+    write_png(dir, "sub/t.png");
+    ObjModel m = load_with_mtl(dir, "kd", "newmtl m\nKd 0.5 0.5 0.5\nmap_Kd t.png\n");
+    ASSERT_TRUE(m.warnings.empty()) << m.warnings[0];
+    ShadingPoint point;
+    point.lookup.uv = {0.25f, 0.75f};
+    const float texel = srgb_to_linear(std::round(0.25f * 255) / 255);
+    EXPECT_NEAR(material_at(m.materials[0], point).diffuse.x, 0.5f * texel, 1e-6f);
+    point.lookup.uv = {0.75f, 0.25f};  // bottom-right: 1
+    EXPECT_NEAR(material_at(m.materials[0], point).diffuse.y, 0.5f, 1e-6f);
+}
+
+TEST(ObjLoaderMaps, UnreadableMapIsLeftOutWithAWarning) {
+    std::string dir = test::scratch_dir();
+    test::write_file(dir, "sub/broken.png", "not a png");
+    ObjModel m = load_with_mtl(dir, "broken", "newmtl m\nmap_Kd broken.png\n");
+    ASSERT_EQ(m.warnings.size(), 1u);
+    EXPECT_NE(m.warnings[0].find("cannot read texture map"), std::string::npos) << m.warnings[0];
+    EXPECT_NE(m.warnings[0].find(":2:"), std::string::npos) << m.warnings[0];  // the MTL line
+    EXPECT_FALSE(m.materials[0].textures.diffuse);
+}
+
 TEST(ObjLoaderMaps, BumpMultiplierAndEverySlot) {
     std::string dir = test::scratch_dir();
     for (const char* f : {"ka.png", "kd.png", "ks.png", "ns.png", "ke.png", "d.png", "bump.png", "disp.png", "norm.png", "refl.png"})
-        test::write_file(dir, std::string("sub/") + f, "");
+        write_png(dir, std::string("sub/") + f);
     ObjModel m = load_with_mtl(dir, "all",
                                "newmtl m\nmap_Ka ka.png\nmap_Kd kd.png\nmap_Ks ks.png\nmap_Ns ns.png\nmap_Ke ke.png\n"
                                "map_d -imfchan r d.png\nbump -bm 0.5 bump.png\ndisp disp.png\nnorm norm.png\n"
                                "refl -type sphere refl.png\n");
-    EXPECT_TRUE(m.warnings.empty());
+    // Every map is bound to a texture except the three not drawn yet, which say so.
+    ASSERT_EQ(m.warnings.size(), 3u);
+    EXPECT_NE(m.warnings[0].find("map_d (opacity) is not drawn yet"), std::string::npos) << m.warnings[0];
+    const MaterialTextures& t = m.materials[0].textures;
+    EXPECT_TRUE(t.ambient && t.diffuse && t.specular && t.shininess && t.emission && t.bump && t.normal);
+    EXPECT_FLOAT_EQ(t.bump_scale, 0.5f);
     const MaterialMaps& maps = m.materials[0].maps;
     auto file_of = [&](const std::optional<TextureReference>& r) { return r ? r->path.substr(r->path.rfind('/') + 1) : "-"; };
     EXPECT_EQ(file_of(maps.ambient), "ka.png");
@@ -483,7 +528,7 @@ TEST(ObjLoaderMaps, BumpMultiplierAndEverySlot) {
 
 TEST(ObjLoaderMaps, MapBumpSpellingAndAbsolutePath) {
     std::string dir = test::scratch_dir();
-    std::string absolute = test::write_file(dir, "elsewhere/h.png", "");
+    std::string absolute = write_png(dir, "elsewhere/h.png");
     ObjModel m = load_with_mtl(dir, "abs", "newmtl m\nmap_bump -bm 2 " + absolute + "\n");
     ASSERT_TRUE(m.materials[0].maps.bump.has_value());
     EXPECT_EQ(m.materials[0].maps.bump->path, absolute);
@@ -505,7 +550,7 @@ TEST(ObjLoaderMaps, MissingMapFileIsAWarningNamingTheFile) {
 
 TEST(ObjLoaderMaps, MapsBelongToTheirOwnMaterial) {
     std::string dir = test::scratch_dir();
-    test::write_file(dir, "sub/second.png", "");
+    write_png(dir, "sub/second.png");
     ObjModel m = load_with_mtl(dir, "two", "newmtl first\nKd 1 0 0\nnewmtl m\nmap_Ks second.png\n");
     ASSERT_EQ(m.materials.size(), 2u);
     EXPECT_TRUE(m.materials[0].maps.empty());
@@ -515,7 +560,7 @@ TEST(ObjLoaderMaps, MapsBelongToTheirOwnMaterial) {
 
 TEST(ObjLoaderErrors, BadImfchanNamesTheMtlLine) {
     std::string dir = test::scratch_dir();
-    test::write_file(dir, "sub/x.png", "");
+    write_png(dir, "sub/x.png");
     test::write_file(dir, "sub/chan.mtl", "newmtl m\n\nmap_d -imfchan q x.png\n");
     std::string obj = test::write_file(dir, "chan.obj", "mtllib sub/chan.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n");
     try {
@@ -531,7 +576,7 @@ TEST(ObjLoaderErrors, BadImfchanNamesTheMtlLine) {
 TEST(ObjLoaderMaps, OptionThatSwallowsTheFileNameIsAWarning) {
     // "-s 2 2 wood.png": tinyobjloader reads three numbers for -s, the file name among them.
     std::string dir = test::scratch_dir();
-    test::write_file(dir, "sub/wood.png", "");
+    write_png(dir, "sub/wood.png");
     ObjModel m = load_with_mtl(dir, "short", "newmtl m\nmap_Kd -s 2 2 wood.png\n");
     ASSERT_EQ(m.warnings.size(), 1u);
     EXPECT_NE(m.warnings[0].find("short.mtl:2: map_Kd of material 'm' names no texture file"), std::string::npos)

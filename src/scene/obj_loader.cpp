@@ -1,4 +1,5 @@
 #include "scene/obj_loader.h"
+#include "scene/mtl_textures.h"
 
 #include <tiny_obj_loader.h>
 
@@ -373,6 +374,7 @@ ObjModel load_obj(const std::string& path) {
     for (size_t i = 0; i < materials.size(); ++i) {
         model.materials.push_back(convert_material(path, materials[i]));
         model.materials.back().maps = convert_maps(material_reader.source(i), materials[i], model.warnings);
+        bind_mtl_maps(model.materials.back(), model.warnings);
     }
 
     // The file's normals are used only when every corner names one and all are usable.
