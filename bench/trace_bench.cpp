@@ -31,6 +31,7 @@
 #include "core/error.h"
 #include "scene/scene_loader.h"
 #include "trace/accelerator.h"
+#include "trace/embree_ray.h"
 #include "trace/path_tracer.h"
 
 using namespace senca;
@@ -98,21 +99,7 @@ Timing time_raw_intersect(RTCScene scene, const std::vector<RawRay>& pool, uint6
                     const RawRay& r = pool[i % pool.size()];
                     RTCIntersectContext context;
                     rtcInitIntersectContext(&context);
-                    RTCRayHit rh;
-                    rh.ray.org_x = r.ox;
-                    rh.ray.org_y = r.oy;
-                    rh.ray.org_z = r.oz;
-                    rh.ray.dir_x = r.dx;
-                    rh.ray.dir_y = r.dy;
-                    rh.ray.dir_z = r.dz;
-                    rh.ray.tnear = 0.0f;
-                    rh.ray.tfar = INFINITY;
-                    rh.ray.time = 0;
-                    rh.ray.mask = 0xffffffffu;
-                    rh.ray.id = 0;
-                    rh.ray.flags = 0;
-                    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                    RTCRayHit rh = trace::nearest_hit_query({r.ox, r.oy, r.oz}, {r.dx, r.dy, r.dz}, 0.0f, INFINITY);
                     rtcIntersect1(scene, &context, &rh);
                     local_hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
                 }

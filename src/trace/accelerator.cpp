@@ -1,4 +1,5 @@
 #include "trace/accelerator.h"
+#include "trace/embree_ray.h"
 
 #include <embree3/rtcore.h>
 
@@ -89,21 +90,7 @@ Accelerator::~Accelerator() {
 std::optional<Hit> Accelerator::intersect(const Vec3& o, const Vec3& d, float t_min, float t_max) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    rh.ray.org_x = o.x;
-    rh.ray.org_y = o.y;
-    rh.ray.org_z = o.z;
-    rh.ray.dir_x = d.x;
-    rh.ray.dir_y = d.y;
-    rh.ray.dir_z = d.z;
-    rh.ray.tnear = t_min;
-    rh.ray.tfar = t_max;
-    rh.ray.time = 0;
-    rh.ray.mask = 0xffffffffu;
-    rh.ray.id = 0;
-    rh.ray.flags = 0;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = nearest_hit_query(o, d, t_min, t_max);
     rtcIntersect1(scene_, &context, &rh);
     counters_[thread_slot(kCounterSlots)].intersect.fetch_add(1, std::memory_order_relaxed);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
