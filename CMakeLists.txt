@@ -69,6 +69,7 @@ add_custom_command(OUTPUT ${SENCA_BUNNY_OBJ}
   COMMENT "Converting the Stanford bunny (npm package bunny) to OBJ")
 add_custom_target(bunny DEPENDS ${SENCA_BUNNY_OBJ})
 configure_file(bench/scenes/bunny.toml.in ${CMAKE_BINARY_DIR}/bench/bunny.toml @ONLY)
+configure_file(bench/scenes/bunny-shaded.toml.in ${CMAKE_BINARY_DIR}/bench/bunny-shaded.toml @ONLY)
 
 if(SENCA_TESTS)
   enable_testing()

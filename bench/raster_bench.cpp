@@ -3,8 +3,9 @@
 //   raster_bench [--frames N] [--threads N] [SCENE.toml:METHOD ...]
 //
 // Each case runs in a child process, so its peak resident memory is its own. Without
-// cases it runs the standard set: the 1M-triangle sphere (Gouraud, Phong) at 1920x1080
-// and the bunny (Gouraud, Phong) at 800x800.
+// cases it runs the standard set: the 1M-triangle sphere (Gouraud, Phong) at 1920x1080,
+// the bunny (Gouraud, Phong) at 800x800, and the same bunny textured, bump-mapped and
+// shadowed (bunny-shaded.toml), so its cost reads beside the plain one.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,11 +46,12 @@ void run_case(const Case& c, int frames, int threads, int fd) {
     options.threads = threads;
     RenderOutput frame;
     rasterizer.render(options, frame);  // warm-up: first-touch page faults, thread pool start
-    std::vector<double> ms, vertex, setup, tiles;
+    std::vector<double> ms, shadow, vertex, setup, tiles;
     for (int i = 0; i < frames; ++i) {
         auto start = std::chrono::steady_clock::now();
         rasterizer.render(options, frame);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        shadow.push_back(frame.stats.shadow_ms);
         vertex.push_back(frame.stats.vertex_ms);
         setup.push_back(frame.stats.setup_ms);
         tiles.push_back(frame.stats.tiles_ms);
@@ -59,9 +61,9 @@ void run_case(const Case& c, int frames, int threads, int fd) {
         return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
     };
     char line[256];
-    int n = std::snprintf(line, sizeof line, "%zu %d %d %.2f %.2f %.2f %.2f %.2f\n", scene.mesh.triangle_count(),
+    int n = std::snprintf(line, sizeof line, "%zu %d %d %.2f %.2f %.2f %.2f %.2f %.2f\n", scene.mesh.triangle_count(),
                           scene.output.width, scene.output.height, median(ms), *std::min_element(ms.begin(), ms.end()),
-                          median(vertex), median(setup), median(tiles));
+                          median(shadow), median(vertex), median(setup), median(tiles));
     if (write(fd, line, size_t(n)) != n) _exit(3);
 }
 
@@ -88,13 +90,16 @@ int main(int argc, char** argv) {
     if (cases.empty()) {
         std::string sphere = std::string(SENCA_SOURCE_DIR) + "/bench/scenes/sphere-1m.toml";
         std::string bunny = std::string(SENCA_BINARY_DIR) + "/bench/bunny.toml";
-        cases = {{sphere, "gouraud"}, {sphere, "phong"}, {bunny, "gouraud"}, {bunny, "phong"}};
+        // The same bunny, camera and lights, textured, bump-mapped and shadowed (issue: shaders).
+        std::string shaded = std::string(SENCA_BINARY_DIR) + "/bench/bunny-shaded.toml";
+        cases = {{sphere, "gouraud"}, {sphere, "phong"},  {bunny, "gouraud"},
+                 {bunny, "phong"},    {shaded, "gouraud"}, {shaded, "phong"}};
     }
 
     std::printf("senca rasterizer, %d threads, median of %d frames after one warm-up frame\n", threads, frames);
-    std::printf("(vertex, setup, tiles: median ms of each stage)\n");
-    std::printf("%-16s %-8s %9s %10s %9s %8s %8s %8s %8s %11s\n", "scene", "method", "triangles", "size",
-                "median_ms", "min_ms", "vertex", "setup", "tiles", "peak_rss_mb");
+    std::printf("(shadows, vertex, setup, tiles: median ms of each stage)\n");
+    std::printf("%-18s %-8s %9s %10s %9s %8s %8s %8s %8s %8s %11s\n", "scene", "method", "triangles", "size",
+                "median_ms", "min_ms", "shadows", "vertex", "setup", "tiles", "peak_rss_mb");
     int status_all = 0;
     for (const Case& c : cases) {
         int pipe_fd[2];
@@ -125,11 +130,12 @@ int main(int argc, char** argv) {
         }
         size_t triangles = 0;
         int w = 0, h = 0;
-        double median = 0, min = 0, vertex = 0, setup = 0, tiles = 0;
-        std::sscanf(buffer, "%zu %d %d %lf %lf %lf %lf %lf", &triangles, &w, &h, &median, &min, &vertex, &setup, &tiles);
+        double median = 0, min = 0, shadow = 0, vertex = 0, setup = 0, tiles = 0;
+        std::sscanf(buffer, "%zu %d %d %lf %lf %lf %lf %lf %lf", &triangles, &w, &h, &median, &min, &shadow, &vertex, &setup,
+                    &tiles);
         std::string size = std::to_string(w) + "x" + std::to_string(h);
-        std::printf("%-16s %-8s %9zu %10s %9.2f %8.2f %8.2f %8.2f %8.2f %11.1f\n", name.c_str(), c.method.c_str(),
-                    triangles, size.c_str(), median, min, vertex, setup, tiles, usage.ru_maxrss / 1024.0);
+        std::printf("%-18s %-8s %9zu %10s %9.2f %8.2f %8.2f %8.2f %8.2f %8.2f %11.1f\n", name.c_str(), c.method.c_str(),
+                    triangles, size.c_str(), median, min, shadow, vertex, setup, tiles, usage.ru_maxrss / 1024.0);
         std::fflush(stdout);
     }
     return status_all;

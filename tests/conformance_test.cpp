@@ -75,6 +75,8 @@ struct SceneText {
           << "[camera]\n"
           << camera << "\n[shading]\nmethod = \"" << method << "\"\nspecular = \"blinn\"\nclamp = true\n"
           << shading << "\n"
+          // OpenGL draws no shadows: the reference refuses scenes that ask for them.
+          << "[shadows]\nenabled = false\n\n"
           << body;
         return s.str();
     }

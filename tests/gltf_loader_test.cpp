@@ -3,6 +3,7 @@
 // assimp-testmodels ships, and its malformed files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -249,6 +250,160 @@ TEST(GltfLoader, BaseColourTexturesAreBound) {
             EXPECT_NEAR(got.y, texel.y, 1e-5f) << file;
             EXPECT_NEAR(got.z, texel.z, 1e-5f) << file;
         }
+    }
+}
+
+// The base colour a material gives at glTF texture coordinates (u, v) (v down), point-sampled.
+Color base_colour_at(const Material& material, float u, float v) {
+    ShadingPoint point;
+    point.lookup.uv = {u, 1.0f - v};
+    return material_at(material, point).diffuse;
+}
+
+TEST(GltfLoader, TextureTransformRotationFollowsTheExtensionsExample) {
+    // The extension's example (KHR_texture_transform README): offset [0, 1], rotation pi/2 and
+    // scale 0.5 read the lower-left quadrant of the image, turned: uv' = (v / 2, 1 - u / 2) in
+    // glTF's coordinates (u right, v down), for u' = u cos r + v sin r, v' = -u sin r + v cos r
+    // scaled and offset. On a 4 x 4 image the four texel centres of that quadrant come from
+    // the points below (texel (x, y), y from the top).
+    Image codes(4, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) codes.at(x, y) = Color((16 * y + x) / 255.0f, (200 - 10 * x) / 255.0f, (9 * y) / 255.0f);
+    write_image(dir() + "/codes.png", codes, OutputEncoding::Linear);  // code values exactly
+    const Image texels = read_image(dir() + "/codes.png", OutputEncoding::Srgb);
+    SquareFile f = square();
+    const std::string text = f.json_head() + R"(
+  "extensionsUsed": ["KHR_texture_transform"],
+  "images": [{"uri": "codes.png"}], "textures": [{"source": 0}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform":
+                 {"offset": [0, 1], "rotation": 1.57079632679, "scale": [0.5, 0.5]}}}}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+  "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+    GltfModel m = load_gltf(write_gltf("rotated.gltf", text));
+    ASSERT_EQ(m.materials.size(), 1u);
+    EXPECT_TRUE(m.warnings.empty()) << m.warnings.front();
+    struct Case {
+        float u, v;
+        int x, y;
+    };
+    for (const Case& c : {Case{0.75f, 0.25f, 0, 2}, Case{0.25f, 0.25f, 0, 3}, Case{0.75f, 0.75f, 1, 2},
+                          Case{0.25f, 0.75f, 1, 3}}) {
+        // At a texel centre the (trilinear, no footprint: bilinear) lookup is that texel; cos(r)
+        // is 5e-12 rather than 0, far below the 1e-5 of an sRGB-decoded code.
+        const Color got = base_colour_at(m.materials[0], c.u, c.v), texel = texels.at(c.x, c.y);
+        EXPECT_NEAR(got.x, texel.x, 1e-5f) << c.u << "," << c.v;
+        EXPECT_NEAR(got.y, texel.y, 1e-5f) << c.u << "," << c.v;
+        EXPECT_NEAR(got.z, texel.z, 1e-5f) << c.u << "," << c.v;
+    }
+}
+
+TEST(GltfLoader, TextureTransformTestSampleTurnsTheArrowToTheCorrectMarker) {
+    // TextureTransformTest (Khronos sample, in assimp-testmodels): on the "Rotation" quad
+    // (rotation 22.5 degrees about uv (0, 0), its top-left corner) the arrow of Arrow.png, which
+    // points from that corner along the diagonal, must point to the green "Correct" marker at
+    // uv (0.421, 1.016), not to the red one at (1.016, 0.421) that the opposite direction gives,
+    // nor along the diagonal (rotation ignored). 0.45 along each direction lies on the arrow's
+    // shaft (black) only for the correct one. The diagonal then reads the white background;
+    // the "Error" direction reads uv' = (0.45, 0), the image's top row: its grey border.
+    GltfModel m = load_gltf(kSamples + "textureTransform/TextureTransformTest.gltf");
+    ASSERT_GE(m.materials.size(), 4u);
+    const Material& rotation = m.materials[3];
+    ASSERT_EQ(rotation.name, "Rotation");
+    const auto grey = [&](float du, float dv) {
+        const float length = std::hypot(du, dv);
+        const Color c = base_colour_at(rotation, 0.45f * du / length, 0.45f * dv / length);
+        return (c.x + c.y + c.z) / 3;
+    };
+    EXPECT_LT(grey(0.421f, 1.016f), 0.1f);  // "Correct"
+    EXPECT_GT(grey(1.016f, 0.421f), 0.5f);  // "Error": rotated the opposite way
+    EXPECT_GT(grey(1.0f, 1.0f), 0.9f);      // "Not supported": not rotated
+    EXPECT_TRUE(std::find_if(m.warnings.begin(), m.warnings.end(), [](const std::string& w) {
+                    return w.find("rotation") != std::string::npos;
+                }) == m.warnings.end());
+}
+
+TEST(GltfLoader, PrimitivesReadTheTexcoordSetTheirMaterialsTexturesUse) {
+    // The square with a second set of texture coordinates, TEXCOORD_1, unlike TEXCOORD_0.
+    SquareFile f = square();
+    const std::vector<float> set1{0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f, 0.7f, 0.8f};
+    append(f.buffer, set1);  // at byte 92
+    std::string text = f.json_head();
+    const std::string views_end = R"({"buffer": 0, "byteOffset": 80, "byteLength": 12}])";
+    text.replace(text.find(views_end), views_end.size(),
+                 R"({"buffer": 0, "byteOffset": 80, "byteLength": 12}, {"buffer": 0, "byteOffset": 92, "byteLength": 32}])");
+    const std::string accessors_end = R"("count": 6, "type": "SCALAR"}],)";
+    text.replace(text.find(accessors_end), accessors_end.size(),
+                 R"("count": 6, "type": "SCALAR"}, {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC2"}],)");
+    write_image(dir() + "/grey.png", Image(2, 2), OutputEncoding::Linear);
+    // Material 0: both textures on set 1; material 1: set 1 by KHR_texture_transform's texCoord;
+    // material 2 mixes sets 1 and 0. Mesh 3 draws material 0 without a TEXCOORD_1.
+    text += R"(
+  "extensionsUsed": ["KHR_texture_transform"],
+  "images": [{"uri": "grey.png"}], "textures": [{"source": 0}],
+  "materials": [
+    {"name": "on-one", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1},
+                                                 "metallicRoughnessTexture": {"index": 0, "texCoord": 1}}},
+    {"name": "overridden", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0,
+                 "extensions": {"KHR_texture_transform": {"texCoord": 1}}}}},
+    {"name": "mixed", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "texCoord": 1}},
+     "emissiveTexture": {"index": 0}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 3}, "indices": 2, "material": 0}]},
+             {"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 3}, "indices": 2, "material": 1}]},
+             {"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 3}, "indices": 2, "material": 2}]},
+             {"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+  "nodes": [{"mesh": 0}, {"mesh": 1}, {"mesh": 2}, {"mesh": 3}], "scenes": [{"nodes": [0, 1, 2, 3]}]})";
+    GltfModel m = load_gltf(write_gltf("two-sets.gltf", text));
+    // No normals: flat ones, so each part has 6 vertices, the file's vertices 0 1 2 0 2 3.
+    ASSERT_EQ(m.mesh.vertex_count(), 24u);
+    ASSERT_TRUE(m.mesh.has_texcoords());
+    const std::vector<float> set0{0, 1, 1, 1, 1, 0, 0, 0};
+    const int order[6] = {0, 1, 2, 0, 2, 3};
+    for (int part = 0; part < 3; ++part) {
+        const std::vector<float>& expected = part < 2 ? set1 : set0;
+        for (int k = 0; k < 6; ++k) {
+            const Vec2 uv = m.mesh.texcoords[size_t(6 * part + k)];
+            EXPECT_FLOAT_EQ(uv.x, expected[size_t(2 * order[k])]) << part << " " << k;
+            EXPECT_FLOAT_EQ(uv.y, 1.0f - expected[size_t(2 * order[k] + 1)]) << part << " " << k;  // v flipped
+        }
+    }
+    // The mixing material is named; the primitive without the set its material reads too.
+    const auto warned = [&](const std::string& part) {
+        return std::any_of(m.warnings.begin(), m.warnings.end(), [&](const std::string& w) { return w.find(part) != std::string::npos; });
+    };
+    EXPECT_TRUE(warned("material 'mixed' reads texture coordinate sets 0, 1: only TEXCOORD_0 is read"));
+    EXPECT_TRUE(warned("lacks the TEXCOORD_1 its material 'on-one' reads"));
+    EXPECT_FALSE(warned("'on-one' reads texture coordinate sets"));
+    EXPECT_FALSE(warned("'overridden'"));
+    // The last part has no texture coordinates: its triangles are marked untextured.
+    ASSERT_EQ(m.mesh.textured_triangles.size(), 8u);
+    EXPECT_EQ(m.mesh.textured_triangles[0], 1);
+    EXPECT_EQ(m.mesh.textured_triangles[7], 0);
+}
+
+TEST(GltfLoader, BoxTexcoordsSampleMixesSetsWithAWarningNamingItsMaterial) {
+    // boxTexcoords.gltf (assimp-testmodels): base colour on set 0, metallic-roughness on set 1.
+    GltfModel m = load_gltf(kSamples + "BoxTexcoords-glTF/boxTexcoords.gltf");
+    EXPECT_TRUE(m.mesh.has_texcoords());
+    EXPECT_NE(std::find(m.warnings.begin(), m.warnings.end(),
+                        "material 'Material' reads texture coordinate sets 0, 1: only TEXCOORD_0 is read; textures on "
+                        "other sets use it instead"),
+              m.warnings.end());
+}
+
+TEST(GltfLoader, CorruptEmbeddedImagesFailNamingTheFileAndTheImage) {
+    SquareFile f = square();
+    const std::string junk = base64(std::vector<unsigned char>{'n', 'o', 't', ' ', 'a', ' ', 'P', 'N', 'G'});
+    const std::string text = f.json_head() + R"(
+  "images": [{"uri": "data:image/png;base64,)" + junk + R"("}], "textures": [{"source": 0}],
+  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+  "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
+    const std::string path = write_gltf("junk-image.gltf", text);
+    EXPECT_TRUE(gltf_fails(path, "image 0: cannot read image: not PNG, JPEG or Radiance HDR data"));
+    try {
+        load_gltf(path);
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();  // one line
     }
 }
 

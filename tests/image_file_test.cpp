@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -492,5 +493,61 @@ TEST(ReadImage, AbsurdSizesAndUnknownFormatsAreRejected) {
         ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("unknown image format '.tga'"), std::string::npos) << e.what();
+    }
+}
+
+TEST(ReadImage, FromMemoryDecodesAsTheSameFile) {
+    std::string dir = test::scratch_dir();
+    const uint8_t rgba[] = {255, 128, 0, 0, 10, 20, 30, 64, 0, 0, 0, 255, 1, 2, 3, 4, 250, 251, 252, 253, 99, 0, 99, 128};
+    ASSERT_TRUE(stbi_write_png((dir + "/a.png").c_str(), 3, 2, 4, rgba, 12));
+    std::vector<uint8_t> flat(16 * 16 * 3);
+    for (size_t i = 0; i < flat.size(); ++i) flat[i] = uint8_t(37 * i);
+    ASSERT_TRUE(stbi_write_jpg((dir + "/b.jpg").c_str(), 16, 16, 3, flat.data(), 90));
+    const float sky[] = {1000, 500, 2, 0.25f, 0.5f, 1};
+    ASSERT_TRUE(stbi_write_hdr((dir + "/c.hdr").c_str(), 2, 1, 3, sky));
+    // The same decoder on the same bytes: every value equal, not merely close.
+    for (const char* name : {"a.png", "b.jpg", "c.hdr"})
+        for (OutputEncoding encoding : {OutputEncoding::Linear, OutputEncoding::Srgb}) {
+            SCOPED_TRACE(name);
+            const ImageWithAlpha file = read_image_with_alpha(dir + "/" + name, encoding);
+            const std::string bytes = read_bytes(dir + "/" + name);
+            const ImageWithAlpha memory = read_image_with_alpha_from_memory(
+                std::span(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()), name, encoding);
+            ASSERT_EQ(memory.color.width, file.color.width);
+            ASSERT_EQ(memory.color.height, file.color.height);
+            for (size_t i = 0; i < file.color.pixels.size(); ++i)
+                for (int c = 0; c < 3; ++c) ASSERT_EQ(memory.color.pixels[i][c], file.color.pixels[i][c]) << i;
+            EXPECT_EQ(memory.alpha, file.alpha);
+        }
+    // The hand values of the PNG: alpha linear, colour sRGB-decoded.
+    const std::string png = read_bytes(dir + "/a.png");
+    const ImageWithAlpha a = read_image_with_alpha_from_memory(
+        std::span(reinterpret_cast<const unsigned char*>(png.data()), png.size()), "a", OutputEncoding::Srgb);
+    EXPECT_EQ(a.alpha[1], 64 / 255.0f);
+    EXPECT_NEAR(a.color.at(1, 0).z, srgb_to_linear(30 / 255.0f), 1e-7f);
+}
+
+TEST(ReadImage, CorruptBytesInMemoryAreOneLineErrorsNamingThem) {
+    std::string dir = test::scratch_dir();
+    write_image(dir + "/rgb.png", code_image(), OutputEncoding::Linear);
+    const std::string png = read_bytes(dir + "/rgb.png");
+    const std::string junk = "this is not an image";
+    const std::string truncated = png.substr(0, 40);  // the signature and the header, no pixel data
+    struct Case {
+        std::string bytes, message;
+    };
+    for (const Case& c : {Case{junk, "image 3: cannot read image: not PNG, JPEG or Radiance HDR data"},
+                          Case{"", "image 3: cannot read image: it has no data"},
+                          Case{truncated, "image 3: cannot read image: "}}) {
+        SCOPED_TRACE(c.message);
+        try {
+            read_image_with_alpha_from_memory(std::span(reinterpret_cast<const unsigned char*>(c.bytes.data()), c.bytes.size()),
+                                              "image 3", OutputEncoding::Srgb);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(e.file(), "image 3");
+            EXPECT_EQ(std::string(e.what()).rfind(c.message, 0), 0u) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
     }
 }

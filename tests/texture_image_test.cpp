@@ -149,6 +149,20 @@ TEST(ImageTexture, LevelOfDetailFromTheFootprint) {
     EXPECT_EQ(t.level_of_detail({{0.5f, 0.5f}, {100.0f, 0}, {0, 0}}), 4.0f);
 }
 
+TEST(ImageTexture, LevelOfDetailOfARotatedIsotropicFootprintIsUnchanged) {
+    // On a square texture rho is the length of each derivative in texels, which a rotation of
+    // both keeps: 3 texels per pixel at every angle, lambda = log2 3. The rotated derivatives'
+    // lengths differ from 3 by float rounding of cos and sin (~1e-7 relative), so 1e-5.
+    const ImageTexture t = texture(index_pyramid(16, 16), TextureFilter::Trilinear);
+    const float d = 3.0f / 16;
+    for (double degrees : {0.0, 17.0, 45.0, 90.0, 135.0, -60.0}) {
+        const double r = degrees * M_PI / 180;
+        const float c = float(std::cos(r)), s = float(std::sin(r));
+        const TextureLookup rotated{{0.5f, 0.5f}, {d * c, d * s}, {-d * s, d * c}};
+        EXPECT_NEAR(t.level_of_detail(rotated), std::log2(3.0f), 1e-5f) << degrees;
+    }
+}
+
 TEST(ImageTexture, TrilinearHalfwayIsTheMeanOfTwoLevels) {
     Image image(16, 16);
     std::mt19937 rng(7);

@@ -128,8 +128,113 @@ TEST(TextureNodes, ImagesAreLoadedOnceAndRelativeToTheSceneFile) {
     const TextureNodePtr tiled = parse(
         R"(diffuse = { texture = "image", file = "tiles.png", filter = "nearest", scale = 2, offset = [0.5, 0] })", cache, scene);
     EXPECT_EQ(tiled->evaluate(shading_point({0.1f, 0.3f}, {}, 0)), Color(0, 1, 0));
+    // rotation = 90 (degrees, counter-clockwise): uv' = (-v, u); (0.25, 0.25) -> (-0.25, 0.25),
+    // repeated to (0.75, 0.25), the bottom-right texel; (0.75, 0.25) -> (0.75, 0.75), top right.
+    const TextureNodePtr turned = parse(
+        R"(diffuse = { texture = "image", file = "tiles.png", filter = "nearest", rotation = 90 })", cache, scene);
+    EXPECT_EQ(turned->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(1, 1, 1));
+    EXPECT_EQ(turned->evaluate(shading_point({0.75f, 0.25f}, {}, 0)), Color(0, 1, 0));
     // Trilinear without a footprint at a texel centre is that texel.
     EXPECT_EQ(b->evaluate(shading_point({0.25f, 0.25f}, {}, 0)), Color(0, 0, 1));
+}
+
+namespace {
+
+// A w x h texture whose texel (i, row j from the top) holds 10 j + i in red.
+ImageTexture index_texture(int w, int h, TextureFilter filter) {
+    Image image(w, h);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) image.at(i, j) = Color(float(10 * j + i), float(i), float(j));
+    ImageSampler sampler;
+    sampler.filter = filter;
+    return ImageTexture(std::make_shared<const MipPyramid>(image), sampler);
+}
+
+// The red value of the texel that holds uv under nearest filtering and repeat (v up, rows down).
+float index_texel(Vec2 uv, int w, int h) {
+    const auto wrap = [](float c) { return c - std::floor(c); };
+    const int i = int(std::floor(wrap(uv.x) * float(w))), j = int(std::floor((1.0f - wrap(uv.y)) * float(h)));
+    return float(10 * j + i);
+}
+
+}  // namespace
+
+TEST(TextureNodes, RotatedImagesReadTheTexelsOfTheMatrix) {
+    // uv' = T(offset) R(rotation) S(scale) uv with R counter-clockwise in v-up uv space:
+    // rotation 90, scale 0.5, offset (1, 0) give uv' = (1 - v / 2, u / 2).
+    UvTransform quarter;
+    quarter.scale = {0.5f, 0.5f};
+    quarter.offset = {1.0f, 0.0f};
+    quarter.rotation_degrees = 90.0f;
+    const ImageNode turned(index_texture(4, 4, TextureFilter::Nearest), quarter);
+    // (0.3, 0.1) -> (0.95, 0.15): column 3, row from the top floor(0.85 * 4) = 3: 33.
+    EXPECT_EQ(turned.evaluate(shading_point({0.3f, 0.1f}, {}, 0)).x, 33.0f);
+    // (0.9, 0.6) -> (0.7, 0.45): column 2, row floor(0.55 * 4) = 2: 22.
+    EXPECT_EQ(turned.evaluate(shading_point({0.9f, 0.6f}, {}, 0)).x, 22.0f);
+    // (0.2, 0.9) -> (0.55, 0.1): column 2, row 3: 32.
+    EXPECT_EQ(turned.evaluate(shading_point({0.2f, 0.9f}, {}, 0)).x, 32.0f);
+    // 30 degrees about the origin on 8 x 8 texels: u' = u cos 30 - v sin 30, v' = u sin 30 + v cos 30,
+    // at points whose uv' stays over 0.01 texel from a texel edge.
+    UvTransform thirty;
+    thirty.rotation_degrees = 30.0f;
+    const ImageNode tilted(index_texture(8, 8, TextureFilter::Nearest), thirty);
+    const float c = std::sqrt(3.0f) / 2, s = 0.5f;
+    for (Vec2 uv : {Vec2{0.5f, 0.2f}, Vec2{0.8f, 0.7f}, Vec2{0.15f, 0.9f}}) {
+        const Vec2 expected{uv.x * c - uv.y * s, uv.x * s + uv.y * c};
+        EXPECT_EQ(tilted.evaluate(shading_point(uv, {}, 0)).x, index_texel(expected, 8, 8)) << uv.x << "," << uv.y;
+    }
+    // By hand: (0.5, 0.2) -> (0.333, 0.423), column floor(2.66) = 2, row floor(0.577 * 8) = 4: 42.
+    EXPECT_EQ(tilted.evaluate(shading_point({0.5f, 0.2f}, {}, 0)).x, 42.0f);
+}
+
+TEST(TextureNodes, RotatedImagesKeepTheMipLevelOfAnIsotropicFootprint) {
+    // A footprint of 1/16 in uv on a 16 x 16 image through scale 2: 2 texels per pixel, level 1,
+    // whatever the rotation, since the derivatives go through the same rotation.
+    const ImageTexture texture = index_texture(16, 16, TextureFilter::Trilinear);
+    UvTransform plain;
+    plain.scale = {2.0f, 2.0f};
+    const ShadingPoint p = shading_point({0.31f, 0.42f}, {}, 1.0f / 16);
+    const float unrotated = texture.level_of_detail(plain.affine().apply(p.lookup));
+    EXPECT_FLOAT_EQ(unrotated, 1.0f);
+    for (float degrees : {30.0f, 45.0f, 90.0f, 200.0f}) {
+        UvTransform rotated = plain;
+        rotated.rotation_degrees = degrees;
+        const TextureLookup l = rotated.affine().apply(p.lookup);
+        // cos and sin round to ~1e-7 relative: the lengths, and log2 of them, move by as much.
+        EXPECT_NEAR(texture.level_of_detail(l), unrotated, 1e-6f) << degrees;
+        // The node samples level 1 at the rotated uv' (by hand: 2 R uv).
+        const double r = degrees * M_PI / 180;
+        const Vec2 uv{float(2 * (0.31 * std::cos(r) - 0.42 * std::sin(r))), float(2 * (0.31 * std::sin(r) + 0.42 * std::cos(r)))};
+        EXPECT_NEAR(l.uv.x, uv.x, 1e-6f);
+        EXPECT_NEAR(l.uv.y, uv.y, 1e-6f);
+        // uv' agrees to 1e-6 and red changes by at most 160 per unit of uv (10 per row of 16
+        // rows): 2e-4; a level off by 1e-6 blends in 1e-6 of another level (values under 160):
+        // 2e-4 more. Hence 1e-3.
+        EXPECT_NEAR(ImageNode(texture, rotated).evaluate(p).x, texture.sample_level(uv, 1.0f).x, 1e-3f) << degrees;
+    }
+}
+
+TEST(TextureNodes, RotatedPatternsAreFilteredOverTheRotatedFootprint) {
+    // A checker of scale 8 turned by 45 degrees: the weight at uv' = 8 R uv, its box filter over
+    // the footprint of the derivatives turned and scaled alike (R = [cos -sin; sin cos]).
+    TextureCache cache;
+    const TextureNodePtr node = parse(R"(diffuse = { texture = "checker", scale = 8, rotation = 45 })", cache);
+    const double c = std::cos(M_PI / 4), s = std::sin(M_PI / 4);
+    const auto turned = [&](Vec2 d) { return Vec2{float(8 * (c * d.x - s * d.y)), float(8 * (s * d.x + c * d.y))}; };
+    for (const ShadingPoint& p : {shading_point({0.1f, 0.2f}, {}, 0.0f), shading_point({0.13f, 0.63f}, {}, 0.01f),
+                                  shading_point({0.49f, 0.51f}, {}, 0.03f)}) {
+        const TextureLookup l{turned(p.lookup.uv), turned(p.lookup.duv_dx), turned(p.lookup.duv_dy)};
+        const float t = checker_pattern(l.uv, footprint_width(l));
+        // uv' in float from float or double cos and sin: within 1e-6 of 8, and the filtered
+        // weight moves by at most 1e-6 / footprint (>= 0.08 here) or jumps at an edge of the
+        // point-sampled square, which these points are over 0.01 away from.
+        EXPECT_NEAR(node->evaluate(p).x, t, 1e-4f) << p.lookup.uv.x << "," << p.lookup.uv.y;
+    }
+    // (0.1, 0.2) -> 8 R uv = (-0.566, 1.697): square (-1, 1), b (1) for scale 8 unturned at
+    // (0.8, 1.6), square (0, 1), a (0).
+    EXPECT_EQ(node->evaluate(shading_point({0.1f, 0.2f}, {}, 0.0f)).x, 0.0f);
+    EXPECT_EQ(parse(R"(diffuse = { texture = "checker", scale = 8 })", cache)->evaluate(shading_point({0.1f, 0.2f}, {}, 0.0f)).x,
+              1.0f);
 }
 
 TEST(TextureNodes, EveryErrorNamesItsLine) {
@@ -162,6 +267,8 @@ TEST(TextureNodes, EveryErrorNamesItsLine) {
         {"diffuse = { texture = \"image\", file = \"x.png\", wrap = \"repeet\" }",
          "1: 'wrap' in the 'image' texture 'diffuse' must be \"repeat\", \"clamp\" or \"mirror\" (got \"repeet\"); did you "
          "mean \"repeat\"?"},
+        {"diffuse = { texture = \"image\", file = \"x.png\", rotation = \"left\" }",
+         "1: 'rotation' in the 'image' texture 'diffuse' must be a number, not a string"},
         {"diffuse = { texture = \"mix\", a = 0, b = 1 }", "1: the 'mix' texture 'diffuse' needs 'factor'"},
         {"diffuse = { texture = \"checker\", a = \"red\" }",
          "1: 'a' of 'checker' must be a number, [R, G, B] or a texture table, not a string"},

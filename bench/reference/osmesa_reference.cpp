@@ -117,6 +117,11 @@ void check_scene(const Scene& scene, bool glsl) {
                ": the reference draws 1 sample per pixel (OpenGL's MSAA shades once per pixel where senca "
                "shades every sample, at other positions)");
     if (!scene.mesh.has_normals() && scene.mesh.vertex_count() > 0) refuse("the mesh has no vertex normals");
+    if (scene.shadows.enabled)
+        for (const Light& light : scene.lights)
+            if (light.casts_shadows)
+                refuse("shadows: OpenGL's lighting has no shadow maps of its own; set [shadows] enabled = false "
+                       "(or shadows = false on every [[light]])");
     if (glsl) {
         if (s.method != ShadingMethod::Phong)
             refuse("--glsl shades per pixel: it is the reference for method = \"phong\" (add --shading phong, or "

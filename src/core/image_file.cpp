@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include <OpenEXR/ImfChannelList.h>
@@ -133,22 +136,55 @@ ReadFormat read_format_for(const std::string& path) {
                                   "' (readable: .png, .jpg, .jpeg, .ppm, .hdr, .exr)");
 }
 
+// Where stb_image reads from: a file by its path, or encoded bytes in memory.
+class StbSource {
+public:
+    explicit StbSource(const std::string& path) : path_(&path) {}
+    explicit StbSource(std::span<const unsigned char> bytes) : bytes_(bytes) {}
+
+    bool info(int* w, int* h, int* channels) const {
+        return path_ ? stbi_info(path_->c_str(), w, h, channels) : stbi_info_from_memory(data(), size(), w, h, channels);
+    }
+    bool is_hdr() const { return path_ ? stbi_is_hdr(path_->c_str()) : stbi_is_hdr_from_memory(data(), size()); }
+    bool is_16_bit() const { return path_ ? stbi_is_16_bit(path_->c_str()) : stbi_is_16_bit_from_memory(data(), size()); }
+    // RGBA, 4 values per pixel.
+    float* load_float(int* w, int* h, int* channels) const {
+        return path_ ? stbi_loadf(path_->c_str(), w, h, channels, 4) : stbi_loadf_from_memory(data(), size(), w, h, channels, 4);
+    }
+    stbi_us* load_16(int* w, int* h, int* channels) const {
+        return path_ ? stbi_load_16(path_->c_str(), w, h, channels, 4)
+                     : stbi_load_16_from_memory(data(), size(), w, h, channels, 4);
+    }
+    stbi_uc* load_8(int* w, int* h, int* channels) const {
+        return path_ ? stbi_load(path_->c_str(), w, h, channels, 4) : stbi_load_from_memory(data(), size(), w, h, channels, 4);
+    }
+
+private:
+    const stbi_uc* data() const { return bytes_.data(); }
+    int size() const { return int(bytes_.size()); }  // bounded by read_image_with_alpha_from_memory
+    const std::string* path_ = nullptr;
+    std::span<const unsigned char> bytes_;
+};
+
 // PNG and JPEG (8 or 16 bits per channel) and Radiance HDR through stb_image, RGB plus alpha.
-Image read_with_stb(const std::string& path, ReadFormat format, OutputEncoding encoding, std::vector<float>* alpha) {
+// `name` is the file in messages. A file's extension says what its data is (`format`); bytes in
+// memory have none (no format), and Radiance data there is read as the floats it stores.
+Image read_with_stb(const StbSource& source, const std::string& name, std::optional<ReadFormat> format,
+                    OutputEncoding encoding, std::vector<float>* alpha) {
     int w = 0, h = 0, channels = 0;
-    if (!stbi_info(path.c_str(), &w, &h, &channels))
-        throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
-    check_read_size(path, w, h);
-    const bool hdr = stbi_is_hdr(path.c_str());
+    if (!source.info(&w, &h, &channels))
+        throw InputError(name, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    check_read_size(name, w, h);
+    const bool hdr = source.is_hdr();
     // stb would convert either way, through a gamma of 2.2: the extension must say what the data is.
-    if (format == ReadFormat::Hdr && !hdr) throw InputError(path, 0, "cannot read image: not a Radiance HDR (RGBE) file");
-    if (format != ReadFormat::Hdr && hdr)
-        throw InputError(path, 0, "cannot read image: a Radiance HDR file needs the .hdr extension");
+    if (format == ReadFormat::Hdr && !hdr) throw InputError(name, 0, "cannot read image: not a Radiance HDR (RGBE) file");
+    if (format && format != ReadFormat::Hdr && hdr)
+        throw InputError(name, 0, "cannot read image: a Radiance HDR file needs the .hdr extension");
     Image image(w, h);
     if (alpha) alpha->assign(image.pixels.size(), 1.0f);
     const size_t n = image.pixels.size();
     auto store = [&](auto* data, float divisor, bool decode) {
-        if (!data) throw InputError(path, 0, std::string("cannot read image: ") + stbi_failure_reason());
+        if (!data) throw InputError(name, 0, std::string("cannot read image: ") + stbi_failure_reason());
         for (size_t i = 0; i < n; ++i) {
             for (int c = 0; c < 3; ++c) {
                 const float v = float(data[4 * i + c]) / divisor;  // k / 255 exactly, as PNG defines
@@ -160,12 +196,23 @@ Image read_with_stb(const std::string& path, ReadFormat format, OutputEncoding e
         stbi_image_free(data);
     };
     if (hdr)
-        store(stbi_loadf(path.c_str(), &w, &h, &channels, 4), 1.0f, false);
-    else if (stbi_is_16_bit(path.c_str()))
-        store(stbi_load_16(path.c_str(), &w, &h, &channels, 4), 65535.0f, true);
+        store(source.load_float(&w, &h, &channels), 1.0f, false);
+    else if (source.is_16_bit())
+        store(source.load_16(&w, &h, &channels), 65535.0f, true);
     else
-        store(stbi_load(path.c_str(), &w, &h, &channels, 4), 255.0f, true);
+        store(source.load_8(&w, &h, &channels), 255.0f, true);
     return image;
+}
+
+// Whether encoded bytes start as a PNG (its 8-byte signature, PNG spec 5.2), a JPEG (an SOI
+// marker and the next marker's FF, ITU T.81 B.1.1.3) or a Radiance file ("#?", its magic line)
+// does: the formats read_image reads through stb.
+bool has_stb_signature(std::span<const unsigned char> bytes) {
+    auto starts_with = [&](std::initializer_list<unsigned char> prefix) {
+        return bytes.size() >= prefix.size() && std::equal(prefix.begin(), prefix.end(), bytes.begin());
+    };
+    return starts_with({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}) || starts_with({0xff, 0xd8, 0xff}) ||
+           starts_with({'#', '?'});
 }
 
 }  // namespace
@@ -243,7 +290,7 @@ Image read_image(const std::string& path, OutputEncoding encoding, ImageMetadata
     const ReadFormat format = read_format_for(path);
     if (format == ReadFormat::Exr) return read_exr(path, metadata, nullptr);
     if (format == ReadFormat::Ppm) return read_ppm(path, encoding);
-    return read_with_stb(path, format, encoding, nullptr);
+    return read_with_stb(StbSource(path), path, format, encoding, nullptr);
 }
 
 ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding encoding) {
@@ -255,8 +302,19 @@ ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding enc
         result.color = read_ppm(path, encoding);
         result.alpha.assign(result.color.pixels.size(), 1.0f);
     } else {
-        result.color = read_with_stb(path, format, encoding, &result.alpha);
+        result.color = read_with_stb(StbSource(path), path, format, encoding, &result.alpha);
     }
+    return result;
+}
+
+ImageWithAlpha read_image_with_alpha_from_memory(std::span<const unsigned char> bytes, const std::string& name,
+                                                 OutputEncoding encoding) {
+    if (bytes.empty()) throw InputError(name, 0, "cannot read image: it has no data");
+    // stb counts bytes in an int; no image within kMaxReadPixels needs more than 1 GiB encoded.
+    if (bytes.size() > size_t(1) << 30) throw InputError(name, 0, "cannot read image: over 1 GiB of encoded data");
+    if (!has_stb_signature(bytes)) throw InputError(name, 0, "cannot read image: not PNG, JPEG or Radiance HDR data");
+    ImageWithAlpha result;
+    result.color = read_with_stb(StbSource(bytes), name, std::nullopt, encoding, &result.alpha);
     return result;
 }
 

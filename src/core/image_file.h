@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,13 @@ struct ImageWithAlpha {
 // As read_image, keeping the alpha channel: 8-bit alpha is linear (k / 255) whatever the
 // colour encoding, as in PNG; an EXR's "A" channel as stored.
 ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding encoding);
+
+// An encoded image in memory (e.g. one embedded in a glTF file): PNG or JPEG (8 or 16 bits per
+// channel), recognised by its content, decoded as read_image_with_alpha decodes the same file;
+// Radiance HDR data as the floats it stores. `name` stands for the file in messages: InputError
+// (name, 0, "cannot read image: ...") for empty, corrupt or unknown data or an absurd size.
+ImageWithAlpha read_image_with_alpha_from_memory(std::span<const unsigned char> bytes, const std::string& name,
+                                                 OutputEncoding encoding);
 
 // The largest image read_image accepts: 2^27 pixels (e.g. 16384 x 8192, 1.5 GiB as floats),
 // and at most 65536 on a side, so a corrupt or hostile header cannot ask for absurd memory.

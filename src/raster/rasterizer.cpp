@@ -17,7 +17,9 @@
 #include "raster/edge_functions.h"
 #include "raster/sample_pattern.h"
 #include "raster/small_triangle.h"
+#include "shading/environment_map.h"
 #include "shading/fog.h"
+#include "raster/shadow_maps.h"
 #include "shading/lighting.h"
 #include "shading/surface.h"
 
@@ -128,6 +130,7 @@ struct Rasterizer::Workspace {
     std::vector<LightingTerms> flat_terms;
     std::vector<Chunk> chunks;
     tbb::enumerable_thread_specific<TileBuffers> tile_buffers;
+    ShadowMaps shadows;  // drawn at the start of every frame
     // One arena for all frames: a fresh arena per frame makes TBB juggle workers between
     // the dying and the new one.
     std::unique_ptr<tbb::task_arena> arena;
@@ -165,6 +168,8 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make
     if (mesh.triangle_count() > kMaxTriangles)
         throw RenderError("too many triangles (" + std::to_string(mesh.triangle_count()) + "; at most " +
                           std::to_string(kMaxTriangles) + ")");
+    environment_ = scene.environment ? std::make_unique<EnvironmentMap>(*scene.environment)
+                                     : std::make_unique<EnvironmentMap>(scene.output.background);
     positions_ = mesh.positions;
     normals_ = mesh.normals;
     texcoords_ = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
@@ -223,7 +228,7 @@ public:
           needs_position_(method_ == ShadingMethod::Phong || scene_.fog.mode != FogMode::None),
           passes_(options.passes),
           sides_(two_sided_ ? 2 : 1),
-          lighting_(scene_),
+          lighting_(scene_, scene_.shadows.enabled ? &ws_.shadows : nullptr, r.environment_.get()),
           fog_(scene_.fog, scene_.camera),
           view_projection_(scene_.camera.projection_matrix(float(width_) / float(height_)) * scene_.camera.view()),
           vertex_count_(r.positions_.size()),
@@ -276,9 +281,13 @@ public:
         RenderStats& stats = output_.stats;
         stats = {};
         ws_.arena->execute([&] {
+            auto start = Clock::now();
+            if (scene_.shadows.enabled) ws_.shadows.build(scene_, r_.positions_, r_.indices_);
+            stats.shadow_ms = ms_since(start);
+
             // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
             // block or alone does not depend on how the work was split (the results are equal anyway).
-            auto start = Clock::now();
+            start = Clock::now();
             const size_t vertex_blocks = (vertex_count_ + kLanes - 1) / kLanes;
             tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
                 for (size_t block = r.begin(); block != r.end(); ++block) process_vertex_block(block);
@@ -916,16 +925,19 @@ private:
         const size_t count = buffer.visible_count;
         for (size_t first = 0; first < count;) {
             const uint32_t material_id = buffer.material[buffer.visible[first]];
+            // A constant material's run fills the lanes; a textured one's runs to its end.
+            const size_t longest = textured_[material_id] ? count : size_t(kLanes);
             size_t last = first + 1;
-            while (last < count && last - first < size_t(kLanes) && buffer.material[buffer.visible[last]] == material_id)
-                ++last;
+            while (last < count && last - first < longest && buffer.material[buffer.visible[last]] == material_id) ++last;
             const Material& material = scene_.materials[material_id];
             if (textured_[material_id]) {
-                // Every sample has its own parameters: the lighting model one point at a time.
+                // Every sample has its own parameters: the lighting model one point at a time, with
+                // one copy of the material per run whose textured parameters each sample overwrites.
+                Material parameters = material;
                 for (size_t v = first; v < last; ++v) {
                     const uint32_t at = buffer.visible[v];
-                    LightingTerms terms =
-                        lighting_.evaluate(buffer.position[at], buffer.normal[at], material_at(material, buffer.point[at]));
+                    material_at(material, buffer.point[at], parameters);
+                    LightingTerms terms = lighting_.evaluate(buffer.position[at], buffer.normal[at], parameters);
                     buffer.color[at] = lighting_.finish(terms);
                     if (passes_) buffer.terms[at] = terms;
                 }
@@ -957,9 +969,26 @@ private:
         const Color background = scene_.output.background;
         const float inv_samples = 1.0f / float(kSamples);
         const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
+        // With an [environment], the background is the sky along each sample's camera ray.
+        const EnvironmentMap* sky = scene_.environment ? r_.environment_.get() : nullptr;
+        const CameraRays rays(scene_.camera, width_, height_);
+        auto background_at = [&](int px, int py, int i) {
+            if (!sky) return background;
+            const SampleOffset& o = pattern_.offsets[size_t(i)];
+            return sky->radiance(rays.direction(float(px) + float(o.x) * (1.0f / kSubpixelScale),
+                                                float(py) + float(o.y) * (1.0f / kSubpixelScale)));
+        };
         auto fill_background = [&](int py, int lx_begin, int lx_end) {
             if (lx_begin >= lx_end) return;
-            std::fill_n(&output.color.at(rect.x0 + lx_begin, py), lx_end - lx_begin, background);
+            if (sky) {
+                for (int lx = lx_begin; lx < lx_end; ++lx) {
+                    Color sum;
+                    for (int i = 0; i < kSamples; ++i) sum += background_at(rect.x0 + lx, py, i);
+                    output.color.at(rect.x0 + lx, py) = sum * inv_samples;
+                }
+            } else {
+                std::fill_n(&output.color.at(rect.x0 + lx_begin, py), lx_end - lx_begin, background);
+            }
             if (passes_)
                 for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission})
                     std::fill_n(&pass->at(rect.x0 + lx_begin, py), lx_end - lx_begin, Color{});
@@ -979,7 +1008,7 @@ private:
                 for (int i = 0; i < kSamples; ++i) {
                     const uint32_t at = base + uint32_t(i);
                     if (buffer.triangle[at] == kNoTriangle) {
-                        sum += background;
+                        sum += background_at(px, py, i);
                         continue;
                     }
                     sum += needs_position_ ? fog_.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];

@@ -1,6 +1,8 @@
 // The scan-conversion renderer: flat, Gouraud and Phong shading of a Scene.
 //
 // Stages (llvmpipe's shape, each a narrow interface):
+//   shadows  the depth maps of the shadow-casting lights (raster/shadow_maps.h), looked up
+//            wherever the lighting model is evaluated (vertices, triangles or samples)
 //   vertex   clip-space positions; Gouraud: the lighting model at every vertex
 //   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
 //            flat: the lighting model once per triangle; binning into 64x64 tiles
@@ -23,6 +25,8 @@
 
 namespace senca {
 
+class EnvironmentMap;  // shading/environment_map.h
+
 struct RenderOptions {
     int threads = 0;      // 0: one per core
     bool passes = false;  // also produce the ambient, diffuse, specular and emission images
@@ -35,6 +39,7 @@ struct RenderOptions {
 
 // Where a frame's time went, for benchmarks and profiles.
 struct RenderStats {
+    double shadow_ms = 0;  // drawing the shadow maps
     double vertex_ms = 0;  // transform, outcodes, Gouraud lighting
     double setup_ms = 0;   // clipping, snapping, culling, flat lighting, binning
     double tiles_ms = 0;   // coverage, depth, shading, resolve
@@ -75,6 +80,9 @@ private:
     std::vector<Vec4> tangents_;   // per vertex, or empty when the mesh has none
     std::vector<uint32_t> vertex_material_;
     std::vector<uint32_t> indices_;
+    // What reflective materials mirror and, with an [environment], the background: the scene's
+    // [environment], else its constant [output] background (the path tracer's sky either way).
+    std::unique_ptr<EnvironmentMap> environment_;
 };
 
 }  // namespace senca

@@ -7,13 +7,12 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
-
-#include <stb/stb_image.h>  // the implementation is compiled in core/image_file.cpp
-
 #include <map>
+#include <set>
 
 #include "core/color.h"
 #include "core/error.h"
+#include "core/image_file.h"
 #include "scene/tangents.h"
 #include "texture/node.h"
 
@@ -249,11 +248,19 @@ private:
                     part.normals.push_back(length(nv) > 0 ? normalize(nv) : Vec3{0, 0, 1});
                 }
             }
-            if (const int a = attribute("TEXCOORD_0"); a >= 0) {
-                const std::vector<float> v = floats(a, 2, "TEXCOORD_0");
-                if (v.size() / 2 != n) fail("mesh '" + gltf_mesh.name + "': TEXCOORD_0 and POSITION counts differ");
+            // A Mesh has one set of texture coordinates: the one its material's textures read.
+            const int set = prim.material >= 0 && size_t(prim.material) < material_texcoord_sets_.size()
+                                ? material_texcoord_sets_[size_t(prim.material)]
+                                : 0;
+            const std::string texcoord_name = "TEXCOORD_" + std::to_string(set);
+            if (const int a = attribute(texcoord_name.c_str()); a >= 0) {
+                const std::vector<float> v = floats(a, 2, texcoord_name.c_str());
+                if (v.size() / 2 != n) fail("mesh '" + gltf_mesh.name + "': " + texcoord_name + " and POSITION counts differ");
                 // glTF's (0, 0) is the image's top-left corner, senca's (OBJ's) its bottom-left.
                 for (size_t i = 0; i < n; ++i) part.texcoords.push_back({v[2 * i], 1.0f - v[2 * i + 1]});
+            } else if (set != 0) {
+                warn("mesh '" + gltf_mesh.name + "': a primitive lacks the " + texcoord_name + " its material '" +
+                     out_.materials[size_t(prim.material)].name + "' reads (drawn without texture coordinates)");
             }
             std::vector<uint32_t> order;
             if (prim.indices >= 0) {
@@ -337,27 +344,37 @@ private:
         m.emission = factor3(g.emissiveFactor, Color(0.0f)) * std::max(0.0f, strength);
         // Textures multiply their factors (glTF 2.0 section 3.9.2); colour textures are sRGB,
         // the metallic-roughness texture linear data (roughness in green, metalness in blue).
+        std::set<int> sets;  // the texture coordinate sets the textures read
         if (TextureNodePtr base = texture(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
-                                          pbr.baseColorTexture.extensions, TextureColorSpace::Srgb)) {
+                                          pbr.baseColorTexture.extensions, TextureColorSpace::Srgb, sets)) {
             m.textures.diffuse = std::make_shared<ScaleNode>(base, std::make_shared<ConstantNode>(m.diffuse));
             m.textures.ambient = m.textures.diffuse;
         }
         if (TextureNodePtr mr = texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                                        pbr.metallicRoughnessTexture.extensions, TextureColorSpace::Linear)) {
+                                        pbr.metallicRoughnessTexture.extensions, TextureColorSpace::Linear, sets)) {
             m.textures.roughness = std::make_shared<ScaleNode>(std::make_shared<ChannelNode>(mr, 1),
                                                                std::make_shared<ConstantNode>(Color(m.roughness)));
             m.textures.metallic = std::make_shared<ScaleNode>(std::make_shared<ChannelNode>(mr, 2),
                                                               std::make_shared<ConstantNode>(Color(m.metallic)));
         }
         if (TextureNodePtr emissive = texture(g.emissiveTexture.index, g.emissiveTexture.texCoord,
-                                              g.emissiveTexture.extensions, TextureColorSpace::Srgb))
+                                              g.emissiveTexture.extensions, TextureColorSpace::Srgb, sets))
             m.textures.emission = std::make_shared<ScaleNode>(emissive, std::make_shared<ConstantNode>(m.emission));
         if (TextureNodePtr normal = texture(g.normalTexture.index, g.normalTexture.texCoord, g.normalTexture.extensions,
-                                            TextureColorSpace::Linear)) {
+                                            TextureColorSpace::Linear, sets)) {
             m.textures.normal = normal;  // tangent space, MikkTSpace convention (glTF 2.0 section 3.9.3)
             m.textures.normal_scale = float(g.normalTexture.scale);
         }
         if (g.occlusionTexture.index >= 0) warn("occlusion textures are ignored");
+        // Primitives of this material read the one set all its textures use; a material that
+        // mixes sets gets TEXCOORD_0 for all of them.
+        if (sets.size() > 1) {
+            std::string list;
+            for (int set : sets) list += (list.empty() ? "" : ", ") + std::to_string(set);
+            warn("material '" + m.name + "' reads texture coordinate sets " + list +
+                 ": only TEXCOORD_0 is read; textures on other sets use it instead");
+        }
+        material_texcoord_sets_.push_back(sets.size() == 1 ? *sets.begin() : 0);
         if (g.doubleSided) out_.double_sided = true;
         if (g.alphaMode == "BLEND" || g.alphaMode == "MASK") warn("alpha blending and masking are not drawn (opaque instead)");
         for (const char* extension : {"KHR_materials_transmission", "KHR_materials_clearcoat", "KHR_materials_sheen",
@@ -427,8 +444,10 @@ private:
     }
 
     // The texture node of a glTF texture reference (or null for index -1): its image decoded once
-    // per colour space, its sampler's wrap modes, KHR_texture_transform's offset and scale.
-    TextureNodePtr texture(int index, int texcoord, const tinygltf::ExtensionMap& extensions, TextureColorSpace space) {
+    // per colour space, its sampler's wrap modes, KHR_texture_transform's offset, rotation and
+    // scale. The texture coordinate set it reads goes into `sets`.
+    TextureNodePtr texture(int index, int texcoord, const tinygltf::ExtensionMap& extensions, TextureColorSpace space,
+                           std::set<int>& sets) {
         if (index < 0) return nullptr;
         if (size_t(index) >= model_.textures.size()) fail("texture " + std::to_string(index) + " does not exist");
         const tinygltf::Texture& t = model_.textures[size_t(index)];
@@ -445,7 +464,7 @@ private:
         }
         // v is already flipped into senca's v-up convention (see add_mesh), so the image is read
         // as stored, row 0 at the top = v 1.
-        UvTransform transform;
+        UvAffine transform;
         if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
             const tinygltf::Value& x = it->second;
             Vec2 offset{0, 0}, scale{1, 1};
@@ -457,15 +476,28 @@ private:
             };
             pair("offset", offset);
             pair("scale", scale);
-            if (x.Has("rotation") && x.Get("rotation").GetNumberAsDouble() != 0.0)
-                warn("KHR_texture_transform rotation is ignored");
+            const double rotation = x.Has("rotation") ? x.Get("rotation").GetNumberAsDouble() : 0.0;
+            if (!std::isfinite(rotation) || !std::isfinite(offset.x + offset.y + scale.x + scale.y))
+                fail("texture " + std::to_string(index) + ": KHR_texture_transform holds a NaN or infinity");
             if (x.Has("texCoord")) texcoord = x.Get("texCoord").GetNumberAsInt();
-            // In glTF's v-down coordinates v' = v s + o; with v = 1 - v_senca that is
-            // v'_senca = v_senca s + (1 - s - o).
-            transform.scale = scale;
-            transform.offset = {offset.x, 1.0f - scale.y - offset.y};
+            // KHR_texture_transform: uv' = T(offset) R(rotation) S(scale) uv in glTF's v-down
+            // coordinates, R turning the UVs counter-clockwise there: u' = u cos r + v sin r,
+            // v' = -u sin r + v cos r. That is the matrix of the extension's example (offset
+            // [0, 1], rotation pi/2, scale 0.5 reads the lower-left quadrant), of the
+            // TextureTransformTest sample model and of Babylon.js, Blender and three.js; the
+            // extension's GLSL listing has it transposed (KhronosGroup/glTF issue 1563).
+            const UvAffine in_gltf =
+                UvAffine::translation(offset) * UvAffine::rotation(-rotation) * UvAffine::scaling(scale);
+            // senca's uv is F(glTF's), F(u, v) = (u, 1 - v), its own inverse, so the map in senca's
+            // coordinates is F M F: the same rotation, counter-clockwise by r in v-up coordinates,
+            // with v' = v s + (1 - s - o) when there is none.
+            UvAffine flip_v;
+            flip_v.m[1][1] = -1.0f;
+            flip_v.m[1][2] = 1.0f;
+            transform = flip_v * in_gltf * flip_v;
         }
-        if (texcoord != 0) warn("only TEXCOORD_0 is read; textures on other sets use it instead");
+        if (texcoord < 0) fail("texture " + std::to_string(index) + ": texCoord " + std::to_string(texcoord) + " is not a set");
+        sets.insert(texcoord);
         return std::make_shared<ImageNode>(ImageTexture(pyramid(t.source, space), sampler), transform);
     }
 
@@ -492,25 +524,15 @@ private:
             }
         }
         const std::string name = "image " + std::to_string(image) + (g.uri.empty() ? "" : " ('" + g.uri + "')");
-        if (bytes.empty() || bytes.size() > size_t(1) << 30) fail(name + " has no data");
-        int w = 0, h = 0, channels = 0;
-        unsigned char* pixels = stbi_load_from_memory(bytes.data(), int(bytes.size()), &w, &h, &channels, 4);
-        if (!pixels) fail(name + " cannot be decoded: " + std::string(stbi_failure_reason()));
-        if (int64_t(w) * h > (int64_t(1) << 28)) {
-            stbi_image_free(pixels);
-            fail(name + " is absurdly large");
+        if (bytes.empty()) fail(name + " has no data");
+        ImageWithAlpha decoded;
+        try {
+            decoded = read_image_with_alpha_from_memory(
+                bytes, name, space == TextureColorSpace::Srgb ? OutputEncoding::Srgb : OutputEncoding::Linear);
+        } catch (const InputError& e) {
+            fail(e.what());  // "FILE: image 0 ('logo.png'): cannot read image: ..."
         }
-        Image rgb(w, h);
-        std::vector<float> alpha(size_t(w) * size_t(h));
-        for (size_t i = 0; i < alpha.size(); ++i) {
-            auto decode = [&](unsigned char c) {
-                return space == TextureColorSpace::Srgb ? srgb_to_linear(c / 255.0f) : c / 255.0f;
-            };
-            rgb.pixels[i] = {decode(pixels[4 * i]), decode(pixels[4 * i + 1]), decode(pixels[4 * i + 2])};
-            alpha[i] = pixels[4 * i + 3] / 255.0f;
-        }
-        stbi_image_free(pixels);
-        auto result = std::make_shared<const MipPyramid>(rgb, &alpha);
+        auto result = std::make_shared<const MipPyramid>(decoded.color, &decoded.alpha);
         pyramids_[key] = result;
         return result;
     }
@@ -529,6 +551,7 @@ private:
     GltfModel out_;
     bool needs_default_material_ = false;
     std::map<std::pair<int, TextureColorSpace>, std::shared_ptr<const MipPyramid>> pyramids_;
+    std::vector<int> material_texcoord_sets_;  // per material: the texture coordinate set its primitives read
 };
 
 }  // namespace

@@ -24,6 +24,9 @@ struct Light {
     // A smooth penumbra: full light inside inner_cutoff_degrees, fading to none at cutoff_degrees
     // (glTF KHR_lights_punctual's inner and outer cone). Negative: OpenGL's hard cone edge.
     float inner_cutoff_degrees = -1.0f;
+    // The rasterizer draws a shadow map for it (when [shadows] is enabled); the path tracer's
+    // shadow rays ignore this and always test the geometry.
+    bool casts_shadows = true;
     bool has_penumbra() const { return type == LightType::Spot && inner_cutoff_degrees >= 0.0f; }
 };
 

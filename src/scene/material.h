@@ -23,8 +23,14 @@ struct MaterialTextures {
     std::shared_ptr<const TextureNode> normal, bump;
     float normal_scale = 1.0f;
     float bump_scale = 1.0f;
+    // Displacement (scene/displacement.h): heights that move the tessellated surface itself, read
+    // once per vertex when the scene is loaded, so the renderers never evaluate this node.
+    std::shared_ptr<const TextureNode> displacement;
+    // The share of the environment a surface mirrors (shading/environment_map.h); a colour.
+    std::shared_ptr<const TextureNode> reflectivity;
     bool empty() const {
-        return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic && !normal && !bump;
+        return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic && !normal && !bump &&
+               !reflectivity;
     }
     bool perturbs_normal() const { return normal || bump; }
 };
@@ -37,6 +43,8 @@ struct MaterialTextures {
 // image and a direct-lighting trace of the same scene differ by that pi alone. Mirror and Glass
 // are drawn by the rasterizer with the classic model.
 enum class ScatteringModel { Auto, Lambert, Phong, Mirror, Glass, Conductor, Plastic, OrenNayar, MetallicRoughness };
+
+enum class ReflectionMode { Mix, Add, Multiply };
 
 // A texture map an MTL file names, kept as a reference: the path and the options, not the image.
 // The shading step binds these to loaded textures (src/texture); until then the renderers draw
@@ -87,6 +95,18 @@ struct Material {
                              // convention); oren-nayar: sigma, the facet slope deviation in radians
     float metallic = 0.0f;   // metallic-roughness: glTF's metalness, 0 dielectric to 1 metal
     float ior = 1.5f;        // glass: index of refraction (inside over outside)
+    // Displacement mapping (scene/displacement.h): the mesh of this material is subdivided and
+    // every vertex moved along its normal by displacement_scale times the height there.
+    float displacement_scale = 1.0f;
+    int tessellation_level = -1;          // uniform subdivision levels (each splits a triangle in 4); -1: from edge_pixels
+    float tessellation_edge_pixels = 0;   // or: subdivide until edges are at most this long on screen
+    // Environment reflection (shading/environment_map.h).
+    Color reflectivity{0, 0, 0};
+    // How the reflected environment E joins the local colour L (three.js's combine operations):
+    // Mix: L (1 - r) + E r; Add: L + E r (MTL illum 3: Ks times the reflection); Multiply: L (1 - r) + L E r.
+    ReflectionMode reflection_mode = ReflectionMode::Mix;
+    bool fresnel = false;  // weight the reflectivity by Schlick's Fresnel term
+    float reflection_roughness = 0.0f;  // blur of the reflected environment, 0 = a sharp mirror
     MaterialTextures textures;  // parameters given as texture nodes (scene files; more sources to come)
     MaterialMaps maps;       // texture maps from an MTL file; references only for now (see above)
 };

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "scene/displacement.h"
 #include "texture/node.h"
 
 namespace senca {
@@ -86,8 +87,17 @@ void bind_mtl_maps(Material& m, std::vector<std::string>& warnings) {
         if (t.bump) t.bump_scale = maps.bump->bump_multiplier;
     }
     if (maps.normal) t.normal = binder.image(*maps.normal, data);
+    if (maps.displacement) {
+        // Real geometry (scene/displacement.h), moved when the scene is loaded: heights in the
+        // map's channel (linear) times -bm; MTL names no tessellation, so the surface is
+        // subdivided to edges of kMtlDisplacementEdgePixels on screen.
+        t.displacement = scalar_channel(binder.image(*maps.displacement, data), maps.displacement->channel);
+        if (t.displacement) {
+            m.displacement_scale = maps.displacement->bump_multiplier;
+            m.tessellation_edge_pixels = kMtlDisplacementEdgePixels;
+        }
+    }
     binder.unsupported(maps.opacity, "map_d (opacity)");
-    binder.unsupported(maps.displacement, "disp (displacement)");
     binder.unsupported(maps.reflection, "refl (reflection)");
 }
 

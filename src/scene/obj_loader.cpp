@@ -338,6 +338,12 @@ Material convert_material(const std::string& path, const tinyobj::material_t& m)
     if (!std::isfinite(out.shininess) || out.shininess < 0) complain("Ns must be finite and >= 0");
     if (!std::isfinite(out.opacity)) complain("d must be finite");
     out.opacity = std::clamp(out.opacity, 0.0f, 1.0f);
+    // illum 3, "reflection on": the MTL spec adds Ks times the reflected intensity I_r to the
+    // colour, the rasterizer's reflection_mode "add" with reflectivity Ks (shading/lighting.h).
+    if (m.illum == 3) {
+        out.reflectivity = out.specular;
+        out.reflection_mode = ReflectionMode::Add;
+    }
     return out;
 }
 

@@ -62,12 +62,24 @@ struct Fog {
     float falloff = 1.0f;
 };
 
+// [shadows]: the rasterizer's shadow maps (raster/shadow_maps.h says how they are looked up).
+// The path tracer needs none of it: its shadow rays see the geometry itself.
+struct ShadowSettings {
+    bool enabled = true;
+    int resolution = 2048;      // texels per side of a directional or spot map; a cube face has half
+    int filter = 3;             // percentage-closer filter: a filter x filter grid of bilinear taps; 0 hard
+    float bias = 1.0f;          // depth bias, in texels of the map at the point
+    float normal_offset = 2.5f; // lookup moved along the normal by this many texels (keep it above
+                                // (filter + 1) / 2 + 0.5, or surfaces lit at grazing angles shadow themselves)
+};
+
 struct Scene {
     std::string source;  // the file it was loaded from
     OutputSettings output;
     Camera camera;
     ShadingSettings shading;
     Fog fog;
+    ShadowSettings shadows;
     // [environment]: the path tracer's sky; without it, escaped rays see [output] background.
     std::optional<Environment> environment;
     std::vector<Light> lights;

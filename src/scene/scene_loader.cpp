@@ -18,6 +18,8 @@
 
 #include "core/error.h"
 #include "core/image_file.h"
+#include "scene/cube_map.h"
+#include "scene/displacement.h"
 #include "scene/gltf_loader.h"
 #include "scene/key_suggestion.h"
 #include "scene/obj_loader.h"
@@ -35,19 +37,28 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::string_view kTopKeys[] = {"output", "camera",   "shading", "fog",
-                                         "light",  "material", "object",  "environment"};
+                                         "light",  "material", "object",  "environment", "shadows"};
 constexpr std::string_view kOutputKeys[] = {"width", "height", "background", "encoding", "samples", "exposure",
                                             "tone_map"};
 constexpr std::string_view kCameraKeys[] = {"projection", "position", "look_at", "up", "fov_y", "height", "near", "far"};
 constexpr std::string_view kShadingKeys[] = {"method", "specular",      "local_viewer", "global_ambient", "two_sided",
                                              "interpolation", "flat", "cull",         "clamp"};
 constexpr std::string_view kFogKeys[] = {"mode", "start", "end", "density", "color", "distance", "height", "falloff"};
-constexpr std::string_view kEnvironmentKeys[] = {"color", "image", "intensity", "rotation"};
+constexpr std::string_view kEnvironmentKeys[] = {"color", "image", "cube", "intensity", "rotation"};
 constexpr std::string_view kLightKeys[] = {"type",     "position", "direction",   "ambient", "diffuse",
-                                           "specular", "attenuation", "cutoff", "exponent", "inner_cutoff"};
+                                           "specular", "attenuation", "cutoff", "exponent", "inner_cutoff",
+                                           "shadows"};
+constexpr std::string_view kShadowKeys[] = {"enabled", "resolution", "filter", "bias", "normal_offset"};
+// The shadow maps of all lights together may take at most this much memory.
+constexpr int64_t kMaxShadowMapBytes = int64_t(1) << 30;
 constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
                                               "emission", "opacity", "bsdf", "roughness", "ior", "metallic",
-                                              "normal",   "normal_scale", "bump", "bump_scale"};
+                                              "normal",   "normal_scale", "bump", "bump_scale",
+                                              // displacement mapping (scene/displacement.h)
+                                              "displacement", "displacement_scale", "tessellation_level",
+                                              "tessellation_edge_pixels",
+                                              // environment reflection (shading/environment_map.h)
+                                              "reflectivity", "fresnel", "reflection_roughness", "reflection_mode"};
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
                                             "divisions", "major",   "minor",     "sides",        "tessellation",
@@ -195,13 +206,8 @@ public:
     // One of a fixed set of strings, mapped to an enum.
     template <typename E, size_t N>
     E choice(std::string_view key, E fallback, const std::string_view (&names)[N], const E (&values)[N]) const {
-        auto s = string(key);
-        if (!s) return fallback;
-        for (size_t i = 0; i < N; ++i)
-            if (*s == names[i]) return values[i];
-        std::string message = label(key) + " must be " + choices_text(names) + " (got \"" + *s + "\")";
-        if (auto suggestion = nearest_key(*s, names)) message += "; did you mean \"" + *suggestion + "\"?";
-        fail(key, message);
+        const std::optional<std::string> s = string(key);
+        return senca::choice(s, fallback, names, values, label(key), file_, line(key));
     }
 
 private:
@@ -254,17 +260,37 @@ public:
         if (auto t = table("shading")) read_shading(*t);
         if (auto t = table("fog")) read_fog(*t);
         if (auto t = table("environment")) read_environment(*t);
+        std::optional<Section> shadows = table("shadows");
+        if (shadows) read_shadows(*shadows);
         for (const toml::table* t : tables("light")) read_light(Section(path_, *t, "[[light]]"));
+        check_shadow_map_memory(shadows);
         for (const toml::table* t : tables("material")) read_material(Section(path_, *t, "[[material]]"));
         file_materials_ = scene_.materials.size();
         for (const toml::table* t : tables("object")) read_object(Section(path_, *t, "[[object]]"));
         if (scene_.materials.empty()) scene_.materials.push_back(default_material());
         if (!has_camera) frame_camera(scene_);
+        // Displacement needs the whole mesh and the camera; a framed camera is framed again
+        // around the displaced mesh, which may have grown out of its view.
+        if (apply_displacement(scene_, displacement_sources()) && !has_camera) frame_camera(scene_);
         return std::move(scene_);
     }
 
 private:
     [[noreturn]] void fail(int line, const std::string& message) const { throw InputError(path_, line, message); }
+
+    // Per [[material]] (the first entries of scene_.materials), where apply_displacement's
+    // messages point: the tessellation key when given, else 'displacement'.
+    std::vector<MaterialSource> displacement_sources() const {
+        std::vector<MaterialSource> sources;
+        for (const toml::table* t : tables("material")) {
+            const Section m(path_, *t, "[[material]]");
+            const char* key = m.has("tessellation_level")         ? "tessellation_level"
+                              : m.has("tessellation_edge_pixels") ? "tessellation_edge_pixels"
+                                                                  : "displacement";
+            sources.push_back({path_, m.line(key)});
+        }
+        return sources;
+    }
 
     void check_top_level() const {
         const toml::key* earliest = nullptr;
@@ -285,7 +311,8 @@ private:
             // A key written above its table, like width = 640 before [output].
             struct Owner { std::string_view table; Keys keys; };
             const Owner owners[] = {{"output", kOutputKeys}, {"camera", kCameraKeys}, {"shading", kShadingKeys},
-                                    {"fog", kFogKeys}, {"environment", kEnvironmentKeys}};
+                                    {"fog", kFogKeys}, {"environment", kEnvironmentKeys},
+                                    {"shadows", kShadowKeys}};
             for (const Owner& o : owners)
                 if (std::find(o.keys.begin(), o.keys.end(), name) != o.keys.end()) {
                     message += "; did you mean to put it under [" + std::string(o.table) + "]?";
@@ -430,16 +457,58 @@ private:
                    "'end' and 'start' in [fog] must differ for linear fog (both " + number_text(f.start) + ")");
     }
 
-    // [environment]: a constant sky (color) or a latitude-longitude image, scaled and turned.
+    // [shadows]: the rasterizer's shadow maps (raster/shadow_maps.h).
+    void read_shadows(const Section& s) {
+        s.allow_only(kShadowKeys);
+        ShadowSettings& sh = scene_.shadows;
+        sh.enabled = s.boolean("enabled", sh.enabled);
+        sh.resolution = s.integer("resolution", sh.resolution, 16, 8192);
+        sh.filter = s.integer("filter", sh.filter, 0, 9);
+        sh.bias = s.number("bias", sh.bias, Range{0, 100});
+        sh.normal_offset = s.number("normal_offset", sh.normal_offset, Range{0, 100});
+    }
+
+    // The texels of every shadow map the lights will need, against kMaxShadowMapBytes.
+    void check_shadow_map_memory(const std::optional<Section>& shadows) const {
+        const ShadowSettings& sh = scene_.shadows;
+        if (!sh.enabled) return;
+        const int64_t planar = int64_t(sh.resolution) * sh.resolution, face = int64_t(sh.resolution / 2) * (sh.resolution / 2);
+        int64_t texels = 0;
+        for (const Light& light : scene_.lights) {
+            if (!light.casts_shadows) continue;
+            const bool one_map = light.type == LightType::Directional ||
+                                 (light.type == LightType::Spot && light.cutoff_degrees <= 75.0f);
+            texels += one_map ? planar : 6 * face;
+        }
+        const int64_t bytes = texels * int64_t(sizeof(float));
+        if (bytes <= kMaxShadowMapBytes) return;
+        const int line = shadows && shadows->has("resolution") ? shadows->line("resolution") : (shadows ? shadows->line() : 1);
+        fail(line, "the shadow maps of " + std::to_string(scene_.lights.size()) + " lights at resolution " +
+                       std::to_string(sh.resolution) + " would take " + std::to_string(bytes >> 20) + " MiB (at most " +
+                       std::to_string(kMaxShadowMapBytes >> 20) +
+                       "); lower [shadows] resolution or set shadows = false on some lights");
+    }
+
+    // [environment]: a constant sky (color), a latitude-longitude image or a cube map, scaled and turned.
     void read_environment(const Section& s) {
         s.allow_only(kEnvironmentKeys);
         Environment e;
-        const bool has_color = s.has("color"), has_image = s.has("image");
+        const bool has_color = s.has("color"), has_image = s.has("image"), has_cube = s.has("cube");
         if (has_color && has_image)
             s.fail(std::max(s.line("color"), s.line("image")),
                    "[environment] takes either 'color' or 'image', not both");
-        if (!has_color && !has_image)
-            s.fail(s.line(), "[environment] needs 'color = [r, g, b]' (a constant sky) or 'image = \"FILE\"' (a map)");
+        if (has_cube && (has_color || has_image)) {
+            const std::string other = has_color ? "color" : "image";
+            s.fail(std::max(s.line("cube"), s.line(other)), "[environment] takes either '" + other + "' or 'cube', not both");
+        }
+        if (!has_color && !has_image && !has_cube)
+            s.fail(s.line(), "[environment] needs 'color = [r, g, b]' (a constant sky) or 'image = \"FILE\"' (a map) or "
+                             "'cube = [\"px\", \"nx\", \"py\", \"ny\", \"pz\", \"nz\"]' (a cube map)");
+        if (has_cube) {
+            // Six faces converted to the equirectangular map (scene/cube_map.h).
+            e.image = read_cube_map(*s.node("cube"), path_, fs::path(path_).parent_path());
+            e.image_path = path_ + " [environment] cube";
+        }
         e.color = s.colour("color", e.color);
         e.intensity = s.number("intensity", e.intensity, kNonNegative);
         e.rotation_degrees = s.number("rotation", e.rotation_degrees);
@@ -532,6 +601,7 @@ private:
                                                number_text(light.cutoff_degrees) + "): the penumbra lies between them");
             }
         }
+        light.casts_shadows = s.boolean("shadows", light.casts_shadows);
         scene_.lights.push_back(light);
     }
 
@@ -583,6 +653,31 @@ private:
         if (!(t.metallic = textured("metallic"))) m.metallic = s.number("metallic", m.metallic, Range{0, 1});
         if (s.has("metallic") && m.bsdf != ScatteringModel::MetallicRoughness)
             s.fail("metallic", "'metallic' applies to bsdf = \"metallic-roughness\" only (glTF's model)");
+        // Displacement (scene/displacement.h): a texture node, or a number for a constant height;
+        // the mesh moves once the whole scene and its camera are known (SceneReader::read).
+        if (const toml::node* n = s.node("displacement"))
+            t.displacement = n->is_table() ? textured("displacement")
+                                           : std::make_shared<ConstantNode>(
+                                                 Color(s.to_float("displacement", *n, "a number or a texture node")));
+        for (std::string_view key : {std::string_view("displacement_scale"), std::string_view("tessellation_level"),
+                                     std::string_view("tessellation_edge_pixels")})
+            if (s.has(key) && !t.displacement) s.fail(key, in_quotes(key) + " needs a 'displacement' map");
+        if (s.has("tessellation_level") && s.has("tessellation_edge_pixels"))
+            s.fail(std::max(s.line("tessellation_level"), s.line("tessellation_edge_pixels")),
+                   "[[material]] takes either 'tessellation_level' or 'tessellation_edge_pixels', not both");
+        m.displacement_scale = s.number("displacement_scale", m.displacement_scale);
+        m.tessellation_level = s.integer("tessellation_level", m.tessellation_level, 0, kMaxTessellationLevel);
+        m.tessellation_edge_pixels = s.number("tessellation_edge_pixels", m.tessellation_edge_pixels, kPositive);
+        // Environment reflection (lighting.h has the equation): a share of the environment, a
+        // colour in [0, 1] or a texture node.
+        if (!(t.reflectivity = textured("reflectivity")))
+            m.reflectivity = s.vec3("reflectivity", m.reflectivity, Range{0, 1});
+        m.fresnel = s.boolean("fresnel", m.fresnel);
+        m.reflection_roughness = s.number("reflection_roughness", m.reflection_roughness, Range{0, 1});
+        static constexpr std::string_view reflection_modes[] = {"mix", "add", "multiply"};
+        static constexpr ReflectionMode reflection_mode_values[] = {ReflectionMode::Mix, ReflectionMode::Add,
+                                                                    ReflectionMode::Multiply};
+        m.reflection_mode = s.choice("reflection_mode", m.reflection_mode, reflection_modes, reflection_mode_values);
         scene_.materials.push_back(m);
     }
 
@@ -848,6 +943,8 @@ Scene load_mesh_as_scene(const std::string& path) {
     compute_tangents(scene.mesh);
     scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
     frame_camera(scene);
+    // MTL disp maps: real geometry, tessellated for this camera, then framed again around it.
+    if (apply_displacement(scene)) frame_camera(scene);
     add_three_point_lights(scene);
     return scene;
 }

@@ -67,6 +67,14 @@ std::string keys_text(Keys names) {
     return s;
 }
 
+size_t choice_index(const std::string& value, Keys names, const std::string& label, const std::string& file, int line) {
+    for (size_t i = 0; i < names.size(); ++i)
+        if (value == names[i]) return i;
+    std::string message = label + " must be " + choices_text(names) + " (got \"" + value + "\")";
+    if (auto suggestion = nearest_key(value, names)) message += "; did you mean \"" + *suggestion + "\"?";
+    throw InputError(file, line, message);
+}
+
 void reject_unknown_keys(const toml::table& table, Keys valid, const std::string& where, const std::string& file) {
     const toml::key* earliest = nullptr;
     for (auto&& [key, value] : table) {

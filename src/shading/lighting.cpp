@@ -1,4 +1,5 @@
 #include "shading/lighting.h"
+#include "shading/environment_map.h"
 #include "shading/reflectance.h"
 
 #include <algorithm>
@@ -22,6 +23,46 @@ void add_to(Vec3Of<F>& a, const Vec3Of<F>& b) {
     a = a + b;
 }
 Vec3 to_vec3(const Vec3Of<float>& v) { return {v.x, v.y, v.z}; }
+
+// The visible share of a light at one point or at each lane's point (lanes not in `wanted` are
+// not looked up: they receive no direct light anyway).
+float visibility_of(const LightVisibility& v, size_t light, const Vec3Of<float>& p, const Vec3Of<float>& n, bool) {
+    return v.visibility(light, {p.x, p.y, p.z}, {n.x, n.y, n.z});
+}
+FloatLanes visibility_of(const LightVisibility& v, size_t light, const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
+                         MaskLanes wanted) {
+    FloatLanes result{};
+    for (int i = 0; i < kLanes; ++i)
+        if (wanted[i]) result[i] = v.visibility(light, {p.x[i], p.y[i], p.z[i]}, {n.x[i], n.y[i], n.z[i]});
+    return result;
+}
+
+// The colour a material mirrors the environment with (lighting.h's rho): its reflectivity, or for
+// a mirror given none, its specular colour.
+Color reflectivity_of(const Material& m) {
+    const bool black = !(m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0);
+    if (black && m.bsdf == ScatteringModel::Mirror && !m.textures.reflectivity) return m.specular;
+    return m.reflectivity;
+}
+
+// The prefiltered environment along r, at one point or at each lane's (looked up lane by lane).
+Vec3Of<float> environment_along(const EnvironmentMap& environment, const Vec3Of<float>& r, float roughness) {
+    const Color c = environment.prefiltered({r.x, r.y, r.z}, roughness);
+    return {c.x, c.y, c.z};
+}
+Vec3Of<FloatLanes> environment_along(const EnvironmentMap& environment, const Vec3Of<FloatLanes>& r, float roughness) {
+    Vec3Of<FloatLanes> e{};
+    for (int i = 0; i < kLanes; ++i) {
+        const Color c = environment.prefiltered({r.x[i], r.y[i], r.z[i]}, roughness);
+        e.x[i] = c.x, e.y[i] = c.y, e.z[i] = c.z;
+    }
+    return e;
+}
+
+template <class F>
+Vec3Of<F> product(const Vec3Of<F>& a, const Vec3Of<F>& b) {
+    return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
 
 }  // namespace
 
@@ -53,15 +94,20 @@ float spot_factor(const Light& light, float cos_cutoff, const Vec3& l) {
     return factor;
 }
 
-LightingModel::LightingModel(const Scene& scene) : LightingModel(scene.lights, scene.shading, scene.camera) {}
+LightingModel::LightingModel(const Scene& scene, const LightVisibility* visibility, const EnvironmentMap* environment)
+    : LightingModel(scene.lights, scene.shading, scene.camera, visibility, environment) {}
 
-LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSettings& settings, const Camera& camera)
-    : global_ambient_(settings.global_ambient),
+LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSettings& settings, const Camera& camera,
+                             const LightVisibility* visibility, const EnvironmentMap* environment)
+    : visibility_(visibility),
+      global_ambient_(settings.global_ambient),
       specular_(settings.specular),
       local_viewer_(settings.local_viewer),
       clamp_(settings.clamp),
       eye_(camera.position),
-      toward_viewer_(-camera.forward()) {
+      toward_viewer_(-camera.forward()),
+      environment_(environment),
+      orthographic_(camera.projection == Projection::Orthographic) {
     for (const Light& light : lights) {
         bool is_spot = light.type == LightType::Spot && light.cutoff_degrees < 180.0f;
         const PenumbraRamp ramp = penumbra_ramp(light);
@@ -75,14 +121,15 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
     LightingTermsOf<F> t;
     t.emission = splat3(m.emission, zero);
     t.ambient = splat3(m.ambient * global_ambient_, zero);
-    t.diffuse = t.specular = splat3(Vec3{}, zero);
+    t.diffuse = t.specular = t.reflection = splat3(Vec3{}, zero);
     const Vec3Of<F> v = local_viewer_ ? normalize(splat3(eye_, zero) - p) : splat3(toward_viewer_, zero);
 
     // The BRDF models' parameters (reflectance.h); unused by the classic model.
     const MicrofacetParameters mf = microfacet_parameters(m);
     const OrenNayarCoefficients on = oren_nayar_coefficients(m.roughness);
 
-    for (const PreparedLight& prepared : lights_) {
+    for (size_t index = 0; index < lights_.size(); ++index) {
+        const PreparedLight& prepared = lights_[index];
         const Light& light = prepared.light;
         Vec3Of<F> l;  // unit vector from the surface toward the light
         F att = one;
@@ -109,9 +156,17 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
         add_to(t.ambient, times(light.ambient * m.ambient, scale));
 
         const F n_dot_l = dot(n, l);
-        const Mask<F> lit = n_dot_l > 0.0f;  // Lambert's max(0, .) and OpenGL's f_i
+        Mask<F> lit = n_dot_l > 0.0f;  // Lambert's max(0, .) and OpenGL's f_i
         if (!any(lit)) continue;
-        const F lit_scale = select(lit, scale * n_dot_l, zero);  // att spot max(0, n.l)
+        // Shadows scale the direct parts only: direct_scale = att spot visibility.
+        F direct_scale = scale;
+        if (visibility_ && visibility_->casts_shadows(index)) {
+            const F visible = visibility_of(*visibility_, index, p, n, lit & (scale != 0.0f));
+            lit = lit & (visible > 0.0f);
+            if (!any(lit)) continue;
+            direct_scale = scale * visible;
+        }
+        const F lit_scale = select(lit, direct_scale * n_dot_l, zero);  // att spot vis max(0, n.l)
 
         if (m.bsdf == ScatteringModel::Auto || m.bsdf == ScatteringModel::Mirror || m.bsdf == ScatteringModel::Glass) {
             // The classic model.
@@ -124,7 +179,7 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
                 cos_spec = dot(r, v);
             }
             F spec = power(max_of(cos_spec, zero), m.shininess);
-            add_to(t.specular, times(light.specular * m.specular, select(lit, scale * spec, zero)));
+            add_to(t.specular, times(light.specular * m.specular, select(lit, direct_scale * spec, zero)));
             continue;
         }
 
@@ -182,12 +237,47 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
             }
         }
     }
+    reflect_environment(t, p, n, m);
     return t;
+}
+
+template <class F>
+void LightingModel::reflect_environment(LightingTermsOf<F>& t, const Vec3Of<F>& p, const Vec3Of<F>& n,
+                                        const Material& m) const {
+    const Color rho = reflectivity_of(m);
+    if (!environment_ || !(rho.x > 0 || rho.y > 0 || rho.z > 0)) return;
+    const F zero = splat(0.0f, p.x), one = splat(1.0f, p.x);
+    // The true direction to the eye, and the mirror direction r = 2 (n.v) n - v of the ray.
+    const Vec3Of<F> v = orthographic_ ? splat3(toward_viewer_, zero) : normalize(splat3(eye_, zero) - p);
+    const F n_dot_v = dot(n, v);
+    const Vec3Of<F> r = n * (2.0f * n_dot_v) - v;
+    const Vec3Of<F> e = environment_along(*environment_, r, m.reflection_roughness);
+    // The weight w per channel: rho, or Schlick's F with F0 = rho; none where the normal is zero.
+    const F has_normal = select(dot(n, n) > 0.0f, one, zero);
+    Vec3Of<F> w;
+    if (m.fresnel) {
+        const F s = schlick_weight_of(n_dot_v);
+        w = {(rho.x + (1.0f - rho.x) * s) * has_normal, (rho.y + (1.0f - rho.y) * s) * has_normal,
+             (rho.z + (1.0f - rho.z) * s) * has_normal};
+    } else {
+        w = times(rho, has_normal);
+    }
+    if (m.reflection_mode == ReflectionMode::Add) {
+        t.reflection = product(e, w);
+        return;
+    }
+    const Vec3Of<F> local = t.emission + t.ambient + t.diffuse + t.specular;
+    t.reflection = m.reflection_mode == ReflectionMode::Mix ? product(e, w) : product(local, product(e, w));
+    const Vec3Of<F> keep{one - w.x, one - w.y, one - w.z};
+    t.emission = product(t.emission, keep);
+    t.ambient = product(t.ambient, keep);
+    t.diffuse = product(t.diffuse, keep);
+    t.specular = product(t.specular, keep);
 }
 
 LightingTerms LightingModel::evaluate(const Vec3& p, const Vec3& n, const Material& m) const {
     LightingTermsOf<float> t = evaluate_of<float>({p.x, p.y, p.z}, {n.x, n.y, n.z}, m);
-    return {to_vec3(t.emission), to_vec3(t.ambient), to_vec3(t.diffuse), to_vec3(t.specular)};
+    return {to_vec3(t.emission), to_vec3(t.ambient), to_vec3(t.diffuse), to_vec3(t.specular), to_vec3(t.reflection)};
 }
 
 LightingTermsOf<FloatLanes> LightingModel::evaluate(const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,

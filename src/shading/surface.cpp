@@ -7,8 +7,7 @@
 
 namespace senca {
 
-Material material_at(const Material& material, const ShadingPoint& point) {
-    Material m = material;
+void material_at(const Material& material, const ShadingPoint& point, Material& m) {
     const MaterialTextures& t = material.textures;
     if (t.ambient) m.ambient = t.ambient->evaluate(point);
     if (t.diffuse) m.diffuse = t.diffuse->evaluate(point);
@@ -17,6 +16,12 @@ Material material_at(const Material& material, const ShadingPoint& point) {
     if (t.shininess) m.shininess = std::max(0.0f, t.shininess->evaluate_scalar(point));
     if (t.roughness) m.roughness = std::clamp(t.roughness->evaluate_scalar(point), 0.0f, 1.0f);
     if (t.metallic) m.metallic = std::clamp(t.metallic->evaluate_scalar(point), 0.0f, 1.0f);
+    if (t.reflectivity) m.reflectivity = clamp01(t.reflectivity->evaluate(point));  // a share: [0, 1]
+}
+
+Material material_at(const Material& material, const ShadingPoint& point) {
+    Material m = material;
+    material_at(material, point, m);
     return m;
 }
 

@@ -11,6 +11,9 @@ namespace senca {
 // node's value at the point: colours as evaluated, shininess, roughness and metallic as the mean
 // of the node's channels, clamped to their ranges (roughness and metallic [0, 1], shininess >= 0).
 Material material_at(const Material& material, const ShadingPoint& point);
+// The same into `parameters`, a copy of `material` made once: only its textured parameters are
+// written, so a run of samples of one material copies it once rather than per sample.
+void material_at(const Material& material, const ShadingPoint& point, Material& parameters);
 
 // The surface around a shading point, in world space: the unit shading normal, the unit tangent
 // (along increasing u, orthogonal to the normal) with its handedness w (bitangent

@@ -10,10 +10,51 @@ float TextureNode::evaluate_scalar(const ShadingPoint& point) const {
     return (c.x + c.y + c.z) / 3.0f;
 }
 
-TextureLookup UvTransform::apply(const TextureLookup& l) const {
-    return {{l.uv.x * scale.x + offset.x, l.uv.y * scale.y + offset.y},
-            {l.duv_dx.x * scale.x, l.duv_dx.y * scale.y},
-            {l.duv_dy.x * scale.x, l.duv_dy.y * scale.y}};
+UvAffine UvAffine::translation(Vec2 offset) {
+    UvAffine a;
+    a.m[0][2] = offset.x;
+    a.m[1][2] = offset.y;
+    return a;
+}
+
+UvAffine UvAffine::scaling(Vec2 scale) {
+    UvAffine a;
+    a.m[0][0] = scale.x;
+    a.m[1][1] = scale.y;
+    return a;
+}
+
+UvAffine UvAffine::rotation(double radians) {
+    // In double, then rounded once: cos(pi/2) is 6e-17, not float's -4e-8.
+    const float c = float(std::cos(radians)), s = float(std::sin(radians));
+    UvAffine a;
+    a.m[0][0] = c, a.m[0][1] = -s;
+    a.m[1][0] = s, a.m[1][1] = c;
+    return a;
+}
+
+Vec2 UvAffine::point(Vec2 uv) const {
+    return {m[0][0] * uv.x + m[0][1] * uv.y + m[0][2], m[1][0] * uv.x + m[1][1] * uv.y + m[1][2]};
+}
+
+Vec2 UvAffine::direction(Vec2 d) const { return {m[0][0] * d.x + m[0][1] * d.y, m[1][0] * d.x + m[1][1] * d.y}; }
+
+TextureLookup UvAffine::apply(const TextureLookup& l) const { return {point(l.uv), direction(l.duv_dx), direction(l.duv_dy)}; }
+
+UvAffine operator*(const UvAffine& a, const UvAffine& b) {
+    UvAffine r;
+    for (int i = 0; i < 2; ++i) {
+        for (int j = 0; j < 3; ++j) r.m[i][j] = a.m[i][0] * b.m[0][j] + a.m[i][1] * b.m[1][j];
+        r.m[i][2] += a.m[i][2];  // b's third column is (t, 1): a's translation adds once
+    }
+    return r;
+}
+
+UvAffine UvTransform::affine() const {
+    constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+    // With no rotation R is the identity and the products are exact: uv * scale + offset.
+    return UvAffine::translation(offset) * UvAffine::rotation(rotation_degrees * kRadiansPerDegree) *
+           UvAffine::scaling(scale);
 }
 
 float SolidTransform::footprint(const ShadingPoint& p) const {
@@ -38,7 +79,7 @@ Color PatternNode::evaluate(const ShadingPoint& point) const {
 }
 
 float Pattern2DNode::weight(const ShadingPoint& point) const {
-    const TextureLookup l = p_.transform.apply(point.lookup);
+    const TextureLookup l = uv_.apply(point.lookup);
     const Vec2 fw = footprint_width(l);
     switch (p_.kind) {
         case PatternKind2D::Checker: return checker_pattern(l.uv, fw);

@@ -39,11 +39,37 @@ private:
     Color value_;
 };
 
-// uv' = uv * scale + offset; the derivatives scale with it.
+// A 2-D affine map of texture coordinates, uv' = A uv + t (A a 2x2 matrix): the general form
+// of a scale, a rotation and an offset, and of their change into another convention (glTF's
+// v-down coordinates, gltf_loader.cpp). The derivatives are differences of uv, so they go
+// through the linear part A alone: the footprint, and with it the mip level, follows a rotated,
+// scaled or sheared map.
+struct UvAffine {
+    // The rows of [A | t]: u' = m[0][0] u + m[0][1] v + m[0][2], v' = m[1][0] u + m[1][1] v + m[1][2].
+    float m[2][3] = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+
+    static UvAffine translation(Vec2 offset);
+    static UvAffine scaling(Vec2 scale);
+    // Counter-clockwise by `radians` in a frame whose v axis is 90 degrees counter-clockwise
+    // from its u axis (senca's u right, v up): A = [cos -sin; sin cos].
+    static UvAffine rotation(double radians);
+
+    Vec2 point(Vec2 uv) const;          // A uv + t
+    Vec2 direction(Vec2 duv) const;     // A duv
+    TextureLookup apply(const TextureLookup& lookup) const;
+};
+
+// a after b: (a * b)(uv) = a(b(uv)).
+UvAffine operator*(const UvAffine& a, const UvAffine& b);
+
+// The 2-D kinds' transform as written: uv' = T(offset) R(rotation) S(scale) uv, the order of
+// KHR_texture_transform, with R counter-clockwise by rotation_degrees in senca's v-up uv space
+// (UvAffine::rotation). Without a rotation, uv' = uv * scale + offset.
 struct UvTransform {
     Vec2 scale{1.0f, 1.0f};
     Vec2 offset{0.0f, 0.0f};
-    TextureLookup apply(const TextureLookup& lookup) const;
+    float rotation_degrees = 0.0f;
+    UvAffine affine() const;
 };
 
 // p' = p * scale + offset (component-wise); the footprint scales by the largest |scale|.
@@ -55,15 +81,18 @@ struct SolidTransform {
 };
 
 // An image texture's RGB (its alpha is not part of a colour).
+// The lookup goes through the affine map first (its derivatives through the linear part).
 class ImageNode final : public TextureNode {
 public:
-    ImageNode(ImageTexture texture, UvTransform transform) : texture_(std::move(texture)), transform_(transform) {}
+    ImageNode(ImageTexture texture, const UvAffine& transform) : texture_(std::move(texture)), transform_(transform) {}
+    ImageNode(ImageTexture texture, const UvTransform& transform) : ImageNode(std::move(texture), transform.affine()) {}
     Color evaluate(const ShadingPoint& point) const override;
     const ImageTexture& texture() const { return texture_; }
+    const UvAffine& transform() const { return transform_; }
 
 private:
     ImageTexture texture_;
-    UvTransform transform_;
+    UvAffine transform_;
 };
 
 // The two-input patterns: the result is a + (b - a) t, t in [0, 1] the pattern's weight.
@@ -91,11 +120,12 @@ public:
         BrickLayout bricks;
     };
     Pattern2DNode(Parameters parameters, TextureNodePtr a, TextureNodePtr b)
-        : PatternNode(std::move(a), std::move(b)), p_(parameters) {}
+        : PatternNode(std::move(a), std::move(b)), p_(parameters), uv_(parameters.transform.affine()) {}
     float weight(const ShadingPoint& point) const override;
 
 private:
     Parameters p_;
+    UvAffine uv_;  // p_.transform, composed once
 };
 
 enum class SolidKind { Noise, Fbm, Turbulence, Marble, Wood, Granite };

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -21,12 +22,13 @@ constexpr std::string_view kKinds[] = {"constant", "image",      "checker", "str
                                        "scale",    "mix",        "ramp"};
 
 constexpr std::string_view kConstantKeys[] = {"texture", "value"};
-constexpr std::string_view kImageKeys[] = {"texture", "file",   "wrap",  "wrap_u", "wrap_v",
-                                           "filter",  "color_space", "flip_v", "scale", "offset"};
-constexpr std::string_view kCheckerKeys[] = {"texture", "scale", "offset", "a", "b"};
-constexpr std::string_view kStripesKeys[] = {"texture", "scale", "offset", "a", "b", "width", "direction"};
-constexpr std::string_view kGridKeys[] = {"texture", "scale", "offset", "a", "b", "width"};
-constexpr std::string_view kBricksKeys[] = {"texture", "scale", "offset", "a", "b", "size", "mortar", "row_offset"};
+constexpr std::string_view kImageKeys[] = {"texture", "file",   "wrap",  "wrap_u", "wrap_v",  "filter",
+                                           "color_space", "flip_v", "scale", "offset", "rotation"};
+constexpr std::string_view kCheckerKeys[] = {"texture", "scale", "offset", "rotation", "a", "b"};
+constexpr std::string_view kStripesKeys[] = {"texture", "scale", "offset", "rotation", "a", "b", "width", "direction"};
+constexpr std::string_view kGridKeys[] = {"texture", "scale", "offset", "rotation", "a", "b", "width"};
+constexpr std::string_view kBricksKeys[] = {"texture", "scale",  "offset", "rotation",  "a",
+                                            "b",       "size",   "mortar", "row_offset"};
 constexpr std::string_view kNoiseKeys[] = {"texture", "scale", "offset", "a", "b"};
 constexpr std::string_view kFbmKeys[] = {"texture", "scale", "offset", "a", "b", "octaves", "lacunarity", "gain"};
 constexpr std::string_view kMarbleKeys[] = {"texture", "scale",  "offset", "a",   "b",
@@ -118,13 +120,8 @@ public:
 
     template <typename E, size_t N>
     E choice(std::string_view key, E fallback, const std::string_view (&names)[N], const E (&values)[N]) const {
-        auto s = string(key);
-        if (!s) return fallback;
-        for (size_t i = 0; i < N; ++i)
-            if (*s == names[i]) return values[i];
-        std::string message = label(key) + " must be " + choices_text(names) + " (got \"" + *s + "\")";
-        if (auto suggestion = nearest_key(*s, names)) message += "; did you mean \"" + *suggestion + "\"?";
-        fail(line_of(*node(key)), message);
+        const std::optional<std::string> s = string(key);
+        return senca::choice(s, fallback, names, values, label(key), context_.file, s ? line_of(*node(key)) : line());
     }
 
     // `count` numbers from a number (all components the same) or an array of exactly `count`.
@@ -179,12 +176,15 @@ private:
     std::string kind_;
 };
 
+// uv' = T(offset) R(rotation) S(scale) uv, `rotation` in degrees counter-clockwise (node.h).
 UvTransform uv_transform(const NodeReader& r) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
     UvTransform t;
     auto s = r.components<2>("scale", {1.0f, 1.0f}, true);
     auto o = r.components<2>("offset", {0.0f, 0.0f}, false);
     t.scale = {s[0], s[1]};
     t.offset = {o[0], o[1]};
+    t.rotation_degrees = r.number("rotation", 0.0f, -kInf, kInf);
     return t;
 }
 
