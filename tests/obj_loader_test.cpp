@@ -499,11 +499,15 @@ TEST(ObjLoaderMaps, BumpMultiplierAndEverySlot) {
                                "newmtl m\nmap_Ka ka.png\nmap_Kd kd.png\nmap_Ks ks.png\nmap_Ns ns.png\nmap_Ke ke.png\n"
                                "map_d -imfchan r d.png\nbump -bm 0.5 bump.png\ndisp disp.png\nnorm norm.png\n"
                                "refl -type sphere refl.png\n");
-    // Every map is bound to a texture except the two not drawn yet, which say so.
-    ASSERT_EQ(m.warnings.size(), 2u);
-    EXPECT_NE(m.warnings[0].find("map_d (opacity) is not drawn yet"), std::string::npos) << m.warnings[0];
+    // Every map is bound: to a texture, refl to the material's own environment (a sphere map);
+    // map_d is the opacity of a cut-out at 0.5.
+    for (const std::string& w : m.warnings) EXPECT_EQ(w.find("map_d"), std::string::npos) << w;
+    EXPECT_TRUE(m.warnings.empty()) << m.warnings.front();
+    EXPECT_TRUE(m.materials[0].reflection_environment);
     const MaterialTextures& t = m.materials[0].textures;
-    EXPECT_TRUE(t.ambient && t.diffuse && t.specular && t.shininess && t.emission && t.bump && t.normal && t.displacement);
+    EXPECT_TRUE(t.ambient && t.diffuse && t.specular && t.shininess && t.emission && t.bump && t.normal && t.displacement &&
+                t.opacity);
+    EXPECT_FLOAT_EQ(m.materials[0].alpha_cutoff, 0.5f);
     EXPECT_FLOAT_EQ(t.bump_scale, 0.5f);
     const MaterialMaps& maps = m.materials[0].maps;
     auto file_of = [&](const std::optional<TextureReference>& r) { return r ? r->path.substr(r->path.rfind('/') + 1) : "-"; };

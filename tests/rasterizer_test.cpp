@@ -552,10 +552,109 @@ TEST(RasterizerTextures, PhongTiltsTheNormalByTheBumpMap) {
     ASSERT_GT(mirrored - level, 0.05f);
     // Tolerance 1e-3: the bump's central differences of float heights lose about 3 digits.
     for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, tilted, 1e-3f);
-    // Gouraud and flat light with the mesh's normals.
+    // Gouraud tilts each vertex's normal, flat the triangle's: on this even slope, the same
+    // colour everywhere (the same bound; every vertex and centroid sees the slope 1/2).
     for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Flat}) {
         scene.shading.method = method;
-        for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, level, 1e-6f);
+        for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, tilted, 1e-3f);
+    }
+    // Without the bump map, the level plane's colour: the tilt comes from the map alone.
+    board.textures.bump = nullptr;
+    for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Flat})
+        for (const Color& c : render(scene).color.pixels) ASSERT_NEAR(c.x, level, 1e-6f) << int(method);
+}
+
+// A height rising with the square of u: 0.25 u^2, so its slope changes across a triangle.
+class ParabolaInU final : public TextureNode {
+public:
+    Color evaluate(const ShadingPoint& p) const override { return Color(0.25f * p.lookup.uv.x * p.lookup.uv.x); }
+};
+
+namespace {
+
+// The checker plane under the sun of PhongTiltsTheNormalByTheBumpMap, diffuse 0.8 and the heights
+// bump_scale 4 x 0.25 u^2 = u^2 over u = (x + 1) / 2: the surface's slope dy/dx = u and normal
+// (-u, 1, 0) / |.|, which `lit_slope` lights by hand.
+struct ParabolaPlane {
+    Scene scene;
+    Material flat;
+    float lit_slope(float u) const {
+        const LightingModel lighting(scene);
+        return lighting.finish(lighting.evaluate({0, 0, 0}, normalize(Vec3{-u, 1, 0}), flat)).x;
+    }
+};
+ParabolaPlane parabola_plane(int size, float height, int divisions) {
+    ParabolaPlane p{checker_plane(size, height, 2, divisions), {}};
+    p.scene.lights.at(0).direction = normalize(Vec3{-1, -1, 0});
+    Material& board = p.scene.materials[0];
+    board.textures.diffuse = std::make_shared<ConstantNode>(Color(0.8f));
+    board.textures.bump = std::make_shared<ParabolaInU>();
+    board.textures.bump_scale = 4;
+    p.flat = board;
+    p.flat.textures = {};
+    return p;
+}
+
+}  // namespace
+
+TEST(RasterizerTextures, GouraudTiltsEachVertexByTheBumpMapThere) {
+    // The 4 x 4 plane of GouraudLooksTexturesUpAtTheVertices: vertices at x = -0.5, 0, 0.5 lie on
+    // pixel centres 8, 16, 24, at u = 1/4, 1/2, 3/4, where the slope is u. A vertex's pixel is
+    // its colour, lit with the hand normal (-u, 1, 0); between vertices the colours interpolate.
+    ParabolaPlane p = parabola_plane(33, 2.0625f, 4);
+    p.scene.shading.method = ShadingMethod::Gouraud;
+    ASSERT_GT(p.lit_slope(0.25f) - p.lit_slope(0.75f), 0.05f);  // the slopes tell apart
+    const Image image = render(p.scene).color;
+    // Tolerance 1e-3: the bump's central differences (as in PhongTiltsTheNormalByTheBumpMap).
+    for (int row : {8, 16, 24}) {
+        EXPECT_NEAR(image.at(8, row).x, p.lit_slope(0.25f), 1e-3f) << row;
+        EXPECT_NEAR(image.at(16, row).x, p.lit_slope(0.5f), 1e-3f) << row;
+        EXPECT_NEAR(image.at(24, row).x, p.lit_slope(0.75f), 1e-3f) << row;
+    }
+    // Halfway between two vertices of a row: their colours' mean, not the lighting at u = 3/8.
+    EXPECT_NEAR(image.at(12, 16).x, 0.5f * (p.lit_slope(0.25f) + p.lit_slope(0.5f)), 1e-3f);
+}
+
+TEST(RasterizerTextures, FlatTiltsTheNormalAtTheCentroid) {
+    // One quad, two triangles: whichever diagonal splits it, the triangle along the u = 0 edge
+    // has its centroid at u = 1/3 and the one along u = 1 at u = 2/3, so each is lit with the
+    // slope there, not with a vertex's (0 or 1) nor the level normal.
+    ParabolaPlane p = parabola_plane(32, 2, 1);
+    p.scene.shading.method = ShadingMethod::Flat;
+    const Image image = render(p.scene).color;
+    ASSERT_GT(p.lit_slope(1.0f / 3.0f) - p.lit_slope(2.0f / 3.0f), 0.03f);
+    // Tolerance 1e-3, as above. Pixels at u ~ 0.05 and 0.95, halfway down (v = 1/2).
+    EXPECT_NEAR(image.at(1, 16).x, p.lit_slope(1.0f / 3.0f), 1e-3f);
+    EXPECT_NEAR(image.at(30, 16).x, p.lit_slope(2.0f / 3.0f), 1e-3f);
+    // OpenGL's provoking vertex: the triangle's last vertex and its normal, tilted there.
+    p.scene.shading.flat = FlatSource::ProvokingVertex;
+    const Image provoking = render(p.scene).color;
+    for (int x : {1, 30}) {
+        const float c = provoking.at(x, 16).x;
+        const bool at_vertex = std::abs(c - p.lit_slope(0)) < 1e-3f || std::abs(c - p.lit_slope(1)) < 1e-3f;
+        EXPECT_TRUE(at_vertex) << x << ": " << c;
+    }
+}
+
+TEST(RasterizerTextures, NeutralNormalMapChangesNothingInGouraudAndFlat) {
+    // A normal map of (0.5, 0.5, 1) is t = (0, 0, 1): the normal itself. A tilted sun lights the
+    // plane unevenly enough that a wrong frame would show. Tolerance 1e-6: normalising a unit
+    // normal again rounds in the last bit.
+    for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Flat}) {
+        Scene scene = checker_plane(24, 2, 2, 3);
+        scene.shading.method = method;
+        scene.lights.at(0).direction = normalize(Vec3{-1, -2, 0.5f});
+        const Image plain = render(scene).color;
+        scene.materials[0].textures.normal = std::make_shared<ConstantNode>(Color(0.5f, 0.5f, 1.0f));
+        const Image mapped = render(scene).color;
+        for (size_t i = 0; i < plain.pixels.size(); ++i) ASSERT_NEAR(mapped.pixels[i].x, plain.pixels[i].x, 1e-6f) << i;
+        // A map that does tilt (c = (0.75, 0.5, 1): t = (0.5, 0, 1), 27 degrees toward the tangent) changes it.
+        scene.materials[0].textures.normal = std::make_shared<ConstantNode>(Color(0.75f, 0.5f, 1.0f));
+        const Image tilted = render(scene).color;
+        float largest = 0;
+        for (size_t i = 0; i < plain.pixels.size(); ++i)
+            largest = std::max(largest, std::abs(tilted.pixels[i].x - plain.pixels[i].x));
+        EXPECT_GT(largest, 0.05f) << int(method);
     }
 }
 

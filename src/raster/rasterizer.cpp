@@ -91,6 +91,7 @@ struct Chunk {
     std::vector<std::array<Vec3, 3>> clipped_bary;  // source barycentrics of clipped vertices
     // The raster records again in tile order (one copy per tile a triangle touches), so
     // each tile reads its triangles as one stream: tile t's are binned[off[t]..off[t+1]).
+    // (Indices into `raster` instead measured no faster on the 1M-triangle sphere.)
     std::vector<uint32_t> tile_offsets;
     std::vector<RasterTriangle> binned;
 };
@@ -196,6 +197,42 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), workspace_(std::make
             v = it->second;
         }
     }
+    for (const Material& material : scene.materials) {
+        const Environment* own = material.reflection_environment.get();
+        if (!own || !own->has_image()) continue;
+        bool known = false;
+        for (const auto& entry : material_environment_table_) known = known || entry.first == own;
+        if (known) continue;
+        material_environments_.push_back(std::make_unique<EnvironmentMap>(*own));
+        material_environment_table_.emplace_back(own, material_environments_.back().get());
+    }
+    // Gouraud lights the vertices, so its normal and bump maps need each vertex's surface frame:
+    // the mean of its triangles' dP/du and dP/dv (equal on a flat, evenly mapped surface).
+    const bool perturbs = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                      [](const Material& m) { return m.textures.perturbs_normal(); });
+    if (perturbs && mesh.has_texcoords()) {
+        vertex_dp_du_.assign(positions_.size(), Vec3{});
+        vertex_dp_dv_.assign(positions_.size(), Vec3{});
+        std::vector<int> count(positions_.size(), 0);
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            if (!mesh.triangle_has_texcoords(t)) continue;
+            const uint32_t* tri = &indices_[3 * t];
+            Vec3 dp_du, dp_dv;
+            position_derivatives(positions_[tri[0]], positions_[tri[1]], positions_[tri[2]], texcoords_[tri[0]],
+                                 texcoords_[tri[1]], texcoords_[tri[2]], dp_du, dp_dv);
+            if (!(length(cross(dp_du, dp_dv)) > 0)) continue;
+            for (int k = 0; k < 3; ++k) {
+                vertex_dp_du_[tri[k]] += dp_du;
+                vertex_dp_dv_[tri[k]] += dp_dv;
+                ++count[tri[k]];
+            }
+        }
+        for (size_t v = 0; v < positions_.size(); ++v)
+            if (count[v] > 1) {
+                vertex_dp_du_[v] = vertex_dp_du_[v] * (1.0f / float(count[v]));
+                vertex_dp_dv_[v] = vertex_dp_dv_[v] * (1.0f / float(count[v]));
+            }
+    }
 }
 
 Rasterizer::~Rasterizer() = default;
@@ -228,7 +265,7 @@ public:
           needs_position_(method_ == ShadingMethod::Phong || scene_.fog.mode != FogMode::None),
           passes_(options.passes),
           sides_(two_sided_ ? 2 : 1),
-          lighting_(scene_, scene_.shadows.enabled ? &ws_.shadows : nullptr, r.environment_.get()),
+          lighting_(scene_, scene_.shadows.enabled ? &ws_.shadows : nullptr, r.environment_.get(), r.material_environment_table_),
           fog_(scene_.fog, scene_.camera),
           view_projection_(scene_.camera.projection_matrix(float(width_) / float(height_)) * scene_.camera.view()),
           vertex_count_(r.positions_.size()),
@@ -250,6 +287,7 @@ public:
         for (size_t m = 0; m < scene_.materials.size(); ++m) {
             textured_[m] = !scene_.materials[m].textures.empty();
             any_textured_ = any_textured_ || textured_[m];
+            any_masked_ = any_masked_ || alpha_masked(scene_.materials[m]);
         }
         ws_.clip.resize(vertex_count_);
         ws_.screen.resize(vertex_count_);
@@ -282,7 +320,8 @@ public:
         stats = {};
         ws_.arena->execute([&] {
             auto start = Clock::now();
-            if (scene_.shadows.enabled) ws_.shadows.build(scene_, r_.positions_, r_.indices_);
+            if (scene_.shadows.enabled)
+                ws_.shadows.build(scene_, r_.positions_, r_.indices_, r_.texcoords_, scene_.mesh.material_ids);
             stats.shadow_ms = ms_since(start);
 
             // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
@@ -383,11 +422,18 @@ private:
             const Material& constants = scene_.materials[vertex_material[v]];
             // Gouraud lights vertices, so a texture counts at the vertices alone: looked up at the
             // vertex's texture coordinate as a point sample, and interpolated with the colour.
+            // Normal and bump maps tilt the vertex's normal there too, in the vertex's own frame.
             Material textured;
-            if (textured_[vertex_material[v]]) textured = material_at(constants, point_sample(r_.texcoords_[v], positions[v]));
+            Vec3 n = normals[v];
+            if (textured_[vertex_material[v]]) {
+                const ShadingPoint point = point_sample(r_.texcoords_[v], positions[v]);
+                textured = material_at(constants, point);
+                if (constants.textures.perturbs_normal() && !r_.vertex_dp_du_.empty())
+                    n = vertex_mapped_normal(constants, point, v);
+            }
             const Material& material = textured_[vertex_material[v]] ? textured : constants;
             for (int side = 0; side < sides_; ++side) {
-                LightingTerms terms = lighting_.evaluate(positions[v], side == 0 ? normals[v] : -normals[v], material);
+                LightingTerms terms = lighting_.evaluate(positions[v], side == 0 ? n : -n, material);
                 ws_.vertex_color[side][v] = lighting_.finish(terms);
                 if (passes_) ws_.vertex_terms[side][v] = terms;
             }
@@ -554,20 +600,26 @@ private:
             p = (a + b + d) * (1.0f / 3.0f);
             n = normalize(cross(b - a, d - a));
         }
-        if (two_sided_ && !front) n = -n;
         if (textured_[scene_.mesh.material_ids[t]]) {
-            // One colour per triangle, so its textures are point-sampled where it is lit.
+            // One colour per triangle, so its textures are point-sampled where it is lit, and its
+            // normal and bump maps tilt the normal there (the triangle's frame at that point).
             Vec2 uv{0, 0};
-            if (scene_.mesh.triangle_has_texcoords(t)) {
+            const bool has_texcoords = scene_.mesh.triangle_has_texcoords(t);
+            const bool provoking = shading_.flat == FlatSource::ProvokingVertex;
+            if (has_texcoords) {
                 const auto& tc = r_.texcoords_;
-                uv = shading_.flat == FlatSource::ProvokingVertex ? tc[tri[2]]
-                                                                  : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
+                uv = provoking ? tc[tri[2]] : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
             }
-            LightingTerms terms = lighting_.evaluate(p, n, material_at(material, point_sample(uv, p)));
+            const ShadingPoint point = point_sample(uv, p);
+            if (material.textures.perturbs_normal() && has_texcoords)
+                n = mapped_normal(material, point, n, tri, provoking ? Vec3{0, 0, 1} : Vec3{1, 1, 1} * (1.0f / 3.0f));
+            if (two_sided_ && !front) n = -n;
+            LightingTerms terms = lighting_.evaluate(p, n, material_at(material, point));
             ws_.flat_color[t] = lighting_.finish(terms);
             if (passes_) ws_.flat_terms[t] = terms;
             return;
         }
+        if (two_sided_ && !front) n = -n;
         LightingTerms terms = lighting_.evaluate(p, n, material);
         ws_.flat_color[t] = lighting_.finish(terms);
         if (passes_) ws_.flat_terms[t] = terms;
@@ -660,7 +712,9 @@ private:
                 touched_x1 = std::max(touched_x1, x1 - rect.x0);
                 touched_y0 = std::min(touched_y0, y0 - rect.y0);
                 touched_y1 = std::max(touched_y1, y1 - rect.y0);
-                if (small_path_ && (s.tag & RasterTriangle::kSmall)) {
+                // A cut-out material's triangles take the general path, which tests alpha per sample.
+                const Material* const mask = cut_out_material(chunk, local);
+                if (small_path_ && (s.tag & RasterTriangle::kSmall) && !mask) {
                     // The block path: all samples of a block at once; blocks stay inside the
                     // tile's buffer (which is whole tiles even at the image's edge).
                     for_each_block(s.x, s.y, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize, rect.y0 + kTileSize,
@@ -694,7 +748,9 @@ private:
                         const size_t at = (size_t(py - rect.y0) * kTileSize + size_t(px - rect.x0)) * kSamples + i;
                         const float w1 = float(e1), w2 = float(e2);
                         const float z = depth_at(s, w1, w2);
-                        if (z < depth[at]) {
+                        // The alpha test discards a cut-out sample before it writes depth (its
+                        // result does not depend on the order; the depth compare is cheaper first).
+                        if (z < depth[at] && (!mask || sample_present(chunk, local, *mask, w1, w2))) {
                             depth[at] = z;
                             triangle[at] = id;
                             w1_of[at] = w1;
@@ -714,16 +770,35 @@ private:
         const int lane = p * kPartLanes;
         return size_t(lane / kRowEntries) * kRowStride + size_t(lane % kRowEntries);
     }
-    // A part's lanes from the buffer and back: whole rows, or a piece of one row.
+    // A part's lanes from the buffer and back: whole rows, or a piece of one row. A part of
+    // several rows is put together in registers, one 16-byte row at a time: assembled through
+    // memory instead (row stores, then one wide load) the wide load cannot take its bytes from
+    // the pending narrow stores and waits for them to reach the cache, for every small triangle.
     template <int kRowEntries, size_t kRowStride, class V, class T>
     static V load_part(const T* at) {
         constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
         constexpr size_t kRowBytes = sizeof(V) / kRows;
+        if constexpr (kRows > 1 && kRowBytes == 16 && sizeof(V) == 64) {
+#if defined(__AVX512F__)
+            auto row = [&](int r) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at + r * kRowStride)); };
+            __m512i v = _mm512_zextsi128_si512(row(0));
+            v = _mm512_inserti32x4(v, row(1), 1);
+            v = _mm512_inserti32x4(v, row(2), 2);
+            v = _mm512_inserti32x4(v, row(3), 3);
+            return V(v);
+#endif
+        } else if constexpr (kRows == 2 && kRowBytes == 16 && sizeof(V) == 32) {
+#if defined(__AVX2__)
+            auto row = [&](int r) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at + r * kRowStride)); };
+            return V(_mm256_inserti128_si256(_mm256_zextsi128_si256(row(0)), row(1), 1));
+#endif
+        }
         V lanes;
         for (int r = 0; r < kRows; ++r)
             __builtin_memcpy(reinterpret_cast<char*>(&lanes) + r * kRowBytes, at + r * kRowStride, kRowBytes);
         return lanes;
     }
+    // (Stores need no such care: narrow loads of a wide store are served from it.)
     template <int kRowEntries, size_t kRowStride, class V, class T>
     static void store_part(const V& lanes, T* at) {
         constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
@@ -738,6 +813,47 @@ private:
         point.lookup.uv = uv;
         point.object_position = position;
         return point;
+    }
+
+    // The material of triangle `local` of the chunk when it has a cut-out mask, else null. A
+    // scene without masks answers without touching the triangle's records (this runs for every
+    // triangle of every tile).
+    const Material* cut_out_material(const Chunk& chunk, uint32_t local) const {
+        if (!any_masked_) return nullptr;
+        const Material& material = scene_.materials[scene_.mesh.material_ids[chunk.shade[local].source & ShadeTriangle::kSourceMask]];
+        return alpha_masked(material) ? &material : nullptr;
+    }
+
+    // Whether a sample of a cut-out triangle, at edge values (w1, w2), lies on its surface
+    // (shading/surface.h, surface_present). Its texture coordinate and position are interpolated
+    // as interpolate_samples does (perspective-correct when the scene is), and the opacity is
+    // point-sampled (zero footprint: the base level of an image), so a cut-out's edge is as sharp
+    // as its texels and antialiased by the samples of a pixel.
+    bool sample_present(const Chunk& chunk, uint32_t local, const Material& material, float w1, float w2) const {
+        const ShadeTriangle& s = chunk.shade[local];
+        float b[3] = {0, w1 * s.inv_area, w2 * s.inv_area};
+        b[0] = 1.0f - b[1] - b[2];
+        if (perspective_correct_) {
+            const float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+            const float inv = 1.0f / (q0 + q1 + q2);
+            b[0] = q0 * inv, b[1] = q1 * inv, b[2] = q2 * inv;
+        }
+        Vec3 lambda{b[0], b[1], b[2]};
+        if (s.clipped >= 0) {
+            const auto& cb = chunk.clipped_bary[s.clipped];
+            lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
+        } else if (s.source & ShadeTriangle::kSwapped) {
+            lambda = {b[0], b[2], b[1]};
+        }
+        const uint32_t t = s.source & ShadeTriangle::kSourceMask;
+        const uint32_t* tri = &r_.indices_[3 * t];
+        ShadingPoint point;
+        point.object_position =
+            r_.positions_[tri[0]] * lambda.x + r_.positions_[tri[1]] * lambda.y + r_.positions_[tri[2]] * lambda.z;
+        if (scene_.mesh.triangle_has_texcoords(t))
+            point.lookup.uv =
+                r_.texcoords_[tri[0]] * lambda.x + r_.texcoords_[tri[1]] * lambda.y + r_.texcoords_[tri[2]] * lambda.z;
+        return surface_present(material, point);
     }
 
     // Phong on a textured material: the sample's texture coordinate, interpolated as every other
@@ -827,10 +943,34 @@ private:
             tangent = Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
             frame.handedness = t0.w < 0 ? -1.0f : 1.0f;
         }
-        tangent = tangent - n * dot(tangent, n);  // Gram-Schmidt against the normal
-        if (!(length(tangent) > 0)) return n;
+        return normal_in_frame(material, point, frame, tangent);
+    }
+
+    // perturbed_normal in `frame` (its normal, dP/du, dP/dv and handedness set) with the tangent
+    // made orthogonal to the normal; the normal unchanged where that leaves no tangent.
+    static Vec3 normal_in_frame(const Material& material, const ShadingPoint& point, SurfaceFrame& frame, Vec3 tangent) {
+        tangent = tangent - frame.normal * dot(tangent, frame.normal);  // Gram-Schmidt against the normal
+        if (!(length(tangent) > 0)) return frame.normal;
         frame.tangent = normalize(tangent);
         return perturbed_normal(material, point, frame);
+    }
+
+    // Gouraud: the normal and bump maps at vertex v, point-sampled at its texture coordinate, in
+    // its own frame: its normal, its tangent (or dP/du) and the mean dP/du, dP/dv of its
+    // triangles. A vertex of no triangle with texture coordinates keeps its normal.
+    Vec3 vertex_mapped_normal(const Material& material, const ShadingPoint& point, size_t v) const {
+        SurfaceFrame frame;
+        frame.normal = r_.normals_[v];
+        frame.dp_du = r_.vertex_dp_du_[v];
+        frame.dp_dv = r_.vertex_dp_dv_[v];
+        if (!(length(cross(frame.dp_du, frame.dp_dv)) > 0)) return frame.normal;
+        Vec3 tangent = frame.dp_du;
+        if (!r_.tangents_.empty()) {
+            const Vec4& t = r_.tangents_[v];
+            tangent = Vec3{t.x, t.y, t.z};
+            frame.handedness = t.w < 0 ? -1.0f : 1.0f;
+        }
+        return normal_in_frame(material, point, frame, tangent);
     }
 
     // Interpolates at every visible sample: the Gouraud or flat colour, or for Phong the point
@@ -851,6 +991,10 @@ private:
             }
         }
         buffer.visible_count = visible_count;
+        if (method_ == ShadingMethod::Gouraud && !needs_position_ && !passes_) {
+            interpolate_vertex_colors(buffer);
+            return;
+        }
         const auto& positions = r_.positions_;
         const auto& normals = r_.normals_;
         for (size_t v = 0; v < visible_count; ++v) {
@@ -915,6 +1059,55 @@ private:
                 buffer.color[at] = ws_.flat_color[t];
                 if (passes_) buffer.terms[at] = ws_.flat_terms[t];
             }
+        }
+    }
+
+    // Gouraud's colours alone (no fog, no passes): the loop above, with each triangle's record,
+    // weights and vertex colours fetched once per run of its samples (neighbouring samples
+    // mostly share a triangle) and the same arithmetic, so the same bits.
+    void interpolate_vertex_colors(TileBuffers& buffer) const {
+        const uint32_t* const visible = buffer.visible.data();
+        const uint32_t* const triangle = buffer.triangle.data();
+        const float* const w1 = buffer.w1.data();
+        const float* const w2 = buffer.w2.data();
+        Color* const color = buffer.color.data();
+        uint32_t cached = kNoTriangle;
+        const ShadeTriangle* s = nullptr;
+        const Vec3* clipped_weights = nullptr;  // the clipped piece's barycentric table, or null
+        Color c0, c1, c2;
+        for (size_t v = 0; v < buffer.visible_count; ++v) {
+            const uint32_t at = visible[v];
+            const uint32_t id = triangle[at];
+            if (id != cached) {
+                cached = id;
+                const Chunk& chunk = ws_.chunks[id >> kLocalBits];
+                s = &chunk.shade[id & ((1u << kLocalBits) - 1)];
+                clipped_weights = s->clipped >= 0 ? chunk.clipped_bary[s->clipped].data() : nullptr;
+                const uint32_t t = s->source & ShadeTriangle::kSourceMask;
+                const uint32_t* tri = &r_.indices_[3 * t];
+                const auto& vc = ws_.vertex_color[two_sided_ && !(s->source & ShadeTriangle::kFront) ? 1 : 0];
+                c0 = vc[tri[0]];
+                c1 = vc[tri[1]];
+                c2 = vc[tri[2]];
+            }
+            float b[3] = {0, w1[at] * s->inv_area, w2[at] * s->inv_area};
+            b[0] = 1.0f - b[1] - b[2];
+            if (perspective_correct_) {
+                float q0 = b[0] * s->inv_w[0], q1 = b[1] * s->inv_w[1], q2 = b[2] * s->inv_w[2];
+                float inv = 1.0f / (q0 + q1 + q2);
+                b[0] = q0 * inv;
+                b[1] = q1 * inv;
+                b[2] = q2 * inv;
+            }
+            Vec3 lambda;
+            if (clipped_weights) {
+                lambda = clipped_weights[0] * b[0] + clipped_weights[1] * b[1] + clipped_weights[2] * b[2];
+            } else if (s->source & ShadeTriangle::kSwapped) {
+                lambda = {b[0], b[2], b[1]};
+            } else {
+                lambda = {b[0], b[1], b[2]};
+            }
+            color[at] = c0 * lambda.x + c1 * lambda.y + c2 * lambda.z;
         }
     }
 
@@ -1057,6 +1250,7 @@ private:
     SampleOffset sample_offset_min_{kSubpixelScale, kSubpixelScale}, sample_offset_max_{0, 0};
     std::vector<uint8_t> textured_;  // per material: has texture nodes
     bool any_textured_ = false;
+    bool any_masked_ = false;  // some material is a cut-out (alpha_masked)
     // Per setup thread: triangles per tile while a chunk is set up, then the sort's cursors.
     static thread_local std::vector<uint32_t> tile_counts_;
 };

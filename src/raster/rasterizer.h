@@ -18,6 +18,7 @@
 
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/image.h"
@@ -78,11 +79,18 @@ private:
     std::vector<Vec3> normals_;
     std::vector<Vec2> texcoords_;  // per vertex; (0, 0) where the mesh has none
     std::vector<Vec4> tangents_;   // per vertex, or empty when the mesh has none
+    // Gouraud with normal or bump maps: per vertex the mean dP/du, dP/dv of its triangles with
+    // texture coordinates (zero where none has them); empty when no material perturbs normals.
+    std::vector<Vec3> vertex_dp_du_, vertex_dp_dv_;
     std::vector<uint32_t> vertex_material_;
     std::vector<uint32_t> indices_;
     // What reflective materials mirror and, with an [environment], the background: the scene's
     // [environment], else its constant [output] background (the path tracer's sky either way).
     std::unique_ptr<EnvironmentMap> environment_;
+    // The environments of materials that name their own (Material::reflection_environment, MTL
+    // refl), prefiltered once each, and the table the lighting model looks them up in.
+    std::vector<std::unique_ptr<EnvironmentMap>> material_environments_;
+    std::vector<std::pair<const Environment*, const EnvironmentMap*>> material_environment_table_;
 };
 
 }  // namespace senca

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "shading/surface.h"
+
 namespace senca {
 
 namespace {
@@ -51,12 +53,51 @@ MapVertex to_map(const ShadowMaps::View& v, const Vec3& local) {
     return {(x / v.half_extent + 1.0) * half_size, (1.0 - y / v.half_extent) * half_size, value};
 }
 
+// A cut-out triangle (a material with an alpha mask): whether its surface exists at a point of its
+// plane. The point's barycentrics by Cramer's rule on the edges e1, e2 (Ericson, "Real-Time
+// Collision Detection", 2005, section 3.4) give its texture coordinate; the opacity is point-sampled.
+struct CutOut {
+    const Material* material = nullptr;
+    Vec3 p0, e1, e2;
+    double d11 = 0, d12 = 0, d22 = 0, inv_denominator = 0;
+    Vec2 uv0, uv1, uv2;
+
+    CutOut(const Material& m, const Vec3& a, const Vec3& b, const Vec3& c, Vec2 ta, Vec2 tb, Vec2 tc)
+        : material(&m), p0(a), e1(b - a), e2(c - a), uv0(ta), uv1(tb), uv2(tc) {
+        d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2);
+        const double denominator = d11 * d22 - d12 * d12;
+        inv_denominator = denominator != 0.0 ? 1.0 / denominator : 0.0;
+    }
+    bool present(const Vec3& p) const {
+        const Vec3 q = p - p0;
+        const double q1 = dot(q, e1), q2 = dot(q, e2);
+        const float u = float((d22 * q1 - d12 * q2) * inv_denominator), v = float((d11 * q2 - d12 * q1) * inv_denominator);
+        ShadingPoint point;
+        point.object_position = p;
+        point.lookup.uv = uv0 * (1.0f - u - v) + uv1 * u + uv2 * v;
+        return surface_present(*material, point);
+    }
+};
+
+// The world point of map coordinates (s, t) at depth key `key` (to_map and the key inverted).
+Vec3 from_map(const ShadowMaps::View& v, double s, double t, double key) {
+    const double half_size = 0.5 * v.size;
+    double x = (s / half_size - 1.0) * v.half_extent, y = (1.0 - t / half_size) * v.half_extent, z = key;
+    if (v.perspective) {
+        z = -1.0 / key;  // the key is -1/d
+        x *= z;
+        y *= z;
+    }
+    return v.origin + v.right * float(x) + v.up * float(y) + v.forward * float(z);
+}
+
 // Depth-only scan conversion of one triangle into rows [row_begin, row_end) of the map, a span per
 // row: every texel whose centre the triangle covers keeps the nearer depth key. Edges count as
 // inside, and the spans are widened by a hair so that a texel centre exactly on an edge shared by
 // two triangles is never missed by both (drawing it twice is harmless: the nearer key stays).
+// A cut-out keeps only the texels whose point on the triangle exists (CutOut::present).
 void draw_triangle(ShadowMaps::View& view, const MapVertex& a, const MapVertex& b, const MapVertex& c, int row_begin,
-                   int row_end) {
+                   int row_end, const CutOut* cut_out = nullptr) {
     const double area = (b.s - a.s) * (c.t - a.t) - (b.t - a.t) * (c.s - a.s);
     if (!(area != 0.0) || !std::isfinite(area)) return;
     const double min_t = std::min({a.t, b.t, c.t}), max_t = std::max({a.t, b.t, c.t});
@@ -105,6 +146,13 @@ void draw_triangle(ShadowMaps::View& view, const MapVertex& a, const MapVertex& 
         const int x0 = std::max(0, int(std::ceil(lo - 0.5))), x1 = std::min(view.size - 1, int(std::floor(hi - 0.5)));
         float* row = view.depth.data() + size_t(y) * size_t(view.size);
         const double row_key = ky * cy + k0;
+        if (cut_out) {
+            for (int x = x0; x <= x1; ++x) {
+                const double key = kx * (x + 0.5) + row_key;
+                if (float(key) < row[x] && cut_out->present(from_map(view, x + 0.5, cy, key))) row[x] = float(key);
+            }
+            continue;
+        }
         for (int x = x0; x <= x1; ++x) {
             const float key = float(kx * (x + 0.5) + row_key);
             if (key < row[x]) row[x] = key;
@@ -121,10 +169,13 @@ struct ViewVertex {
 
 // Draws every triangle into rows [row_begin, row_end) of the view. A perspective view clips a
 // triangle that reaches its near plane first (Sutherland-Hodgman against one plane: a quad at most).
+// cut_out_of: per triangle, its index in cut_outs or -1 (empty when no triangle is a cut-out).
 void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, const std::vector<uint32_t>& indices,
-               int row_begin, int row_end) {
+               int row_begin, int row_end, const std::vector<int32_t>& cut_out_of, const std::vector<CutOut>& cut_outs) {
     const double band_top = row_begin - 0.5, band_bottom = row_end + 0.5;
     for (size_t i = 0; i + 2 < indices.size(); i += 3) {
+        const int32_t cut = cut_out_of.empty() ? -1 : cut_out_of[i / 3];
+        const CutOut* cut_out = cut >= 0 ? &cut_outs[size_t(cut)] : nullptr;
         const ViewVertex& a = vertices[indices[i]];
         const ViewVertex& b = vertices[indices[i + 1]];
         const ViewVertex& c = vertices[indices[i + 2]];
@@ -132,7 +183,7 @@ void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, 
         if (all_in_front) {
             if (std::max({a.map.t, b.map.t, c.map.t}) < band_top || std::min({a.map.t, b.map.t, c.map.t}) > band_bottom)
                 continue;
-            draw_triangle(view, a.map, b.map, c.map, row_begin, row_end);
+            draw_triangle(view, a.map, b.map, c.map, row_begin, row_end, cut_out);
             continue;
         }
         const Vec3 corners[3] = {a.local, b.local, c.local};
@@ -154,13 +205,14 @@ void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, 
             max_t = std::max(max_t, m[k].t);
         }
         if (max_t < band_top || min_t > band_bottom) continue;
-        for (int k = 1; k + 1 < count; ++k) draw_triangle(view, m[0], m[k], m[k + 1], row_begin, row_end);
+        for (int k = 1; k + 1 < count; ++k) draw_triangle(view, m[0], m[k], m[k + 1], row_begin, row_end, cut_out);
     }
 }
 
 }  // namespace
 
-void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices) {
+void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
+                       const std::vector<Vec2>& texcoords, const std::vector<uint32_t>& material_ids) {
     settings_ = scene.shadows;
     lights_.resize(scene.lights.size());
     Bounds bounds;
@@ -231,6 +283,22 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
     }
     if (all_views.empty()) return;
 
+    // The cut-out triangles, each with what its alpha test reads.
+    std::vector<int32_t> cut_out_of;
+    std::vector<CutOut> cut_outs;
+    const size_t triangles = indices.size() / 3;
+    if (material_ids.size() >= triangles) {
+        for (size_t t = 0; t < triangles; ++t) {
+            if (material_ids[t] >= scene.materials.size() || !alpha_masked(scene.materials[material_ids[t]])) continue;
+            if (cut_out_of.empty()) cut_out_of.assign(triangles, -1);
+            const uint32_t* v = &indices[3 * t];
+            auto uv = [&](uint32_t i) { return i < texcoords.size() ? texcoords[i] : Vec2{0, 0}; };
+            cut_out_of[t] = int32_t(cut_outs.size());
+            cut_outs.emplace_back(scene.materials[material_ids[t]], positions[v[0]], positions[v[1]], positions[v[2]],
+                                  uv(v[0]), uv(v[1]), uv(v[2]));
+        }
+    }
+
     // Every view: the vertices in its frame, then its rows in bands of kBandRows, all in parallel.
     std::vector<std::vector<ViewVertex>> vertices(all_views.size());
     tbb::parallel_for(size_t(0), all_views.size(), [&](size_t k) {
@@ -252,7 +320,8 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
         for (int row = 0; row < all_views[k]->size; row += kBandRows) bands.push_back({k, row});
     tbb::parallel_for(size_t(0), bands.size(), [&](size_t b) {
         View& v = *all_views[bands[b].view];
-        draw_band(v, vertices[bands[b].view], indices, bands[b].row, std::min(v.size, bands[b].row + kBandRows));
+        draw_band(v, vertices[bands[b].view], indices, bands[b].row, std::min(v.size, bands[b].row + kBandRows), cut_out_of,
+                  cut_outs);
     });
 }
 

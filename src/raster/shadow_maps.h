@@ -39,7 +39,12 @@ public:
     // Draws the maps of every shadow-casting light (scene.shadows, Light::casts_shadows) from
     // the world-space triangles. Runs on TBB (inside the caller's task arena); the maps do not
     // depend on the thread count. Keeps its buffers for the next build.
-    void build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices);
+    // Cut-outs: triangle t of material scene.materials[material_ids[t]] with an alpha mask casts a
+    // shadow only where its surface exists (shading/surface.h, surface_present at each texel
+    // centre's texture coordinate, point-sampled; texcoords per vertex, empty for uv (0, 0)).
+    // Without material_ids, or for unmasked materials, every triangle is solid.
+    void build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
+               const std::vector<Vec2>& texcoords = {}, const std::vector<uint32_t>& material_ids = {});
 
     bool casts_shadows(size_t light) const override { return light < lights_.size() && !lights_[light].views.empty(); }
     float visibility(size_t light, const Vec3& p, const Vec3& n) const override;

@@ -31,6 +31,20 @@ std::string lowercase_extension(const std::string& path) {
     return ext;
 }
 
+// The alpha channel of an image texture as a grey value, read through the same sampler and uv
+// map as its colour (ImageNode's own evaluate gives RGB only): glTF's base colour alpha.
+class ImageAlphaNode final : public TextureNode {
+public:
+    explicit ImageAlphaNode(std::shared_ptr<const ImageNode> image) : image_(std::move(image)) {}
+    Color evaluate(const ShadingPoint& point) const override { return Color(evaluate_scalar(point)); }
+    float evaluate_scalar(const ShadingPoint& point) const override {
+        return image_->texture().sample(image_->transform().apply(point.lookup)).w;
+    }
+
+private:
+    std::shared_ptr<const ImageNode> image_;
+};
+
 // Keeps encoded images as they are (decoded later, when a renderer binds the texture), so that
 // loading a model does not decode images nobody draws. tinygltf calls this for every image with
 // its encoded bytes, from a URI or a buffer view.
@@ -349,6 +363,10 @@ private:
                                           pbr.baseColorTexture.extensions, TextureColorSpace::Srgb, sets)) {
             m.textures.diffuse = std::make_shared<ScaleNode>(base, std::make_shared<ConstantNode>(m.diffuse));
             m.textures.ambient = m.textures.diffuse;
+            // Alpha: baseColorFactor's alpha times the texture's (section 3.9.2), used by a mask.
+            if (auto image = std::dynamic_pointer_cast<const ImageNode>(base); image && g.alphaMode != "OPAQUE")
+                m.textures.opacity = std::make_shared<ScaleNode>(std::make_shared<ImageAlphaNode>(image),
+                                                                 std::make_shared<ConstantNode>(Color(m.opacity)));
         }
         if (TextureNodePtr mr = texture(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
                                         pbr.metallicRoughnessTexture.extensions, TextureColorSpace::Linear, sets)) {
@@ -376,7 +394,17 @@ private:
         }
         material_texcoord_sets_.push_back(sets.size() == 1 ? *sets.begin() : 0);
         if (g.doubleSided) out_.double_sided = true;
-        if (g.alphaMode == "BLEND" || g.alphaMode == "MASK") warn("alpha blending and masking are not drawn (opaque instead)");
+        // Section 3.9.4: MASK draws where alpha >= alphaCutoff (default 0.5); BLEND is drawn as a
+        // cut-out at 0.5 (there is no order-independent transparency); OPAQUE ignores alpha.
+        if (g.alphaMode == "MASK") {
+            m.alpha_cutoff = std::clamp(float(g.alphaCutoff), 0.0f, 1.0f);
+        } else if (g.alphaMode == "BLEND") {
+            m.alpha_cutoff = 0.5f;
+            warn("material '" + m.name +
+                 "': alphaMode BLEND is approximated by a cut-out at alpha 0.5 (no order-independent transparency)");
+        } else {
+            m.textures.opacity = nullptr;
+        }
         for (const char* extension : {"KHR_materials_transmission", "KHR_materials_clearcoat", "KHR_materials_sheen",
                                       "KHR_materials_volume", "KHR_materials_pbrSpecularGlossiness"})
             if (g.extensions.count(extension)) warn(std::string(extension) + " is ignored");

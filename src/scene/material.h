@@ -11,6 +11,7 @@
 namespace senca {
 
 class TextureNode;  // texture/node.h
+struct Environment;  // scene/environment.h
 
 // Material parameters that vary over the surface: each node, where set, gives the parameter's
 // value at a shading point in place of the constant (a colour for the colours, the mean of its
@@ -28,6 +29,10 @@ struct MaterialTextures {
     std::shared_ptr<const TextureNode> displacement;
     // The share of the environment a surface mirrors (shading/environment_map.h); a colour.
     std::shared_ptr<const TextureNode> reflectivity;
+    // Opacity (alpha) for cut-outs, a scalar (evaluate_scalar). Read only by the presence test
+    // (shading/surface.h, surface_present) of a masked material, never by material_at, so it is
+    // not part of empty(): a material with an opacity node alone shades as an untextured one.
+    std::shared_ptr<const TextureNode> opacity;
     bool empty() const {
         return !ambient && !diffuse && !specular && !shininess && !emission && !roughness && !metallic && !normal && !bump &&
                !reflectivity;
@@ -40,8 +45,9 @@ struct MaterialTextures {
 // Blinn specular, in the path tracer Lambert with p_d or the energy-conserving Phong lobe when
 // p_s is not black. The others are BRDFs f, and the rasterizer draws pi f I cos(theta_i) per
 // light (the classic Lambert term p_d I n.l is pi times Lambert's f = p_d / pi), so a raster
-// image and a direct-lighting trace of the same scene differ by that pi alone. Mirror and Glass
-// are drawn by the rasterizer with the classic model.
+// image and a direct-lighting trace of the same scene differ by that pi alone. The rasterizer
+// draws Mirror and Glass with the classic model; a Mirror also reflects the environment with its
+// specular colour when it has no reflectivity of its own (shading/lighting.h).
 enum class ScatteringModel { Auto, Lambert, Phong, Mirror, Glass, Conductor, Plastic, OrenNayar, MetallicRoughness };
 
 enum class ReflectionMode { Mix, Add, Multiply };
@@ -88,7 +94,11 @@ struct Material {
     Color specular{0.0f, 0.0f, 0.0f};  // p_s   (GL_SPECULAR default)
     float shininess = 0.0f;            // f     (GL_SHININESS default)
     Color emission{0.0f, 0.0f, 0.0f};  // p_e   (GL_EMISSION default)
-    float opacity = 1.0f;              // MTL d; carried for later backends, the rasterizer draws opaque
+    float opacity = 1.0f;              // MTL d, glTF's base colour alpha; alpha where textures.opacity is unset
+    // Cut-out transparency (glTF 2.0 alphaMode MASK): with a cutoff in [0, 1] a surface point
+    // exists only where its alpha (textures.opacity, else opacity) >= alpha_cutoff; elsewhere light
+    // and view rays pass through it. Negative: no mask, every point is opaque (shading/surface.h).
+    float alpha_cutoff = -1.0f;
     // The path tracer's reflectance model and its parameters.
     ScatteringModel bsdf = ScatteringModel::Auto;
     float roughness = 0.5f;  // conductor, plastic, metallic-roughness: GGX alpha = roughness^2 (glTF's
@@ -107,6 +117,9 @@ struct Material {
     ReflectionMode reflection_mode = ReflectionMode::Mix;
     bool fresnel = false;  // weight the reflectivity by Schlick's Fresnel term
     float reflection_roughness = 0.0f;  // blur of the reflected environment, 0 = a sharp mirror
+    // What this material mirrors in place of the scene's [environment] (MTL refl: a sphere map or
+    // six cube faces, converted to an equirectangular map); null: the scene's.
+    std::shared_ptr<const Environment> reflection_environment;
     MaterialTextures textures;  // parameters given as texture nodes (scene files; more sources to come)
     MaterialMaps maps;       // texture maps from an MTL file; references only for now (see above)
 };

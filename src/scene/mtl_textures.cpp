@@ -1,14 +1,27 @@
 #include "scene/mtl_textures.h"
 
+#include <cctype>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
+
+#include <tiny_obj_loader.h>
 
 #include "core/error.h"
+#include "core/image_file.h"
+#include "scene/cube_map.h"
+#include "scene/environment.h"
 #include "scene/displacement.h"
+#include "scene/sphere_map.h"
 #include "texture/node.h"
 
 namespace senca {
 namespace {
+
+// MTL names no threshold for map_d: cut at half, glTF's default alphaCutoff.
+constexpr float kMtlAlphaCutoff = 0.5f;
 
 // The channel a scalar map reads (-imfchan r|g|b; m, l and z read the mean of the channels).
 TextureNodePtr scalar_channel(TextureNodePtr image, char channel) {
@@ -67,6 +80,103 @@ private:
     std::map<std::pair<std::string, TextureColorSpace>, std::shared_ptr<const MipPyramid>> pyramids_;
 };
 
+// One MTL refl statement of a material, its options as tinyobjloader reads them.
+struct ReflectionStatement {
+    tinyobj::texture_type_t type;
+    std::string path;  // resolved against the MTL file's folder
+    int line;
+};
+
+// The refl statements of material `name` (its last definition) in the MTL file `mtl`.
+// tinyobjloader keeps only a material's last refl, and a cube takes six: each statement is given
+// to tinyobjloader alone, so its options mean what they mean everywhere else.
+std::vector<ReflectionStatement> reflection_statements(const std::string& mtl, const std::string& name) {
+    std::ifstream in(mtl, std::ios::binary);
+    std::vector<ReflectionStatement> found;
+    std::string text;
+    bool inside = false;
+    for (int line = 1; std::getline(in, text); ++line) {
+        std::istringstream words(text);
+        std::string keyword, word, rest;
+        words >> keyword;
+        if (keyword == "newmtl") {
+            while (words >> word) rest += (rest.empty() ? "" : " ") + word;  // tinyobjloader's name: the rest
+            inside = rest == name;
+            if (inside) found.clear();  // a repeated name: its last definition counts
+        } else if (inside && keyword == "refl") {
+            std::istringstream one("newmtl m\n" + text + "\n");
+            std::vector<tinyobj::material_t> parsed;
+            std::map<std::string, int> names;
+            std::string warn, err;
+            tinyobj::LoadMtl(&names, &parsed, &one, &warn, &err);
+            if (parsed.empty()) continue;
+            std::string file = parsed[0].reflection_texname;
+            while (!file.empty() && std::isspace(static_cast<unsigned char>(file.back()))) file.pop_back();
+            if (file.empty()) continue;
+            const std::filesystem::path relative(file);
+            const std::filesystem::path resolved =
+                relative.is_absolute() ? relative : std::filesystem::path(mtl).parent_path() / relative;
+            found.push_back({parsed[0].reflection_texopt.type, resolved.lexically_normal().string(), line});
+        }
+    }
+    return found;
+}
+
+// The six MTL cube faces in OpenGL's face order (px, nx, py, ny, pz, nz): right, left, top,
+// bottom, front, back, the order sky-box image sets are uploaded to GL_TEXTURE_CUBE_MAP_POSITIVE_X + i.
+constexpr tinyobj::texture_type_t kCubeFaceTypes[6] = {tinyobj::TEXTURE_TYPE_CUBE_RIGHT, tinyobj::TEXTURE_TYPE_CUBE_LEFT,
+                                                       tinyobj::TEXTURE_TYPE_CUBE_TOP,   tinyobj::TEXTURE_TYPE_CUBE_BOTTOM,
+                                                       tinyobj::TEXTURE_TYPE_CUBE_FRONT, tinyobj::TEXTURE_TYPE_CUBE_BACK};
+constexpr const char* kCubeFaceNames[6] = {"cube_right", "cube_left", "cube_top", "cube_bottom", "cube_front", "cube_back"};
+
+// The environment refl names for material m (ref: its last refl statement): a sphere map
+// (scene/sphere_map.h) or six cube faces (scene/cube_map.h), converted to an equirectangular map.
+// A file that cannot be read, a missing face or faces that do not fit are warnings at the MTL
+// line, and the material is drawn without the reflection map (null).
+std::shared_ptr<const Environment> reflection_environment(const Material& m, const TextureReference& ref,
+                                                          std::vector<std::string>& warnings) {
+    auto warn = [&](int line, const std::string& what) {
+        warnings.push_back(ref.source + ":" + std::to_string(line) + ": refl of material '" + m.name + "': " + what +
+                           "; the material is drawn without it");
+        return nullptr;
+    };
+    auto environment = std::make_shared<Environment>();
+    if (ref.sphere) {
+        try {
+            environment->image = equirect_from_sphere_map(read_image(ref.path, OutputEncoding::Srgb));
+        } catch (const InputError& e) {
+            return warn(ref.line, "cannot read sphere map '" + ref.path + "' (" + e.message() + ")");
+        }
+        environment->image_path = ref.path;
+        return environment;
+    }
+    CubeFaces faces;
+    std::optional<int> face_line[6];
+    for (const ReflectionStatement& statement : reflection_statements(ref.source, m.name))
+        for (int i = 0; i < 6; ++i) {
+            if (statement.type != kCubeFaceTypes[i]) continue;
+            try {
+                faces[size_t(i)] = read_image(statement.path, OutputEncoding::Srgb);
+            } catch (const InputError& e) {
+                return warn(statement.line, std::string("cannot read ") + kCubeFaceNames[i] + " '" + statement.path +
+                                                "' (" + e.message() + ")");
+            }
+            face_line[i] = statement.line;
+        }
+    std::string missing;
+    int named = 0;
+    for (int i = 0; i < 6; ++i) {
+        if (face_line[i]) ++named;
+        else missing += std::string(missing.empty() ? "" : ", ") + kCubeFaceNames[i];
+    }
+    if (named == 0) return warn(ref.line, "needs -type sphere or -type cube_top|cube_bottom|cube_front|cube_back|cube_left|cube_right");
+    if (!missing.empty()) return warn(ref.line, "a cube map needs six faces; missing " + missing);
+    if (const std::string problem = cube_faces_problem(faces); !problem.empty()) return warn(ref.line, problem);
+    environment->image = equirect_from_cube(faces);
+    environment->image_path = ref.path;
+    return environment;
+}
+
 }  // namespace
 
 void bind_mtl_maps(Material& m, std::vector<std::string>& warnings) {
@@ -97,8 +207,23 @@ void bind_mtl_maps(Material& m, std::vector<std::string>& warnings) {
             m.tessellation_edge_pixels = kMtlDisplacementEdgePixels;
         }
     }
-    binder.unsupported(maps.opacity, "map_d (opacity)");
-    binder.unsupported(maps.reflection, "refl (reflection)");
+    if (maps.opacity) {
+        // map_d: a scalar map (linear data, -imfchan's channel, the mean by default) times d, drawn
+        // as a cut-out at 0.5 (shading/surface.h); a constant d without a map stays opaque.
+        t.opacity = binder.times(scalar_channel(binder.image(*maps.opacity, data), maps.opacity->channel), Color(m.opacity));
+        if (t.opacity) m.alpha_cutoff = kMtlAlphaCutoff;
+    }
+    if (maps.reflection) {
+        // refl: the material mirrors its own environment in place of the scene's. The MTL spec
+        // weights a reflection by Ks (illum 3); a refl without illum 3 asks for a reflection as
+        // well, so it gets illum 3's weighting: reflectivity Ks, added to the local colour.
+        m.reflection_environment = reflection_environment(m, *maps.reflection, warnings);
+        const bool reflects = m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0;
+        if (m.reflection_environment && !reflects && !t.reflectivity) {
+            m.reflectivity = m.specular;
+            m.reflection_mode = ReflectionMode::Add;
+        }
+    }
 }
 
 }  // namespace senca

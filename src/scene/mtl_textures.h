@@ -16,7 +16,13 @@ namespace senca {
 // becomes the bump map (its channel, linear; bump_scale = -bm), norm the normal map (linear),
 // disp the displacement (its channel, linear; displacement_scale = -bm, subdivided to
 // kMtlDisplacementEdgePixels on screen: scene/displacement.h).
-// map_d and refl are not drawn yet (a warning names the file). Images are read once per
+// map_d becomes the opacity (its channel, linear, times d) of a cut-out mask at alpha 0.5
+// (Material::alpha_cutoff; a constant d below 1 without a map stays opaque).
+// refl (-type sphere: scene/sphere_map.h; six -type cube_right|left|top|bottom|front|back
+// statements: scene/cube_map.h, OpenGL's px nx py ny pz nz) becomes the environment the material
+// mirrors (Material::reflection_environment), with reflectivity Ks and reflection_mode Add where
+// no illum 3 set one (the MTL spec's Ks times the reflection); an unreadable or incomplete map is
+// a warning at its MTL line and the material is drawn without it. Images are read once per
 // path and colour space; one that cannot be decoded is left out with a warning at its MTL line,
 // as a missing one is.
 void bind_mtl_maps(Material& material, std::vector<std::string>& warnings);

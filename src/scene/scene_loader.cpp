@@ -52,7 +52,7 @@ constexpr std::string_view kShadowKeys[] = {"enabled", "resolution", "filter", "
 // The shadow maps of all lights together may take at most this much memory.
 constexpr int64_t kMaxShadowMapBytes = int64_t(1) << 30;
 constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
-                                              "emission", "opacity", "bsdf", "roughness", "ior", "metallic",
+                                              "emission", "opacity", "alpha_cutoff", "bsdf", "roughness", "ior", "metallic",
                                               "normal",   "normal_scale", "bump", "bump_scale",
                                               // displacement mapping (scene/displacement.h)
                                               "displacement", "displacement_scale", "tessellation_level",
@@ -629,7 +629,13 @@ private:
         if (!(t.specular = textured("specular"))) m.specular = s.colour("specular", m.specular);
         if (!(t.shininess = textured("shininess"))) m.shininess = s.number("shininess", m.shininess, kNonNegative);
         if (!(t.emission = textured("emission"))) m.emission = s.colour("emission", m.emission);
-        m.opacity = s.number("opacity", m.opacity, Range{0, 1});
+        // Opacity: a number or a scalar texture node; alpha_cutoff turns the cut-out mask on (a
+        // point exists where opacity >= alpha_cutoff, shading/surface.h). A node without a cutoff
+        // would change nothing: the surface is opaque.
+        if (!(t.opacity = textured("opacity"))) m.opacity = s.number("opacity", m.opacity, Range{0, 1});
+        m.alpha_cutoff = s.number("alpha_cutoff", m.alpha_cutoff, Range{0, 1});
+        if (t.opacity && !s.has("alpha_cutoff"))
+            s.fail("opacity", "'opacity' as a texture node needs an 'alpha_cutoff' (the mask's threshold in [0, 1])");
         static constexpr std::string_view models[] = {"auto",    "lambert",    "phong",
                                                       "mirror",  "glass",      "conductor",
                                                       "plastic", "oren-nayar", "metallic-roughness"};

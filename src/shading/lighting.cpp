@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace senca {
 
@@ -94,11 +95,13 @@ float spot_factor(const Light& light, float cos_cutoff, const Vec3& l) {
     return factor;
 }
 
-LightingModel::LightingModel(const Scene& scene, const LightVisibility* visibility, const EnvironmentMap* environment)
-    : LightingModel(scene.lights, scene.shading, scene.camera, visibility, environment) {}
+LightingModel::LightingModel(const Scene& scene, const LightVisibility* visibility, const EnvironmentMap* environment,
+                             MaterialEnvironments material_environments)
+    : LightingModel(scene.lights, scene.shading, scene.camera, visibility, environment, std::move(material_environments)) {}
 
 LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSettings& settings, const Camera& camera,
-                             const LightVisibility* visibility, const EnvironmentMap* environment)
+                             const LightVisibility* visibility, const EnvironmentMap* environment,
+                             MaterialEnvironments material_environments)
     : visibility_(visibility),
       global_ambient_(settings.global_ambient),
       specular_(settings.specular),
@@ -107,6 +110,7 @@ LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSett
       eye_(camera.position),
       toward_viewer_(-camera.forward()),
       environment_(environment),
+      material_environments_(std::move(material_environments)),
       orthographic_(camera.projection == Projection::Orthographic) {
     for (const Light& light : lights) {
         bool is_spot = light.type == LightType::Spot && light.cutoff_degrees < 180.0f;
@@ -241,17 +245,25 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
     return t;
 }
 
+const EnvironmentMap* LightingModel::environment_of(const Material& m) const {
+    if (m.reflection_environment)
+        for (const auto& [own, map] : material_environments_)
+            if (own == m.reflection_environment.get()) return map;
+    return environment_;
+}
+
 template <class F>
 void LightingModel::reflect_environment(LightingTermsOf<F>& t, const Vec3Of<F>& p, const Vec3Of<F>& n,
                                         const Material& m) const {
     const Color rho = reflectivity_of(m);
-    if (!environment_ || !(rho.x > 0 || rho.y > 0 || rho.z > 0)) return;
+    const EnvironmentMap* environment = environment_of(m);
+    if (!environment || !(rho.x > 0 || rho.y > 0 || rho.z > 0)) return;
     const F zero = splat(0.0f, p.x), one = splat(1.0f, p.x);
     // The true direction to the eye, and the mirror direction r = 2 (n.v) n - v of the ray.
     const Vec3Of<F> v = orthographic_ ? splat3(toward_viewer_, zero) : normalize(splat3(eye_, zero) - p);
     const F n_dot_v = dot(n, v);
     const Vec3Of<F> r = n * (2.0f * n_dot_v) - v;
-    const Vec3Of<F> e = environment_along(*environment_, r, m.reflection_roughness);
+    const Vec3Of<F> e = environment_along(*environment, r, m.reflection_roughness);
     // The weight w per channel: rho, or Schlick's F with F0 = rho; none where the normal is zero.
     const F has_normal = select(dot(n, n) > 0.0f, one, zero);
     Vec3Of<F> w;

@@ -42,6 +42,7 @@
 // Flat, Gouraud and Phong shading differ only in where the rasterizer calls evaluate().
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "core/color.h"
@@ -51,6 +52,10 @@
 namespace senca {
 
 class EnvironmentMap;  // shading/environment_map.h
+
+// The maps of materials that mirror their own environment (Material::reflection_environment):
+// each such Environment with the EnvironmentMap made of it, used in place of the scene's.
+using MaterialEnvironments = std::vector<std::pair<const Environment*, const EnvironmentMap*>>;
 
 // The four parts of the notes' "ambientna + difuzna + zrcalna" slide, plus emission, and the
 // reflected environment. Where a material reflects, the four are the local parts as the pixel
@@ -93,11 +98,14 @@ public:
 class LightingModel {
 public:
     // Lights and settings from the scene; the viewer from its camera. A visibility and an
-    // environment (what reflective materials mirror), if given, must outlive the model.
+    // environment (what reflective materials mirror), if given, must outlive the model, as must
+    // the maps of materials with their own environment (a material whose environment is not in
+    // the table mirrors the scene's).
     explicit LightingModel(const Scene& scene, const LightVisibility* visibility = nullptr,
-                           const EnvironmentMap* environment = nullptr);
+                           const EnvironmentMap* environment = nullptr, MaterialEnvironments material_environments = {});
     LightingModel(const std::vector<Light>& lights, const ShadingSettings& settings, const Camera& camera,
-                  const LightVisibility* visibility = nullptr, const EnvironmentMap* environment = nullptr);
+                  const LightVisibility* visibility = nullptr, const EnvironmentMap* environment = nullptr,
+                  MaterialEnvironments material_environments = {});
 
     // The terms at world-space point p with unit normal n (the zero vector lights nothing but
     // ambient and emission). The normal is used as given: two-sided lighting flips it first.
@@ -135,6 +143,9 @@ private:
     Vec3 eye_;            // the viewer, for a local viewer
     Vec3 toward_viewer_;  // v for a viewer at infinity: eye space +z, in world space
     const EnvironmentMap* environment_;
+    MaterialEnvironments material_environments_;
+    // The map material m mirrors: its own environment's, else the scene's.
+    const EnvironmentMap* environment_of(const Material& m) const;
     bool orthographic_;  // the camera's: the reflected view vector is toward_viewer_ everywhere
 };
 

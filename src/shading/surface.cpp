@@ -25,6 +25,14 @@ Material material_at(const Material& material, const ShadingPoint& point) {
     return m;
 }
 
+float alpha_at(const Material& material, const ShadingPoint& point) {
+    return material.textures.opacity ? material.textures.opacity->evaluate_scalar(point) : material.opacity;
+}
+
+bool surface_present(const Material& material, const ShadingPoint& point) {
+    return !alpha_masked(material) || alpha_at(material, point) >= material.alpha_cutoff;
+}
+
 void position_derivatives(const Vec3& p0, const Vec3& p1, const Vec3& p2, Vec2 uv0, Vec2 uv1, Vec2 uv2, Vec3& dp_du,
                           Vec3& dp_dv) {
     // [e1 e2] = [dP/du dP/dv] [du1 du2; dv1 dv2], solved by the inverse of the 2x2 uv matrix.

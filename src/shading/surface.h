@@ -8,12 +8,22 @@
 namespace senca {
 
 // The material's constants with every textured parameter (Material::textures) replaced by its
-// node's value at the point: colours as evaluated, shininess, roughness and metallic as the mean
-// of the node's channels, clamped to their ranges (roughness and metallic [0, 1], shininess >= 0).
+// node's value at the point: colours as evaluated (reflectivity clamped to [0, 1], a share),
+// shininess, roughness and metallic as the mean of the node's channels, clamped to their ranges
+// (roughness and metallic [0, 1], shininess >= 0).
 Material material_at(const Material& material, const ShadingPoint& point);
 // The same into `parameters`, a copy of `material` made once: only its textured parameters are
 // written, so a run of samples of one material copies it once rather than per sample.
 void material_at(const Material& material, const ShadingPoint& point, Material& parameters);
+
+// Cut-out transparency (glTF 2.0 section 3.9.4, alphaMode MASK): a material with a cutoff has a
+// mask, and its alpha at a point is its opacity node's scalar there (else the constant opacity).
+inline bool alpha_masked(const Material& material) { return material.alpha_cutoff >= 0.0f; }
+float alpha_at(const Material& material, const ShadingPoint& point);
+// Whether the surface of `material` exists at the point: always without a mask, else where
+// alpha >= alpha_cutoff. Every backend asks this (the rasterizer's samples, its shadow maps, the
+// path tracer's rays), so a cut-out is the same hole everywhere.
+bool surface_present(const Material& material, const ShadingPoint& point);
 
 // The surface around a shading point, in world space: the unit shading normal, the unit tangent
 // (along increasing u, orthogonal to the normal) with its handedness w (bitangent

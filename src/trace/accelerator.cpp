@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "shading/surface.h"
 
 namespace senca::trace {
 namespace {
@@ -34,25 +35,96 @@ unsigned thread_slot(unsigned slots) {
 
 }  // namespace
 
+// What the cut-out geometry's filters read: per primitive its corners' positions and texture
+// coordinates and its material (a copy of the scene's, so the filters outlive no caller's data).
+struct Accelerator::CutOuts {
+    struct Triangle {
+        Vec3 p[3];
+        Vec2 uv[3];
+        uint32_t material;
+    };
+    std::vector<Triangle> triangles;
+    std::vector<Material> materials;
+
+    // Whether the surface exists at Embree's barycentrics (u, v) of primitive `primitive`: the
+    // opacity point-sampled at the interpolated texture coordinate (shading/surface.h).
+    bool present(unsigned primitive, float u, float v) const {
+        const Triangle& t = triangles[primitive];
+        const float w = 1.0f - u - v;
+        ShadingPoint point;
+        point.object_position = t.p[0] * w + t.p[1] * u + t.p[2] * v;
+        point.lookup.uv = t.uv[0] * w + t.uv[1] * u + t.uv[2] * v;
+        return surface_present(materials[t.material], point);
+    }
+
+    // Embree's filter (intersection and occlusion alike): a hit on a hole is no hit, and the
+    // traversal goes on past it.
+    static void filter(const RTCFilterFunctionNArguments* args) {
+        const auto* self = static_cast<const CutOuts*>(args->geometryUserPtr);
+        for (unsigned i = 0; i < args->N; ++i) {
+            if (args->valid[i] != -1) continue;
+            if (!self->present(RTCHitN_primID(args->hit, args->N, i), RTCHitN_u(args->hit, args->N, i),
+                               RTCHitN_v(args->hit, args->N, i)))
+                args->valid[i] = 0;
+        }
+    }
+};
+
+uint32_t Accelerator::mesh_triangle(unsigned geometry, unsigned primitive) const {
+    if (!cut_outs_) return primitive;
+    return geometry == cut_out_geometry_ ? cut_out_triangles_[primitive] : solid_triangles_[primitive];
+}
+
 void Accelerator::check(const char* what) const {
     RTCError e = rtcGetDeviceError(device_);
     if (e != RTC_ERROR_NONE) throw RenderError(std::string("Embree: ") + what + ": " + error_name(e));
 }
 
-Accelerator::Accelerator(const Mesh& mesh) : counters_(std::make_unique<CounterSlot[]>(kCounterSlots)) {
+Accelerator::Accelerator(const Mesh& mesh, const std::vector<Material>& materials)
+    : counters_(std::make_unique<CounterSlot[]>(kCounterSlots)) {
+    // Which triangles are cut-outs: only then do the triangles split into two geometries.
+    const size_t triangles = mesh.triangle_count();
+    std::vector<uint8_t> cut_out(triangles, 0);
+    bool any_cut_out = false;
+    for (size_t t = 0; t < triangles && t < mesh.material_ids.size(); ++t) {
+        const uint32_t m = mesh.material_ids[t];
+        cut_out[t] = m < materials.size() && alpha_masked(materials[m]);
+        any_cut_out = any_cut_out || cut_out[t];
+    }
+    if (any_cut_out) {
+        cut_outs_ = std::make_unique<CutOuts>();
+        cut_outs_->materials = materials;
+        for (size_t t = 0; t < triangles; ++t) {
+            if (!cut_out[t]) {
+                solid_triangles_.push_back(uint32_t(t));
+                continue;
+            }
+            cut_out_triangles_.push_back(uint32_t(t));
+            CutOuts::Triangle c;
+            for (int k = 0; k < 3; ++k) {
+                const uint32_t v = mesh.indices[3 * t + size_t(k)];
+                c.p[k] = mesh.positions[v];
+                c.uv[k] = mesh.triangle_has_texcoords(t) ? mesh.texcoords[v] : Vec2{0, 0};
+            }
+            c.material = mesh.material_ids[t];
+            cut_outs_->triangles.push_back(c);
+        }
+    }
     device_ = rtcNewDevice(nullptr);
     if (!device_) throw RenderError(std::string("Embree: cannot create a device: ") + error_name(rtcGetDeviceError(nullptr)));
     try {
         scene_ = rtcNewScene(device_);
         check("creating the scene");
-        const size_t triangles = mesh.triangle_count();
-        if (triangles > 0) {
+        // One triangle geometry over the listed mesh triangles (all of them when `list` is null).
+        auto attach = [&](const std::vector<uint32_t>* list, bool filtered) {
+            const size_t count = list ? list->size() : triangles;
+            if (count == 0) return ~0u;
             RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
             check("creating the triangle geometry");
             auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
                 geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertex_count()));
             auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-                geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangles));
+                geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), count));
             if (!vertices || !indices) {
                 rtcReleaseGeometry(geometry);
                 check("allocating the geometry buffers");
@@ -63,11 +135,28 @@ Accelerator::Accelerator(const Mesh& mesh) : counters_(std::make_unique<CounterS
                 vertices[3 * i + 1] = mesh.positions[i].y;
                 vertices[3 * i + 2] = mesh.positions[i].z;
             }
-            std::memcpy(indices, mesh.indices.data(), triangles * 3 * sizeof(uint32_t));
+            if (!list) {
+                std::memcpy(indices, mesh.indices.data(), triangles * 3 * sizeof(uint32_t));
+            } else {
+                for (size_t i = 0; i < count; ++i)
+                    std::memcpy(indices + 3 * i, mesh.indices.data() + 3 * size_t((*list)[i]), 3 * sizeof(uint32_t));
+            }
+            if (filtered) {
+                rtcSetGeometryUserData(geometry, cut_outs_.get());
+                rtcSetGeometryIntersectFilterFunction(geometry, &CutOuts::filter);
+                rtcSetGeometryOccludedFilterFunction(geometry, &CutOuts::filter);
+            }
             rtcCommitGeometry(geometry);
-            rtcAttachGeometry(scene_, geometry);
+            const unsigned id = rtcAttachGeometry(scene_, geometry);
             rtcReleaseGeometry(geometry);
             check("committing the triangle geometry");
+            return id;
+        };
+        if (!cut_outs_) {
+            attach(nullptr, false);
+        } else {
+            attach(&solid_triangles_, false);
+            cut_out_geometry_ = attach(&cut_out_triangles_, true);
         }
         rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
         // Watertight ray/triangle tests: a ray through a shared edge hits one of its triangles
@@ -94,7 +183,7 @@ std::optional<Hit> Accelerator::intersect(const Vec3& o, const Vec3& d, float t_
     rtcIntersect1(scene_, &context, &rh);
     counters_[thread_slot(kCounterSlots)].intersect.fetch_add(1, std::memory_order_relaxed);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    return Hit{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+    return Hit{rh.ray.tfar, mesh_triangle(rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v};
 }
 
 bool Accelerator::occluded(const Vec3& o, const Vec3& d, float t_min, float t_max) const {

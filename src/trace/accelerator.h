@@ -1,13 +1,18 @@
 // The path tracer's ray queries: an Embree 3 device and scene built from Scene::mesh
-// (one triangle geometry, triangle t = mesh triangle t).
+// (one triangle geometry, triangle t = mesh triangle t). Triangles of materials with an alpha
+// mask (cut-outs, shading/surface.h) go into a second geometry whose intersection and occlusion
+// filters reject hits where the surface does not exist, so nearest-hit and shadow rays pass
+// through the holes; the other triangles' geometry has no filter and costs nothing more.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/math.h"
+#include "scene/material.h"
 #include "scene/mesh.h"
 
 struct RTCDeviceTy;
@@ -34,7 +39,9 @@ class Accelerator {
 public:
     // Builds the BVH over the mesh (which must outlive the Accelerator only for the
     // callers' sake: Embree copies the vertices and indices). RenderError on Embree errors.
-    explicit Accelerator(const Mesh& mesh);
+    // materials: the scene's, indexed by mesh.material_ids; empty, or none masked, means every
+    // triangle is solid.
+    explicit Accelerator(const Mesh& mesh, const std::vector<Material>& materials = {});
     ~Accelerator();
     Accelerator(const Accelerator&) = delete;
     Accelerator& operator=(const Accelerator&) = delete;
@@ -53,8 +60,15 @@ public:
 
 private:
     void check(const char* what) const;
+    uint32_t mesh_triangle(unsigned geometry, unsigned primitive) const;
     RTCDeviceTy* device_ = nullptr;
     RTCSceneTy* scene_ = nullptr;
+    // With cut-outs: the mesh triangle of each primitive of the solid and of the cut-out geometry
+    // (empty without cut-outs: primitive = triangle), and what the filters read.
+    unsigned cut_out_geometry_ = ~0u;
+    std::vector<uint32_t> solid_triangles_, cut_out_triangles_;
+    struct CutOuts;
+    std::unique_ptr<CutOuts> cut_outs_;
     // Per-thread counters: each thread adds to its own cache line (a slot chosen by a
     // thread-local index), so counting costs an uncontended relaxed add per query, not a
     // shared atomic every thread writes. More threads than slots share slots, still exactly.

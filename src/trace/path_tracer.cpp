@@ -98,7 +98,7 @@ Bsdf bsdf_for(const Material& m) {
 PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
     : scene_(scene),
       settings_(settings),
-      accelerator_(std::make_unique<Accelerator>(scene.mesh)),
+      accelerator_(std::make_unique<Accelerator>(scene.mesh, scene.materials)),
       environment_(scene),
       sample_environment_(settings.sample_environment && !environment_.is_black()) {
     for (const Material& m : scene.materials) bsdfs_.push_back(bsdf_for(m));
