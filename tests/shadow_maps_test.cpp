@@ -135,7 +135,9 @@ TEST(ShadowMaps, PercentageCloserFilterWidthFollowsTheSetting) {
             const float v = maps.visibility(0, {x, 0, 0}, {0, 1, 0});
             EXPECT_GE(v, previous - 1e-6f) << "x " << x;
             previous = v;
-            if (filter == 0) EXPECT_TRUE(v == 0.0f || v == 1.0f) << "filter 0 compares one texel";
+            if (filter == 0) {
+                EXPECT_TRUE(v == 0.0f || v == 1.0f) << "filter 0 compares one texel";
+            }
             if (v > 0.0f && v < 1.0f) {
                 first_partial = std::min(first_partial, x);
                 last_partial = std::max(last_partial, x);
