@@ -669,6 +669,10 @@ private:
     template <int kSamples>
     void render_tile_of(int tile, const TileRect& rect, TileBuffers& buffer) const {
         raster_tile<kSamples>(tile, rect, buffer);
+        if (kSamples == 1 && method_ == ShadingMethod::Gouraud && !needs_position_ && !passes_ && !scene_.environment) {
+            shade_gouraud_tile(rect, buffer);
+            return;
+        }
         interpolate_samples<kSamples>(rect, buffer);
         if (method_ == ShadingMethod::Phong) light_samples(buffer);
         resolve_tile<kSamples>(rect, buffer);
@@ -1065,49 +1069,79 @@ private:
     // Gouraud's colours alone (no fog, no passes): the loop above, with each triangle's record,
     // weights and vertex colours fetched once per run of its samples (neighbouring samples
     // mostly share a triangle) and the same arithmetic, so the same bits.
+    struct GouraudTriangle {
+        const ShadeTriangle* shade;
+        const Vec3* clipped;  // the clipped piece's barycentric table, or null
+        Color c0, c1, c2;     // the vertex colours of the mesh triangle, on the side drawn
+    };
+    GouraudTriangle gouraud_triangle(uint32_t id) const {
+        const Chunk& chunk = ws_.chunks[id >> kLocalBits];
+        const ShadeTriangle& s = chunk.shade[id & ((1u << kLocalBits) - 1)];
+        const uint32_t* tri = &r_.indices_[3 * (s.source & ShadeTriangle::kSourceMask)];
+        const auto& vc = ws_.vertex_color[two_sided_ && !(s.source & ShadeTriangle::kFront) ? 1 : 0];
+        return {&s, s.clipped >= 0 ? chunk.clipped_bary[s.clipped].data() : nullptr, vc[tri[0]], vc[tri[1]], vc[tri[2]]};
+    }
+    Color gouraud_color(const GouraudTriangle& g, float w1, float w2) const {
+        const ShadeTriangle& s = *g.shade;
+        float b[3] = {0, w1 * s.inv_area, w2 * s.inv_area};
+        b[0] = 1.0f - b[1] - b[2];
+        if (perspective_correct_) {
+            float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+            float inv = 1.0f / (q0 + q1 + q2);
+            b[0] = q0 * inv;
+            b[1] = q1 * inv;
+            b[2] = q2 * inv;
+        }
+        Vec3 lambda;
+        if (g.clipped) {
+            lambda = g.clipped[0] * b[0] + g.clipped[1] * b[1] + g.clipped[2] * b[2];
+        } else if (s.source & ShadeTriangle::kSwapped) {
+            lambda = {b[0], b[2], b[1]};
+        } else {
+            lambda = {b[0], b[1], b[2]};
+        }
+        return g.c0 * lambda.x + g.c1 * lambda.y + g.c2 * lambda.z;
+    }
     void interpolate_vertex_colors(TileBuffers& buffer) const {
         const uint32_t* const visible = buffer.visible.data();
         const uint32_t* const triangle = buffer.triangle.data();
-        const float* const w1 = buffer.w1.data();
-        const float* const w2 = buffer.w2.data();
-        Color* const color = buffer.color.data();
         uint32_t cached = kNoTriangle;
-        const ShadeTriangle* s = nullptr;
-        const Vec3* clipped_weights = nullptr;  // the clipped piece's barycentric table, or null
-        Color c0, c1, c2;
+        GouraudTriangle g{};
         for (size_t v = 0; v < buffer.visible_count; ++v) {
             const uint32_t at = visible[v];
             const uint32_t id = triangle[at];
-            if (id != cached) {
-                cached = id;
-                const Chunk& chunk = ws_.chunks[id >> kLocalBits];
-                s = &chunk.shade[id & ((1u << kLocalBits) - 1)];
-                clipped_weights = s->clipped >= 0 ? chunk.clipped_bary[s->clipped].data() : nullptr;
-                const uint32_t t = s->source & ShadeTriangle::kSourceMask;
-                const uint32_t* tri = &r_.indices_[3 * t];
-                const auto& vc = ws_.vertex_color[two_sided_ && !(s->source & ShadeTriangle::kFront) ? 1 : 0];
-                c0 = vc[tri[0]];
-                c1 = vc[tri[1]];
-                c2 = vc[tri[2]];
+            if (id != cached) g = gouraud_triangle(cached = id);
+            buffer.color[at] = gouraud_color(g, buffer.w1[at], buffer.w2[at]);
+        }
+    }
+
+    // The commonest Gouraud frame (one sample per pixel, no fog, no passes, no sky) in one pass
+    // over the tile: each pixel's colour, or the background, straight into the image, the same
+    // values interpolate_samples and resolve_tile would write.
+    void shade_gouraud_tile(const TileRect& rect, const TileBuffers& buffer) const {
+        const Color background = scene_.output.background;
+        const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
+        const uint32_t* const triangle = buffer.triangle.data();
+        uint32_t cached = kNoTriangle;
+        GouraudTriangle g{};
+        for (int ly = 0; ly < tile_h; ++ly) {
+            Color* const out = &output_.color.at(rect.x0, rect.y0 + ly);
+            if (ly < buffer.touched_y0 || ly > buffer.touched_y1) {
+                std::fill_n(out, tile_w, background);
+                continue;
             }
-            float b[3] = {0, w1[at] * s->inv_area, w2[at] * s->inv_area};
-            b[0] = 1.0f - b[1] - b[2];
-            if (perspective_correct_) {
-                float q0 = b[0] * s->inv_w[0], q1 = b[1] * s->inv_w[1], q2 = b[2] * s->inv_w[2];
-                float inv = 1.0f / (q0 + q1 + q2);
-                b[0] = q0 * inv;
-                b[1] = q1 * inv;
-                b[2] = q2 * inv;
+            std::fill_n(out, buffer.touched_x0, background);
+            std::fill_n(out + buffer.touched_x1 + 1, tile_w - buffer.touched_x1 - 1, background);
+            for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+                const uint32_t at = uint32_t(ly) * kTileSize + uint32_t(lx);
+                const uint32_t id = triangle[at];
+                if (id == kNoTriangle) {
+                    out[lx] = background;
+                    continue;
+                }
+                if (id != cached) g = gouraud_triangle(cached = id);
+                out[lx] = gouraud_color(g, buffer.w1[at], buffer.w2[at]);
             }
-            Vec3 lambda;
-            if (clipped_weights) {
-                lambda = clipped_weights[0] * b[0] + clipped_weights[1] * b[1] + clipped_weights[2] * b[2];
-            } else if (s->source & ShadeTriangle::kSwapped) {
-                lambda = {b[0], b[2], b[1]};
-            } else {
-                lambda = {b[0], b[1], b[2]};
-            }
-            color[at] = c0 * lambda.x + c1 * lambda.y + c2 * lambda.z;
         }
     }
 
