@@ -828,6 +828,32 @@ private:
         return alpha_masked(material) ? &material : nullptr;
     }
 
+    // The weights of the mesh triangle's own vertices at a sample with edge values (w1, w2): the
+    // screen-space barycentrics (also written to screen_b when given), perspective-correct when
+    // the scene asks (attributes are linear in clip space, not on screen: interpolate b/w and
+    // renormalise; screen interpolation is the notes' linear I_a, I_b, I_p), then mapped through
+    // a clipped piece's barycentric table (null when unclipped) or the swap of vertices 1 and 2.
+    Vec3 vertex_weights(const ShadeTriangle& s, const Vec3* clipped, float w1, float w2,
+                        float* screen_b = nullptr) const {
+        float b[3] = {0, w1 * s.inv_area, w2 * s.inv_area};
+        b[0] = 1.0f - b[1] - b[2];
+        if (screen_b) std::copy(b, b + 3, screen_b);
+        if (perspective_correct_) {
+            const float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
+            const float inv = 1.0f / (q0 + q1 + q2);
+            b[0] = q0 * inv;
+            b[1] = q1 * inv;
+            b[2] = q2 * inv;
+        }
+        if (clipped) return clipped[0] * b[0] + clipped[1] * b[1] + clipped[2] * b[2];
+        if (s.source & ShadeTriangle::kSwapped) return {b[0], b[2], b[1]};
+        return {b[0], b[1], b[2]};
+    }
+    // A shade record's clipped-piece table, or null.
+    static const Vec3* clipped_weights(const Chunk& chunk, const ShadeTriangle& s) {
+        return s.clipped >= 0 ? chunk.clipped_bary[size_t(s.clipped)].data() : nullptr;
+    }
+
     // Whether a sample of a cut-out triangle, at edge values (w1, w2), lies on its surface
     // (shading/surface.h, surface_present). Its texture coordinate and position are interpolated
     // as interpolate_samples does (perspective-correct when the scene is), and the opacity is
@@ -835,20 +861,7 @@ private:
     // as its texels and antialiased by the samples of a pixel.
     bool sample_present(const Chunk& chunk, uint32_t local, const Material& material, float w1, float w2) const {
         const ShadeTriangle& s = chunk.shade[local];
-        float b[3] = {0, w1 * s.inv_area, w2 * s.inv_area};
-        b[0] = 1.0f - b[1] - b[2];
-        if (perspective_correct_) {
-            const float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-            const float inv = 1.0f / (q0 + q1 + q2);
-            b[0] = q0 * inv, b[1] = q1 * inv, b[2] = q2 * inv;
-        }
-        Vec3 lambda{b[0], b[1], b[2]};
-        if (s.clipped >= 0) {
-            const auto& cb = chunk.clipped_bary[s.clipped];
-            lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
-        } else if (s.source & ShadeTriangle::kSwapped) {
-            lambda = {b[0], b[2], b[1]};
-        }
+        const Vec3 lambda = vertex_weights(s, clipped_weights(chunk, s), w1, w2);
         const uint32_t t = s.source & ShadeTriangle::kSourceMask;
         const uint32_t* tri = &r_.indices_[3 * t];
         ShadingPoint point;
@@ -1006,29 +1019,10 @@ private:
             const uint32_t id = triangle[at];
             const Chunk& chunk = ws_.chunks[id >> kLocalBits];
             const ShadeTriangle& s = chunk.shade[id & ((1u << kLocalBits) - 1)];
-            // Screen-space barycentrics of the sample, from the raster stage's edge values.
-            float b[3] = {0, buffer.w1[at] * s.inv_area, buffer.w2[at] * s.inv_area};
-            b[0] = 1.0f - b[1] - b[2];
-            const float screen_b[3] = {b[0], b[1], b[2]};
-            // Perspective-correct: interpolate b/w and renormalise (attributes are linear in
-            // clip space, not on screen); screen: the notes' linear I_a, I_b, I_p.
-            if (perspective_correct_) {
-                float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-                float inv = 1.0f / (q0 + q1 + q2);
-                b[0] = q0 * inv;
-                b[1] = q1 * inv;
-                b[2] = q2 * inv;
-            }
-            // Weights of the mesh triangle's own vertices.
-            Vec3 lambda;
-            if (s.clipped >= 0) {
-                const auto& cb = chunk.clipped_bary[s.clipped];
-                lambda = cb[0] * b[0] + cb[1] * b[1] + cb[2] * b[2];
-            } else if (s.source & ShadeTriangle::kSwapped) {
-                lambda = {b[0], b[2], b[1]};
-            } else {
-                lambda = {b[0], b[1], b[2]};
-            }
+            // The sample's screen-space barycentrics (textured_point's footprint needs them) and
+            // the weights of the mesh triangle's own vertices, from the raster stage's edge values.
+            float screen_b[3];
+            const Vec3 lambda = vertex_weights(s, clipped_weights(chunk, s), buffer.w1[at], buffer.w2[at], screen_b);
             const uint32_t t = s.source & ShadeTriangle::kSourceMask;
             const uint32_t* tri = &r_.indices_[3 * t];
             const bool back = two_sided_ && !(s.source & ShadeTriangle::kFront);
@@ -1079,27 +1073,10 @@ private:
         const ShadeTriangle& s = chunk.shade[id & ((1u << kLocalBits) - 1)];
         const uint32_t* tri = &r_.indices_[3 * (s.source & ShadeTriangle::kSourceMask)];
         const auto& vc = ws_.vertex_color[two_sided_ && !(s.source & ShadeTriangle::kFront) ? 1 : 0];
-        return {&s, s.clipped >= 0 ? chunk.clipped_bary[s.clipped].data() : nullptr, vc[tri[0]], vc[tri[1]], vc[tri[2]]};
+        return {&s, clipped_weights(chunk, s), vc[tri[0]], vc[tri[1]], vc[tri[2]]};
     }
     Color gouraud_color(const GouraudTriangle& g, float w1, float w2) const {
-        const ShadeTriangle& s = *g.shade;
-        float b[3] = {0, w1 * s.inv_area, w2 * s.inv_area};
-        b[0] = 1.0f - b[1] - b[2];
-        if (perspective_correct_) {
-            float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-            float inv = 1.0f / (q0 + q1 + q2);
-            b[0] = q0 * inv;
-            b[1] = q1 * inv;
-            b[2] = q2 * inv;
-        }
-        Vec3 lambda;
-        if (g.clipped) {
-            lambda = g.clipped[0] * b[0] + g.clipped[1] * b[1] + g.clipped[2] * b[2];
-        } else if (s.source & ShadeTriangle::kSwapped) {
-            lambda = {b[0], b[2], b[1]};
-        } else {
-            lambda = {b[0], b[1], b[2]};
-        }
+        const Vec3 lambda = vertex_weights(*g.shade, g.clipped, w1, w2);
         return g.c0 * lambda.x + g.c1 * lambda.y + g.c2 * lambda.z;
     }
     void interpolate_vertex_colors(TileBuffers& buffer) const {

@@ -13,9 +13,6 @@ namespace senca {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-// A spot whose cone is wider than this gets a cube map: one perspective map of a wider cone
-// would spend most of its texels near the rim.
-constexpr float kWidestSpotMapDegrees = 75.0f;
 // Rows of a map rasterized by one task.
 constexpr int kBandRows = 64;
 
@@ -241,7 +238,7 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
             v.forward = normalize(light.direction);
             frame_around(v.forward, v.right, v.up);
             v.perspective = false;
-            v.size = settings_.resolution;
+            v.size = shadow_map_layout(light, settings_).size;
             // Centre the map on the box as the light sees it; the origin sits behind every corner.
             const Vec3 centre = bounds.center();
             float half = 0, behind = 0;
@@ -257,9 +254,10 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
             float far = 0;
             for (const Vec3& c : corners) far = std::max(far, length(c - light.position));
             const float near = std::max(far * 1e-4f, 1e-6f);
-            const bool spot_map = light.type == LightType::Spot && light.cutoff_degrees <= kWidestSpotMapDegrees;
+            const ShadowMapLayout layout = shadow_map_layout(light, settings_);
+            const bool spot_map = layout.maps == 1;
             maps.cube = !spot_map;
-            maps.views.resize(spot_map ? 1 : 6);
+            maps.views.resize(size_t(layout.maps));
             for (size_t f = 0; f < maps.views.size(); ++f) {
                 View& v = maps.views[f];
                 v.perspective = true;
@@ -268,13 +266,13 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
                 if (spot_map) {
                     v.forward = normalize(light.direction);
                     frame_around(v.forward, v.right, v.up);
-                    v.size = settings_.resolution;
+                    v.size = layout.size;
                     v.half_extent = std::tan(radians(light.cutoff_degrees)) / (1.0f - 2.0f * float(margin) / float(v.size));
                 } else {
                     static const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
                     v.forward = axes[f];
                     frame_around(v.forward, v.right, v.up);
-                    v.size = std::max(16, settings_.resolution / 2);
+                    v.size = layout.size;
                     v.half_extent = 1.0f / (1.0f - 2.0f * float(margin) / float(v.size));
                 }
             }

@@ -1,6 +1,8 @@
 // The Scene: everything a renderer needs, loaded and validated; renderers never parse.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +74,21 @@ struct ShadowSettings {
     float normal_offset = 2.5f; // lookup moved along the normal by this many texels (keep it above
                                 // (filter + 1) / 2 + 0.5, or surfaces lit at grazing angles shadow themselves)
 };
+
+// The depth maps a light's shadows take (raster/shadow_maps.h draws them; the loader checks
+// their memory): one map of resolution^2 texels for a directional light or a spot whose cone is
+// at most 75 degrees (one perspective map of a wider cone would spend most texels near its rim),
+// else a cube of six faces of half the resolution.
+struct ShadowMapLayout {
+    int maps;  // 1, or 6 for a cube
+    int size;  // texels per side of each
+    int64_t texels() const { return int64_t(maps) * size * size; }
+};
+inline ShadowMapLayout shadow_map_layout(const Light& light, const ShadowSettings& settings) {
+    const bool one_map = light.type == LightType::Directional ||
+                         (light.type == LightType::Spot && light.cutoff_degrees <= 75.0f);
+    return one_map ? ShadowMapLayout{1, settings.resolution} : ShadowMapLayout{6, std::max(16, settings.resolution / 2)};
+}
 
 struct Scene {
     std::string source;  // the file it was loaded from

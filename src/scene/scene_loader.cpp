@@ -472,14 +472,9 @@ private:
     void check_shadow_map_memory(const std::optional<Section>& shadows) const {
         const ShadowSettings& sh = scene_.shadows;
         if (!sh.enabled) return;
-        const int64_t planar = int64_t(sh.resolution) * sh.resolution, face = int64_t(sh.resolution / 2) * (sh.resolution / 2);
         int64_t texels = 0;
-        for (const Light& light : scene_.lights) {
-            if (!light.casts_shadows) continue;
-            const bool one_map = light.type == LightType::Directional ||
-                                 (light.type == LightType::Spot && light.cutoff_degrees <= 75.0f);
-            texels += one_map ? planar : 6 * face;
-        }
+        for (const Light& light : scene_.lights)
+            if (light.casts_shadows) texels += shadow_map_layout(light, sh).texels();
         const int64_t bytes = texels * int64_t(sizeof(float));
         if (bytes <= kMaxShadowMapBytes) return;
         const int line = shadows && shadows->has("resolution") ? shadows->line("resolution") : (shadows ? shadows->line() : 1);
