@@ -80,20 +80,24 @@ struct ShadeTriangle {
 };
 static_assert(kMaxTriangles <= ShadeTriangle::kSourceMask);
 
-// The triangles that one chunk of the mesh produced, sorted by tile. The arrays keep their
-// size between frames (count says how many entries are this frame's), so setup writes each
-// record once instead of value-initialising it first.
+// A clipped triangle's vertices: where they lie in the source triangle, and on screen.
+struct ClippedTriangle {
+    std::array<Vec3, 3> bary;  // source barycentrics of its vertices
+    int32_t x[3], y[3];        // as its RasterTriangle's
+};
+
+// The triangles that one chunk of the mesh produced. The arrays keep their size (and the
+// bins their capacity) between frames (count says how many entries are this frame's), so
+// setup writes each record once instead of value-initialising it first.
 struct Chunk {
     uint32_t count = 0;
-    std::vector<RasterTriangle> raster;
     std::vector<ShadeTriangle> shade;
-    std::vector<int32_t> tile;                      // the one tile a triangle lies in, or -1
-    std::vector<std::array<Vec3, 3>> clipped_bary;  // source barycentrics of clipped vertices
-    // The raster records again in tile order (one copy per tile a triangle touches), so
-    // each tile reads its triangles as one stream: tile t's are binned[off[t]..off[t+1]).
-    // (Indices into `raster` instead measured no faster on the 1M-triangle sphere.)
-    std::vector<uint32_t> tile_offsets;
-    std::vector<RasterTriangle> binned;
+    std::vector<ClippedTriangle> clipped;
+    // The raster records binned by tile as setup makes them (one copy per tile a triangle
+    // touches, in submission order), so each tile reads the chunk's triangles as one stream.
+    // (Records in submission order and a counting sort into tile order after the chunk cost
+    // a second copy of every record.)
+    std::vector<std::vector<RasterTriangle>> bins;
 };
 
 // A tile's visibility buffer: per sample the nearest triangle so far, its depth, and its
@@ -359,39 +363,61 @@ private:
     // ---- Vertex stage: clip coordinates, outcodes, screen positions; Gouraud lighting ----
 
     // Perspective division and the viewport transform (glViewport over the whole image,
-    // glDepthRange(0, 1)), with y flipped so row 0 is the top; x, y snapped to 1/256 pixel.
+    // glDepthRange(0, 1)), with y flipped so row 0 is the top; x, y snapped to 1/256 pixel
+    // (rounded to nearest even; the guard band keeps them in range). For one clip position
+    // (F = float) or kLanes of them (F = FloatLanes), with the same operations.
+    template <class F, class I>
+    void project_of(F x, F y, F z, F w, I& screen_x, I& screen_y, F& depth, F& inv_w) const {
+        inv_w = 1.0f / w;
+        const F sx = (x * inv_w + 1.0f) * 0.5f * float(width_);
+        const F sy = (1.0f - y * inv_w) * 0.5f * float(height_);
+        screen_x = round_to_int(sx * float(kSubpixelScale));
+        screen_y = round_to_int(sy * float(kSubpixelScale));
+        depth = (z * inv_w) * 0.5f + 0.5f;
+    }
     ScreenVertex project(const Vec4& c) const {
-        float inv_w = 1.0f / c.w;
-        float sx = (c.x * inv_w + 1.0f) * 0.5f * float(width_);
-        float sy = (1.0f - c.y * inv_w) * 0.5f * float(height_);
-        // lrint (round to nearest even) compiles to one instruction; the guard band keeps it in range.
-        return ScreenVertex{int32_t(std::lrint(sx * kSubpixelScale)), int32_t(std::lrint(sy * kSubpixelScale)),
-                            (c.z * inv_w) * 0.5f + 0.5f, inv_w};
+        ScreenVertex v;
+        project_of(c.x, c.y, c.z, c.w, v.x, v.y, v.z, v.inv_w);
+        return v;
     }
 
+    // A block of kLanes vertices on SIMD lanes (a short last block repeats its last vertex on
+    // the spare lanes and keeps only its own): clip position, outcode, screen position.
     void process_vertex_block(size_t block) {
         const size_t v_begin = block * kLanes, v_end = std::min(vertex_count_, v_begin + kLanes);
-        for (size_t v = v_begin; v < v_end; ++v) {
-            Vec4 c = view_projection_ * Vec4(r_.positions_[v], 1.0f);
-            ws_.clip[v] = c;
-            uint8_t code = 0;
-            if (c.x < -c.w) code |= kLeft;
-            if (c.x > c.w) code |= kRight;
-            if (c.y < -c.w) code |= kBottom;
-            if (c.y > c.w) code |= kTop;
-            if (c.z < -c.w) code |= kNear;
-            if (c.z > c.w) code |= kFar;
-            bool outside_band = std::fabs(c.x) > guard_x_ * c.w || std::fabs(c.y) > guard_y_ * c.w;
-            bool needs_clip = (code & (kNear | kFar)) || outside_band || !(c.w > 0.0f);
-            ws_.outcode[v] = code | (needs_clip ? kNeedsClip : 0);
-            if (!needs_clip) ws_.screen[v] = project(c);
+        const int count = int(v_end - v_begin);
+        Vec3Of<FloatLanes> p;
+        for (int i = 0; i < kLanes; ++i) {
+            const Vec3& pi = r_.positions_[v_begin + size_t(std::min(i, count - 1))];
+            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
         }
-        if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end);
+        // view_projection_ * (p, 1), the terms in Mat4 * Vec4's order.
+        const Mat4& m = view_projection_;
+        FloatLanes c[4];
+        for (int row = 0; row < 4; ++row) c[row] = m.m[row][0] * p.x + m.m[row][1] * p.y + m.m[row][2] * p.z + m.m[row][3];
+        const FloatLanes &x = c[0], &y = c[1], &z = c[2], &w = c[3];
+        auto bit = [](MaskLanes outside, uint8_t plane) { return outside & int32_t(plane); };
+        const MaskLanes code = bit(x < -w, kLeft) | bit(x > w, kRight) | bit(y < -w, kBottom) | bit(y > w, kTop) |
+                               bit(z < -w, kNear) | bit(z > w, kFar);
+        auto abs = [](FloatLanes a) { return a < 0.0f ? -a : a; };
+        const MaskLanes outside_band = (abs(x) > guard_x_ * w) | (abs(y) > guard_y_ * w);
+        const MaskLanes needs_clip = ((code & int32_t(kNear | kFar)) != 0) | outside_band | ~(w > 0.0f);
+        MaskLanes screen_x, screen_y;
+        FloatLanes depth, inv_w;
+        project_of(x, y, z, w, screen_x, screen_y, depth, inv_w);
+        for (int i = 0; i < count; ++i) {
+            const size_t v = v_begin + size_t(i);
+            ws_.clip[v] = Vec4{x[i], y[i], z[i], w[i]};
+            ws_.outcode[v] = uint8_t(code[i] | (needs_clip[i] & kNeedsClip));
+            // Meaningless where the vertex needs clipping: its triangles never read it.
+            ws_.screen[v] = ScreenVertex{screen_x[i], screen_y[i], depth[i], inv_w[i]};
+        }
+        if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end, p);
     }
 
-    // Gouraud: the lighting model at each vertex, clamped there as OpenGL does; eight at a
+    // Gouraud: the lighting model at each vertex, clamped there as OpenGL does; kLanes at a
     // time when the block has one untextured material.
-    void light_vertices(size_t v_begin, size_t v_end) {
+    void light_vertices(size_t v_begin, size_t v_end, const Vec3Of<FloatLanes>& block_positions) {
         const auto& positions = r_.positions_;
         const auto& normals = r_.normals_;
         const auto& vertex_material = r_.vertex_material_;
@@ -400,10 +426,10 @@ private:
             one_material = vertex_material[v] == vertex_material[v_begin];
         one_material = one_material && vertex_material[v_begin] != kNoTriangle && !textured_[vertex_material[v_begin]];
         if (one_material) {
-            Vec3Of<FloatLanes> p, n;
+            const Vec3Of<FloatLanes>& p = block_positions;
+            Vec3Of<FloatLanes> n;
             for (int i = 0; i < kLanes; ++i) {
-                const Vec3 &pi = positions[v_begin + i], &ni = normals[v_begin + i];
-                p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+                const Vec3& ni = normals[v_begin + i];
                 n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
             }
             const Material& material = scene_.materials[vertex_material[v_begin]];
@@ -445,8 +471,9 @@ private:
     void set_up_chunk(size_t c) {
         Chunk& chunk = ws_.chunks[c];
         chunk.count = 0;
-        chunk.clipped_bary.clear();
-        tile_counts_.assign(size_t(tile_count_) + 1, 0);
+        chunk.clipped.clear();
+        chunk.bins.resize(size_t(tile_count_));
+        for (std::vector<RasterTriangle>& bin : chunk.bins) bin.clear();
         const size_t t_begin = c * kChunkTriangles, t_end = std::min(triangle_count_, t_begin + kChunkTriangles);
         // Room for every triangle of the chunk unclipped; clipping makes more, so it grows there.
         reserve_setups(chunk, t_end - t_begin);
@@ -455,7 +482,7 @@ private:
         // The frame's constants as locals: the compiler then keeps them in registers instead of
         // reloading them after every store of a record (which might alias a member).
         const EmitContext context{sample_offset_min_.x, sample_offset_min_.y, sample_offset_max_.x, sample_offset_max_.y,
-                                  width_ - 1, height_ - 1, tiles_x_, shading_.cull, tile_counts_.data()};
+                                  width_ - 1, height_ - 1, tiles_x_, shading_.cull, chunk.bins.data()};
         const uint32_t* const indices = r_.indices_.data();
         const uint8_t* const outcode = ws_.outcode.data();
         const ScreenVertex* const screen = ws_.screen.data();
@@ -481,37 +508,13 @@ private:
                 emit(context, chunk, t, projected[0], projected[k], projected[k + 1], bary, flat_done);
             }
         }
-
-        // Counting sort of the triangles by tile, keeping submission order within a tile.
-        chunk.tile_offsets.resize(size_t(tile_count_) + 1);
-        chunk.tile_offsets[0] = 0;
-        for (int i = 0; i < tile_count_; ++i) chunk.tile_offsets[i + 1] = chunk.tile_offsets[i] + tile_counts_[i];
-        // Grown only (its size is not this frame's count), so entries are not value-initialised.
-        if (chunk.binned.size() < chunk.tile_offsets[tile_count_]) chunk.binned.resize(chunk.tile_offsets[tile_count_]);
-        std::vector<uint32_t>& cursor = tile_counts_;
-        std::copy(chunk.tile_offsets.begin(), chunk.tile_offsets.end() - 1, cursor.begin());
-        RasterTriangle* binned = chunk.binned.data();
-        const RasterTriangle* raster = chunk.raster.data();
-        const int32_t* tile_of = chunk.tile.data();
-        for (uint32_t i = 0; i < chunk.count; ++i) {
-            if (tile_of[i] >= 0) {
-                binned[cursor[tile_of[i]]++] = raster[i];
-                continue;
-            }
-            const RasterTriangle& s = raster[i];
-            for (int ty = s.py0 >> kTileBits; ty <= s.py1 >> kTileBits; ++ty)
-                for (int tx = s.px0 >> kTileBits; tx <= s.px1 >> kTileBits; ++tx) binned[cursor[ty * tiles_x_ + tx]++] = s;
-        }
     }
 
     // Makes room for at least n triangles in the chunk (sizes only grow, so a later frame
     // allocates nothing).
     static void reserve_setups(Chunk& chunk, size_t n) {
-        if (chunk.raster.size() >= n) return;
-        n = std::max(n, chunk.raster.size() * 3 / 2);
-        chunk.raster.resize(n);
-        chunk.shade.resize(n);
-        chunk.tile.resize(n);
+        if (chunk.shade.size() >= n) return;
+        chunk.shade.resize(std::max(n, chunk.shade.size() * 3 / 2));
     }
 
     struct EmitContext {
@@ -519,7 +522,7 @@ private:
         int last_x, last_y;  // the viewport's last pixel
         int tiles_x;
         Culling cull;
-        uint32_t* tile_counts;
+        std::vector<RasterTriangle>* bins;  // the chunk's, per tile
     };
 
     // Emits one screen triangle of mesh triangle t; bary is null for an unclipped triangle.
@@ -550,7 +553,7 @@ private:
         if (px0 > px1 || py0 > py1) return;
         const uint32_t i = chunk.count++;
         const float inv_area = 1.0f / float(area);
-        RasterTriangle& r = chunk.raster[i];
+        RasterTriangle r;
         r.x[0] = a.x, r.x[1] = b.x, r.x[2] = d.x;
         r.y[0] = a.y, r.y[1] = b.y, r.y[2] = d.y;
         r.z0 = a.z;
@@ -565,9 +568,11 @@ private:
         sh.source = uint32_t(t) | (swapped ? ShadeTriangle::kSwapped : 0) | (front ? ShadeTriangle::kFront : 0);
         sh.clipped = -1;
         if (bary) {
-            sh.clipped = int32_t(chunk.clipped_bary.size());
-            if (swapped) chunk.clipped_bary.push_back({bary[0], bary[2], bary[1]});
-            else chunk.clipped_bary.push_back({bary[0], bary[1], bary[2]});
+            sh.clipped = int32_t(chunk.clipped.size());
+            ClippedTriangle& clipped = chunk.clipped.emplace_back();
+            clipped.bary = swapped ? std::array<Vec3, 3>{bary[0], bary[2], bary[1]} : std::array<Vec3, 3>{bary[0], bary[1], bary[2]};
+            std::copy_n(r.x, 3, clipped.x);
+            std::copy_n(r.y, 3, clipped.y);
         }
         if (method_ == ShadingMethod::Flat && !flat_done) {
             light_flat(t, front);
@@ -575,13 +580,11 @@ private:
         }
         const int tx0 = px0 >> kTileBits, tx1 = px1 >> kTileBits;
         const int ty0 = py0 >> kTileBits, ty1 = py1 >> kTileBits;
-        const int32_t tile = (tx0 == tx1 && ty0 == ty1) ? ty0 * context.tiles_x + tx0 : -1;
-        chunk.tile[i] = tile;
-        if (tile >= 0) {
-            ++context.tile_counts[tile];
+        if (tx0 == tx1 && ty0 == ty1) {
+            context.bins[ty0 * context.tiles_x + tx0].push_back(r);
         } else {
             for (int ty = ty0; ty <= ty1; ++ty)
-                for (int tx = tx0; tx <= tx1; ++tx) ++context.tile_counts[ty * context.tiles_x + tx];
+                for (int tx = tx0; tx <= tx1; ++tx) context.bins[ty * context.tiles_x + tx].push_back(r);
         }
     }
 
@@ -706,8 +709,7 @@ private:
         int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
         for (size_t c = 0; c < chunk_count_; ++c) {
             const Chunk& chunk = ws_.chunks[c];
-            for (uint32_t item = chunk.tile_offsets[tile]; item < chunk.tile_offsets[tile + 1]; ++item) {
-                const RasterTriangle& s = chunk.binned[item];
+            for (const RasterTriangle& s : chunk.bins[tile]) {
                 const uint32_t local = s.tag & ~RasterTriangle::kSmall;
                 const uint32_t id = uint32_t(c << kLocalBits) | local;
                 const int x0 = std::max(int(s.px0), rect.x0), x1 = std::min(int(s.px1), rect.x1);
@@ -851,7 +853,25 @@ private:
     }
     // A shade record's clipped-piece table, or null.
     static const Vec3* clipped_weights(const Chunk& chunk, const ShadeTriangle& s) {
-        return s.clipped >= 0 ? chunk.clipped_bary[size_t(s.clipped)].data() : nullptr;
+        return s.clipped >= 0 ? chunk.clipped[size_t(s.clipped)].bary.data() : nullptr;
+    }
+
+    // A triangle's screen vertices as setup emitted them (its RasterTriangle's x, y): a clipped
+    // one's are kept with its clipping weights; an unclipped one's are its mesh vertices', with
+    // vertices 1 and 2 exchanged where setup exchanged them.
+    void screen_vertices(const Chunk& chunk, const ShadeTriangle& s, int32_t x[3], int32_t y[3]) const {
+        if (s.clipped >= 0) {
+            const ClippedTriangle& clipped = chunk.clipped[size_t(s.clipped)];
+            std::copy_n(clipped.x, 3, x);
+            std::copy_n(clipped.y, 3, y);
+            return;
+        }
+        const uint32_t* tri = &r_.indices_[3 * size_t(s.source & ShadeTriangle::kSourceMask)];
+        const bool swapped = s.source & ShadeTriangle::kSwapped;
+        for (int k = 0; k < 3; ++k) {
+            const ScreenVertex& v = ws_.screen[tri[swapped && k > 0 ? 3 - k : k]];
+            x[k] = v.x, y[k] = v.y;
+        }
     }
 
     // Whether a sample of a cut-out triangle, at edge values (w1, w2), lies on its surface
@@ -888,10 +908,11 @@ private:
         ShadingPoint point;
         point.object_position = position;
         if (!scene_.mesh.triangle_has_texcoords(t)) return point;  // uv (0, 0), everywhere alike
-        const RasterTriangle& r = chunk.raster[local];
         const ShadeTriangle& s = chunk.shade[local];
-        const double ax = double(r.x[1]) - r.x[0], ay = double(r.y[1]) - r.y[0];
-        const double bx = double(r.x[2]) - r.x[0], by = double(r.y[2]) - r.y[0];
+        int32_t x[3], y[3];
+        screen_vertices(chunk, s, x, y);
+        const double ax = double(x[1]) - x[0], ay = double(y[1]) - y[0];
+        const double bx = double(x[2]) - x[0], by = double(y[2]) - y[0];
         const double per_pixel = double(kSubpixelScale) / (ax * by - ay * bx);  // vertices are in 1/256 pixel
         // d(b_0, b_1, b_2) per pixel step in x (index 0) and in y (index 1).
         double db[2][3] = {{0, by * per_pixel, -ay * per_pixel}, {0, -bx * per_pixel, ax * per_pixel}};
@@ -914,7 +935,7 @@ private:
         // From the screen triangle's vertices to the mesh triangle's (as interpolate_samples does).
         auto source_weights = [&](const double w[3]) -> std::array<double, 3> {
             if (s.clipped >= 0) {
-                const auto& cb = chunk.clipped_bary[s.clipped];
+                const auto& cb = chunk.clipped[size_t(s.clipped)].bary;
                 return {cb[0].x * w[0] + cb[1].x * w[1] + cb[2].x * w[2], cb[0].y * w[0] + cb[1].y * w[1] + cb[2].y * w[2],
                         cb[0].z * w[0] + cb[1].z * w[1] + cb[2].z * w[2]};
             }
@@ -1262,11 +1283,8 @@ private:
     std::vector<uint8_t> textured_;  // per material: has texture nodes
     bool any_textured_ = false;
     bool any_masked_ = false;  // some material is a cut-out (alpha_masked)
-    // Per setup thread: triangles per tile while a chunk is set up, then the sort's cursors.
-    static thread_local std::vector<uint32_t> tile_counts_;
 };
 
-thread_local std::vector<uint32_t> Rasterizer::FrameRenderer::tile_counts_;
 
 void Rasterizer::render(const RenderOptions& options, RenderOutput& output) const {
     if (scene_.output.width <= 0 || scene_.output.height <= 0) throw RenderError("image size must be positive");

@@ -1,7 +1,9 @@
-// Eight shading points at once: the vocabulary the lighting formulas are written in, so the
-// one copy of each formula runs on a single float (tests, flat shading) and on SIMD lanes
-// (Gouraud vertices, Phong samples).
+// Eight shading points at once (sixteen with AVX-512): the vocabulary the lighting formulas
+// are written in, so the one copy of each formula runs on a single float (tests, flat
+// shading) and on SIMD lanes (Gouraud vertices, Phong samples).
 #pragma once
+
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +11,13 @@
 
 namespace senca {
 
+#if defined(__AVX512F__)
+constexpr int kLanes = 16;  // one AVX-512 register
+#else
 constexpr int kLanes = 8;
+#endif
 // GCC/Clang vector extensions: the compiler maps them onto the target's SIMD registers
-// (two SSE registers each on baseline x86-64, one AVX register where available).
+// (two SSE registers each on baseline x86-64, one AVX or AVX-512 register where available).
 typedef float FloatLanes __attribute__((vector_size(kLanes * sizeof(float))));
 typedef int32_t MaskLanes __attribute__((vector_size(kLanes * sizeof(int32_t))));
 
@@ -49,6 +55,28 @@ inline bool any(MaskLanes m) {
     for (uint64_t w : words) all |= w;
     return all != 0;
 }
+// Rounds to the nearest integer, ties to even (the default rounding mode), like lrint; one
+// conversion instruction per register. Out of range (or NaN) gives INT32_MIN, as the
+// instruction does (the callers keep their values in range).
+inline int32_t round_to_int(float a) { return int32_t(std::lrint(a)); }
+inline MaskLanes round_to_int(FloatLanes a) {
+#if defined(__AVX512F__)
+    // (The zero-masked form with every lane selected: GCC 12's plain form warns of its
+    // deliberately undefined pass-through operand.)
+    return MaskLanes(_mm512_maskz_cvtps_epi32(__mmask16(0xffff), __m512(a)));
+#elif defined(__AVX__)
+    return MaskLanes(_mm256_cvtps_epi32(__m256(a)));
+#else
+    MaskLanes r;
+    for (int half = 0; half < 2; ++half) {
+        __m128 part;
+        __builtin_memcpy(&part, reinterpret_cast<const char*>(&a) + 16 * half, 16);
+        const __m128i rounded = _mm_cvtps_epi32(part);
+        __builtin_memcpy(reinterpret_cast<char*>(&r) + 16 * half, &rounded, 16);
+    }
+    return r;
+#endif
+}
 inline float splat(float v, float) { return v; }
 inline FloatLanes splat(float v, FloatLanes) { return FloatLanes{} + v; }
 
@@ -77,7 +105,7 @@ inline F power(F x, float e) {
     }
 }
 
-// A 3-vector of F: Vec3 for F = float, eight of them for F = FloatLanes.
+// A 3-vector of F: Vec3 for F = float, kLanes of them for F = FloatLanes.
 template <class F>
 struct Vec3Of {
     F x, y, z;
