@@ -261,6 +261,7 @@ public:
           pattern_(sample_pattern(scene_.output.samples)),
           block_layout_(pattern_),
           small_path_(options.block_path),
+          lane_setup_(options.lane_setup),
           samples_(pattern_.count),
           shading_(scene_.shading),
           method_(shading_.method),
@@ -295,7 +296,7 @@ public:
         }
         ws_.clip.resize(vertex_count_);
         ws_.screen.resize(vertex_count_);
-        ws_.outcode.resize(vertex_count_);
+        ws_.outcode.resize(vertex_count_ + 3);  // gather_bytes reads up to 3 bytes past a vertex's
         if (method_ == ShadingMethod::Gouraud)
             for (int side = 0; side < sides_; ++side) {
                 ws_.vertex_color[side].resize(vertex_count_);
@@ -486,7 +487,16 @@ private:
         const uint32_t* const indices = r_.indices_.data();
         const uint8_t* const outcode = ws_.outcode.data();
         const ScreenVertex* const screen = ws_.screen.data();
+        size_t group_end = t_begin;  // triangles before it were set up on lanes
         for (size_t t = t_begin; t < t_end; ++t) {
+            if (t == group_end && lane_setup_ && t + kPartLanes <= t_end) {
+                // A group on lanes where it can be; otherwise its triangles one by one below.
+                group_end = t + kPartLanes;
+                if (set_up_lanes(context, chunk, t)) {
+                    t = group_end - 1;
+                    continue;
+                }
+            }
             const uint32_t* tri = &indices[3 * t];
             const uint8_t c0 = outcode[tri[0]], c1 = outcode[tri[1]], c2 = outcode[tri[2]];
             if (c0 & c1 & c2 & kOutsidePlanes) continue;  // all outside one plane
@@ -551,7 +561,6 @@ private:
         const int px1 = std::min(context.last_x, (max_x - context.offset_min_x) >> kSubpixelBits);
         const int py1 = std::min(context.last_y, (max_y - context.offset_min_y) >> kSubpixelBits);
         if (px0 > px1 || py0 > py1) return;
-        const uint32_t i = chunk.count++;
         const float inv_area = 1.0f / float(area);
         RasterTriangle r;
         r.x[0] = a.x, r.x[1] = b.x, r.x[2] = d.x;
@@ -561,10 +570,21 @@ private:
         r.dz2 = (d.z - a.z) * inv_area;
         r.px0 = int16_t(px0), r.py0 = int16_t(py0), r.px1 = int16_t(px1), r.py1 = int16_t(py1);
         const bool small = max_x - min_x < kSmallTriangleExtent && max_y - min_y < kSmallTriangleExtent;
-        r.tag = i | (small ? RasterTriangle::kSmall : 0);
+        r.tag = small ? RasterTriangle::kSmall : 0;
+        const float inv_w[3] = {a.inv_w, b.inv_w, d.inv_w};
+        store_triangle(context, chunk, t, r, inv_area, inv_w, swapped, front, bary, flat_done);
+    }
+
+    // Stores an emitted triangle: its shade record, its raster record (r, all but its index in
+    // the chunk) in the bin of every tile it touches; flat lighting once per mesh triangle.
+    __attribute__((always_inline)) void store_triangle(const EmitContext& context, Chunk& chunk, size_t t,
+                                                       RasterTriangle& r, float inv_area, const float inv_w[3],
+                                                       bool swapped, bool front, const Vec3* bary, bool& flat_done) {
+        const uint32_t i = chunk.count++;
+        r.tag |= i;
         ShadeTriangle& sh = chunk.shade[i];
         sh.inv_area = inv_area;
-        sh.inv_w[0] = a.inv_w, sh.inv_w[1] = b.inv_w, sh.inv_w[2] = d.inv_w;
+        sh.inv_w[0] = inv_w[0], sh.inv_w[1] = inv_w[1], sh.inv_w[2] = inv_w[2];
         sh.source = uint32_t(t) | (swapped ? ShadeTriangle::kSwapped : 0) | (front ? ShadeTriangle::kFront : 0);
         sh.clipped = -1;
         if (bary) {
@@ -578,14 +598,93 @@ private:
             light_flat(t, front);
             flat_done = true;
         }
-        const int tx0 = px0 >> kTileBits, tx1 = px1 >> kTileBits;
-        const int ty0 = py0 >> kTileBits, ty1 = py1 >> kTileBits;
+        const int tx0 = r.px0 >> kTileBits, tx1 = r.px1 >> kTileBits;
+        const int ty0 = r.py0 >> kTileBits, ty1 = r.py1 >> kTileBits;
         if (tx0 == tx1 && ty0 == ty1) {
             context.bins[ty0 * context.tiles_x + tx0].push_back(r);
         } else {
             for (int ty = ty0; ty <= ty1; ++ty)
                 for (int tx = tx0; tx <= tx1; ++tx) context.bins[ty * context.tiles_x + tx].push_back(r);
         }
+    }
+
+    // Sets up kPartLanes triangles from t at once on SIMD lanes: emit's arithmetic for a group
+    // whose every triangle either lies outside one view-volume plane or needs no clipping and
+    // spreads less than kSmallTriangleExtent (so twice its area fits int32); the same records,
+    // bit for bit (the same integers, the same float operations), stored in the same order.
+    // For any other group it stores nothing and returns false: its triangles go one by one.
+    // (One triangle at a time, a dense mesh's setup is mostly waiting on its division and on
+    // branches that data decides.)
+    bool set_up_lanes(const EmitContext& context, Chunk& chunk, size_t t) {
+        using I = PartInts;
+        using F = PartFloats;
+        I corner_of_lane;  // where lane l's vertex indices start, from triangle t's
+        for (int l = 0; l < kPartLanes; ++l) corner_of_lane[l] = 3 * l;
+        const int32_t* const first = reinterpret_cast<const int32_t*>(r_.indices_.data() + 3 * t);
+        // The index stream, a few groups ahead: gathers do not set the hardware prefetcher going.
+        for (int line = 0; line < 3 * kPartLanes; line += 16) __builtin_prefetch(first + 12 * kPartLanes + line);
+        I vertex[3], code[3];
+        for (int k = 0; k < 3; ++k) {
+            vertex[k] = gather_lanes(first + k, corner_of_lane);
+            code[k] = gather_bytes(ws_.outcode.data(), vertex[k]);
+        }
+        const I live = (code[0] & code[1] & code[2] & int32_t(kOutsidePlanes)) == 0;  // not wholly outside a plane
+        if (any_lane(live & (((code[0] | code[1] | code[2]) & int32_t(kNeedsClip)) != 0))) return false;
+        static_assert(sizeof(ScreenVertex) == 4 * sizeof(int32_t));
+        const int32_t* const screen = reinterpret_cast<const int32_t*>(ws_.screen.data());
+        I x[3], y[3];
+        F z[3], inv_w[3];
+        for (int k = 0; k < 3; ++k) {
+            const I at = vertex[k] * 4;
+            // Zero on the other lanes: their vertices have no screen position.
+            x[k] = gather_lanes(screen, at) & live;
+            y[k] = gather_lanes(screen + 1, at) & live;
+            z[k] = F(gather_lanes(screen + 2, at));
+            inv_w[k] = F(gather_lanes(screen + 3, at));
+        }
+        auto min3 = [](I a, I b, I c) { const I m = a < b ? a : b; return m < c ? m : c; };
+        auto max3 = [](I a, I b, I c) { const I m = a > b ? a : b; return m > c ? m : c; };
+        const I min_x = min3(x[0], x[1], x[2]), max_x = max3(x[0], x[1], x[2]);
+        const I min_y = min3(y[0], y[1], y[2]), max_y = max3(y[0], y[1], y[2]);
+        if (any_lane((max_x - min_x >= kSmallTriangleExtent) | (max_y - min_y >= kSmallTriangleExtent))) return false;
+        // From here emit's steps, lane by lane.
+        const I signed_area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+        const I front = signed_area < 0;
+        I keep = live & (signed_area != 0);
+        if (context.cull == Culling::Back) keep &= front;
+        if (context.cull == Culling::Front) keep &= ~front;
+        const I swapped = front;  // negative area: vertices 1 and 2 exchanged
+        const I x1 = swapped ? x[2] : x[1], x2 = swapped ? x[1] : x[2];
+        const I y1 = swapped ? y[2] : y[1], y2 = swapped ? y[1] : y[2];
+        const F z1 = swapped ? z[2] : z[1], z2 = swapped ? z[1] : z[2];
+        const F w1 = swapped ? inv_w[2] : inv_w[1], w2 = swapped ? inv_w[1] : inv_w[2];
+        const I area = swapped ? -signed_area : signed_area;
+        auto max0 = [](I a) { return a > 0 ? a : I{}; };
+        auto min_with = [](I a, int32_t b) { return a < b ? a : I{} + b; };
+        const I px0 = max0(-((context.offset_max_x - min_x) >> kSubpixelBits));
+        const I py0 = max0(-((context.offset_max_y - min_y) >> kSubpixelBits));
+        const I px1 = min_with((max_x - context.offset_min_x) >> kSubpixelBits, context.last_x);
+        const I py1 = min_with((max_y - context.offset_min_y) >> kSubpixelBits, context.last_y);
+        keep &= (px0 <= px1) & (py0 <= py1);
+        if (!any_lane(keep)) return true;
+        const F inv_area = 1.0f / __builtin_convertvector(keep ? area : I{} + 1, F);
+        const F dz1 = (z1 - z[0]) * inv_area, dz2 = (z2 - z[0]) * inv_area;
+        for (int l = 0; l < kPartLanes; ++l) {
+            if (!keep[l]) continue;
+            RasterTriangle r;
+            r.x[0] = x[0][l], r.x[1] = x1[l], r.x[2] = x2[l];
+            r.y[0] = y[0][l], r.y[1] = y1[l], r.y[2] = y2[l];
+            r.z0 = z[0][l];
+            r.dz1 = dz1[l];
+            r.dz2 = dz2[l];
+            r.px0 = int16_t(px0[l]), r.py0 = int16_t(py0[l]), r.px1 = int16_t(px1[l]), r.py1 = int16_t(py1[l]);
+            r.tag = RasterTriangle::kSmall;
+            const float lane_inv_w[3] = {inv_w[0][l], w1[l], w2[l]};
+            bool flat_done = false;
+            store_triangle(context, chunk, t + size_t(l), r, inv_area[l], lane_inv_w, swapped[l] != 0, front[l] != 0,
+                           nullptr, flat_done);
+        }
+        return true;
     }
 
     // Flat: the lighting model once per triangle, at the centroid with the face normal, or at
@@ -1267,6 +1366,7 @@ private:
     const SamplePattern pattern_;
     const BlockLayout block_layout_;
     const bool small_path_;
+    const bool lane_setup_;
     const int samples_;
     const ShadingSettings& shading_;
     const ShadingMethod method_;

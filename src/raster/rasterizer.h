@@ -34,6 +34,9 @@ struct RenderOptions {
     // Small triangles take the block path (every sample of a 4x4-pixel block tested at once);
     // false sends every triangle through the general scan, which covers the same samples.
     bool block_path = true;
+    // Triangles are set up a SIMD register's worth at a time where a group allows it; false
+    // sets every triangle up alone, which makes the same records.
+    bool lane_setup = true;
     // Called from worker threads with the fraction of tiles done; must be thread-safe.
     std::function<void(float)> progress;
 };

@@ -84,7 +84,7 @@ struct BlockEdges {
     int32_t a[3], b[3];    // A_k, B_k (EdgeFunctions' coefficients)
     int32_t bias[3];       // the top-left rule, as EdgeFunctions::bias
 
-    BlockEdges(const int32_t x[3], const int32_t y[3], int origin_x, int origin_y) {
+    __attribute__((always_inline)) BlockEdges(const int32_t x[3], const int32_t y[3], int origin_x, int origin_y) {
         // Vertices relative to the origin: every product then fits int32, and
         // E_k = A_k (p.x - v.x) + B_k (p.y - v.y) is exactly EdgeFunctions' int64 value.
         const int32_t corner_x = origin_x * kSubpixelScale, corner_y = origin_y * kSubpixelScale;
@@ -94,7 +94,9 @@ struct BlockEdges {
             a[k] = -dy;
             b[k] = dx;
             at_origin[k] = -(a[k] * (x[from] - corner_x) + b[k] * (y[from] - corner_y));
-            bias[k] = (dy < 0 || (dy == 0 && dx > 0)) ? 0 : -1;
+            // Bitwise, not ||: the compiler then does not branch on the edge's direction,
+            // which is as good as random from one small triangle to the next.
+            bias[k] = (int32_t(dy < 0) | (int32_t(dy == 0) & int32_t(dx > 0))) - 1;
         }
     }
 };
@@ -177,6 +179,36 @@ inline bool any_lane(const PartInts& mask) {
     return !_mm256_testz_si256(__m256i(mask), __m256i(mask));
 #else
     return _mm_movemask_epi8(__m128i(mask)) != 0;
+#endif
+}
+
+// Lane l = base[index[l]] (a gather: one instruction where the target has one; in the masked
+// form with every lane selected, as GCC 12 warns of the plain form's undefined operand).
+inline PartInts gather_lanes(const int32_t* base, const PartInts& index) {
+#if defined(__AVX512F__)
+    return PartInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 4));
+#elif defined(__AVX2__)
+    return PartInts(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, __m256i(index), _mm256_set1_epi32(-1), 4));
+#else
+    PartInts lanes;
+    for (int l = 0; l < kPartLanes; ++l) lanes[l] = base[index[l]];
+    return lanes;
+#endif
+}
+// Lane l = base[index[l]] for bytes; reads up to 3 bytes past each, so the array needs 3
+// bytes of padding after its last entry.
+inline PartInts gather_bytes(const uint8_t* base, const PartInts& index) {
+#if defined(__AVX512F__)
+    return PartInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 1)) &
+           0xff;
+#elif defined(__AVX2__)
+    return PartInts(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(base),
+                                                __m256i(index), _mm256_set1_epi32(-1), 1)) &
+           0xff;
+#else
+    PartInts lanes;
+    for (int l = 0; l < kPartLanes; ++l) lanes[l] = base[index[l]];
+    return lanes;
 #endif
 }
 
