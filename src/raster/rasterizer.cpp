@@ -58,13 +58,29 @@ struct ScreenVertex {
 
 // What the raster stage reads of a triangle on screen: written once in setup, read once per
 // tile it touches, so kept to 48 bytes (the shade stage's part is separate, ShadeTriangle).
+struct TriangleVertices {
+    int32_t x[3], y[3];  // 1/256 pixel, y down, positive area
+};
+// A small triangle's edge functions at the top-left corner of its first pixel (px0, py0),
+// as the block path takes them (BlockEdges; the bias is in the tag): set up in setup, a
+// register's worth at a time, instead of per triangle and tile in the raster stage.
+struct TriangleEdges {
+    int32_t at_corner[3];
+    int16_t a[3], b[3];  // |A_k|, |B_k| < kSmallTriangleExtent
+};
 struct RasterTriangle {
-    int32_t x[3], y[3];          // 1/256 pixel, y down, positive area
+    union {
+        TriangleVertices vertices;  // a triangle that is not kSmall
+        TriangleEdges edges;        // a kSmall one (its vertices: screen_vertices)
+    };
     float z0, dz1, dz2;          // window depth: z0 + E_1 dz1 + E_2 dz2 at a sample
     int16_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
-    uint32_t tag;                // its index in the chunk (its ShadeTriangle's), and kSmall
-    // Vertices within kSmallTriangleExtent: it may take the block path.
+    uint32_t tag;                // its index in the chunk (its ShadeTriangle's), kSmall and the bias bits
+    // Vertices within kSmallTriangleExtent: it may take the block path, and has edges.
     static constexpr uint32_t kSmall = 1u << 31;
+    // Bit kBiasShift + k: edge k is not top or left (its bias is -1).
+    static constexpr int kBiasShift = 28;
+    static constexpr uint32_t kIndexMask = (1u << kBiasShift) - 1;
 };
 static_assert(sizeof(RasterTriangle) == 48);
 
@@ -563,23 +579,44 @@ private:
         if (px0 > px1 || py0 > py1) return;
         const float inv_area = 1.0f / float(area);
         RasterTriangle r;
-        r.x[0] = a.x, r.x[1] = b.x, r.x[2] = d.x;
-        r.y[0] = a.y, r.y[1] = b.y, r.y[2] = d.y;
+        const int32_t x[3] = {a.x, b.x, d.x}, y[3] = {a.y, b.y, d.y};
         r.z0 = a.z;
         r.dz1 = (b.z - a.z) * inv_area;
         r.dz2 = (d.z - a.z) * inv_area;
         r.px0 = int16_t(px0), r.py0 = int16_t(py0), r.px1 = int16_t(px1), r.py1 = int16_t(py1);
         const bool small = max_x - min_x < kSmallTriangleExtent && max_y - min_y < kSmallTriangleExtent;
-        r.tag = small ? RasterTriangle::kSmall : 0;
+        if (small) {
+            int32_t at_corner[3], edge_a[3], edge_b[3], bias[3];
+            edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
+            set_edges(r, at_corner, edge_a, edge_b, bias);
+        } else {
+            std::copy_n(x, 3, r.vertices.x);
+            std::copy_n(y, 3, r.vertices.y);
+            r.tag = 0;
+        }
         const float inv_w[3] = {a.inv_w, b.inv_w, d.inv_w};
-        store_triangle(context, chunk, t, r, inv_area, inv_w, swapped, front, bary, flat_done);
+        store_triangle(context, chunk, t, r, inv_area, inv_w, swapped, front, bary, x, y, flat_done);
+    }
+
+    // A small triangle's record: its edges, and kSmall with the bias bits in its tag.
+    template <class T>
+    static void set_edges(RasterTriangle& r, const T at_corner[3], const T a[3], const T b[3], const T bias[3]) {
+        r.tag = RasterTriangle::kSmall;
+        for (int k = 0; k < 3; ++k) {
+            r.edges.at_corner[k] = at_corner[k];
+            r.edges.a[k] = int16_t(a[k]);
+            r.edges.b[k] = int16_t(b[k]);
+            r.tag |= bias[k] ? 1u << (RasterTriangle::kBiasShift + k) : 0u;
+        }
     }
 
     // Stores an emitted triangle: its shade record, its raster record (r, all but its index in
-    // the chunk) in the bin of every tile it touches; flat lighting once per mesh triangle.
+    // the chunk) in the bin of every tile it touches; flat lighting once per mesh triangle. A
+    // clipped one (bary given) keeps its screen vertices x, y with its clipping weights.
     __attribute__((always_inline)) void store_triangle(const EmitContext& context, Chunk& chunk, size_t t,
                                                        RasterTriangle& r, float inv_area, const float inv_w[3],
-                                                       bool swapped, bool front, const Vec3* bary, bool& flat_done) {
+                                                       bool swapped, bool front, const Vec3* bary, const int32_t* x,
+                                                       const int32_t* y, bool& flat_done) {
         const uint32_t i = chunk.count++;
         r.tag |= i;
         ShadeTriangle& sh = chunk.shade[i];
@@ -591,8 +628,8 @@ private:
             sh.clipped = int32_t(chunk.clipped.size());
             ClippedTriangle& clipped = chunk.clipped.emplace_back();
             clipped.bary = swapped ? std::array<Vec3, 3>{bary[0], bary[2], bary[1]} : std::array<Vec3, 3>{bary[0], bary[1], bary[2]};
-            std::copy_n(r.x, 3, clipped.x);
-            std::copy_n(r.y, 3, clipped.y);
+            std::copy_n(x, 3, clipped.x);
+            std::copy_n(y, 3, clipped.y);
         }
         if (method_ == ShadingMethod::Flat && !flat_done) {
             light_flat(t, front);
@@ -669,20 +706,25 @@ private:
         if (!any_lane(keep)) return true;
         const F inv_area = 1.0f / __builtin_convertvector(keep ? area : I{} + 1, F);
         const F dz1 = (z1 - z[0]) * inv_area, dz2 = (z2 - z[0]) * inv_area;
+        const I xs[3] = {x[0], x1, x2}, ys[3] = {y[0], y1, y2};
+        I at_corner[3], edge_a[3], edge_b[3], bias[3];
+        edges_at_corner<I>(xs, ys, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
         for (int l = 0; l < kPartLanes; ++l) {
             if (!keep[l]) continue;
             RasterTriangle r;
-            r.x[0] = x[0][l], r.x[1] = x1[l], r.x[2] = x2[l];
-            r.y[0] = y[0][l], r.y[1] = y1[l], r.y[2] = y2[l];
+            const int32_t lane_at[3] = {at_corner[0][l], at_corner[1][l], at_corner[2][l]};
+            const int32_t lane_a[3] = {edge_a[0][l], edge_a[1][l], edge_a[2][l]};
+            const int32_t lane_b[3] = {edge_b[0][l], edge_b[1][l], edge_b[2][l]};
+            const int32_t lane_bias[3] = {bias[0][l], bias[1][l], bias[2][l]};
+            set_edges(r, lane_at, lane_a, lane_b, lane_bias);
             r.z0 = z[0][l];
             r.dz1 = dz1[l];
             r.dz2 = dz2[l];
             r.px0 = int16_t(px0[l]), r.py0 = int16_t(py0[l]), r.px1 = int16_t(px1[l]), r.py1 = int16_t(py1[l]);
-            r.tag = RasterTriangle::kSmall;
             const float lane_inv_w[3] = {inv_w[0][l], w1[l], w2[l]};
             bool flat_done = false;
             store_triangle(context, chunk, t + size_t(l), r, inv_area[l], lane_inv_w, swapped[l] != 0, front[l] != 0,
-                           nullptr, flat_done);
+                           nullptr, nullptr, nullptr, flat_done);
         }
         return true;
     }
@@ -809,7 +851,7 @@ private:
         for (size_t c = 0; c < chunk_count_; ++c) {
             const Chunk& chunk = ws_.chunks[c];
             for (const RasterTriangle& s : chunk.bins[tile]) {
-                const uint32_t local = s.tag & ~RasterTriangle::kSmall;
+                const uint32_t local = s.tag & RasterTriangle::kIndexMask;
                 const uint32_t id = uint32_t(c << kLocalBits) | local;
                 const int x0 = std::max(int(s.px0), rect.x0), x1 = std::min(int(s.px1), rect.x1);
                 const int y0 = std::max(int(s.py0), rect.y0), y1 = std::min(int(s.py1), rect.y1);
@@ -822,7 +864,14 @@ private:
                 if (small_path_ && (s.tag & RasterTriangle::kSmall) && !mask) {
                     // The block path: all samples of a block at once; blocks stay inside the
                     // tile's buffer (which is whole tiles even at the image's edge).
-                    for_each_block(s.x, s.y, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize, rect.y0 + kTileSize,
+                    BlockEdges edges;
+                    for (int k = 0; k < 3; ++k) {
+                        edges.at_origin[k] = s.edges.at_corner[k];
+                        edges.a[k] = s.edges.a[k];
+                        edges.b[k] = s.edges.b[k];
+                        edges.bias[k] = -int32_t((s.tag >> (RasterTriangle::kBiasShift + k)) & 1u);
+                    }
+                    for_each_block(edges, s.px0, s.py0, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize, rect.y0 + kTileSize,
                                    [&](const BlockCoverage& cover, int bx, int by) {
                         const size_t first = (size_t(by - rect.y0) * kTileSize + size_t(bx - rect.x0)) * kSamples;
                         for (int p = 0; p < kBlockParts; ++p) {
@@ -847,7 +896,9 @@ private:
                     });
                     continue;
                 }
-                const EdgeFunctions edges(s.x, s.y);
+                TriangleVertices v = s.vertices;
+                if (s.tag & RasterTriangle::kSmall) screen_vertices(chunk, chunk.shade[local], v.x, v.y);
+                const EdgeFunctions edges(v.x, v.y);
                 for_each_covered_sample_of<kSamples>(
                     edges, pattern_, x0, x1, y0, y1, [&](int px, int py, int i, int64_t, int64_t e1, int64_t e2) {
                         const size_t at = (size_t(py - rect.y0) * kTileSize + size_t(px - rect.x0)) * kSamples + i;

@@ -76,6 +76,34 @@ struct BlockLayout {
     }
 };
 
+// -1 where a condition holds, 0 elsewhere: a comparison's result on lanes already is one.
+inline int32_t as_mask(bool condition) { return -int32_t(condition); }
+inline PartInts as_mask(const PartInts& condition) { return condition; }
+
+// Edge k of a triangle (vertices x, y in 1/256 pixel, positive area, spread less than
+// kSmallTriangleExtent) relative to a corner (1/256 pixel) no farther from the vertices than
+// the bounding box widened by a block: A_k, B_k and E_k at the corner, exact in int32, and
+// the top-left rule's bias (EdgeFunctions'). For one triangle (I = int32_t) or a register's
+// worth (I = PartInts, as setup computes them), with the same integer operations.
+template <class I>
+inline void edges_at_corner(const I x[3], const I y[3], I corner_x, I corner_y, I at_corner[3], I a[3], I b[3],
+                            I bias[3]) {
+    for (int k = 0; k < 3; ++k) {
+        // Vertices relative to the corner: every product then fits int32, and
+        // E_k = A_k (p.x - v.x) + B_k (p.y - v.y) is exactly EdgeFunctions' int64 value.
+        const int from = (k + 1) % 3, to = (k + 2) % 3;
+        const I dx = x[to] - x[from], dy = y[to] - y[from];
+        a[k] = -dy;
+        b[k] = dx;
+        at_corner[k] = -(a[k] * (x[from] - corner_x) + b[k] * (y[from] - corner_y));
+        // With y down and positive area, a top edge runs exactly rightward and a left edge
+        // upward. Bitwise, not ||: the compiler then does not branch on the edge's direction,
+        // which is as good as random from one small triangle to the next.
+        const I top_left = as_mask(dy < 0) | (as_mask(dy == 0) & as_mask(dx > 0));
+        bias[k] = ~top_left;
+    }
+}
+
 // A triangle's edge functions relative to a pixel origin, in int32. The triangle (x, y in
 // 1/256 pixel, positive area) must spread less than kSmallTriangleExtent in x and y, and the
 // origin and every block evaluated must lie within its bounding box widened by a block.
@@ -85,20 +113,9 @@ struct BlockEdges {
     int32_t bias[3];       // the top-left rule, as EdgeFunctions::bias
 
     __attribute__((always_inline)) BlockEdges(const int32_t x[3], const int32_t y[3], int origin_x, int origin_y) {
-        // Vertices relative to the origin: every product then fits int32, and
-        // E_k = A_k (p.x - v.x) + B_k (p.y - v.y) is exactly EdgeFunctions' int64 value.
-        const int32_t corner_x = origin_x * kSubpixelScale, corner_y = origin_y * kSubpixelScale;
-        for (int k = 0; k < 3; ++k) {
-            const int from = (k + 1) % 3, to = (k + 2) % 3;
-            const int32_t dx = x[to] - x[from], dy = y[to] - y[from];
-            a[k] = -dy;
-            b[k] = dx;
-            at_origin[k] = -(a[k] * (x[from] - corner_x) + b[k] * (y[from] - corner_y));
-            // Bitwise, not ||: the compiler then does not branch on the edge's direction,
-            // which is as good as random from one small triangle to the next.
-            bias[k] = (int32_t(dy < 0) | (int32_t(dy == 0) & int32_t(dx > 0))) - 1;
-        }
+        edges_at_corner<int32_t>(x, y, origin_x * kSubpixelScale, origin_y * kSubpixelScale, at_origin, a, b, bias);
     }
+    BlockEdges() = default;  // filled in by the caller
 };
 
 // The samples of one block inside a triangle: inside is -1 on lanes whose sample lies in the
@@ -144,31 +161,40 @@ inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_co
 // Covers pixels [x0, x1] x [y0, y1] of a triangle block by block: calls
 // block(cover, block_x, block_y) for each block, whose top-left pixel (block_x, block_y)
 // keeps the block's pixels below end_x and end_y (a block at the buffer's edge is shifted
-// back, its lanes already covered by the previous block masked off). Conditions as for
-// BlockEdges, with x1 < end_x, y1 < end_y and end_x - x0, end_y - y0 at least a block.
+// back, its lanes already covered by the previous block masked off); edges are the
+// triangle's at the corner of pixel (origin_x, origin_y). Conditions as for BlockEdges, with
+// x1 < end_x, y1 < end_y and end_x - x0, end_y - y0 at least a block.
 template <class Block>
-inline void for_each_block(const int32_t x[3], const int32_t y[3], const BlockLayout& layout, int x0, int x1, int y0,
-                           int y1, int end_x, int end_y, Block&& block) {
+inline void for_each_block(const BlockEdges& edges, int origin_x, int origin_y, const BlockLayout& layout, int x0,
+                           int x1, int y0, int y1, int end_x, int end_y, Block&& block) {
     const int size = layout.pixels;
     if (x1 - x0 < size && y1 - y0 < size) {
-        // Most triangles: one block, with the edges set up at its corner.
+        // Most triangles: one block.
         const int block_x = std::min(x0, end_x - size), block_y = std::min(y0, end_y - size);
-        const BlockEdges edges(x, y, block_x, block_y);
-        block(cover_block_at(edges, edges.at_origin, layout, x0 - block_x, x1 - block_x, y0 - block_y, y1 - block_y),
+        block(cover_block(edges, layout, block_x - origin_x, block_y - origin_y, x0 - block_x, x1 - block_x,
+                          y0 - block_y, y1 - block_y),
               block_x, block_y);
         return;
     }
-    const BlockEdges edges(x, y, x0, y0);
     for (int by = y0; by <= y1; by += size) {
         const int block_y = std::min(by, end_y - size);
         const int row_lo = by - block_y, row_hi = std::min(y1, by + size - 1) - block_y;
         for (int bx = x0; bx <= x1; bx += size) {
             const int block_x = std::min(bx, end_x - size);
             const int column_lo = bx - block_x, column_hi = std::min(x1, bx + size - 1) - block_x;
-            block(cover_block(edges, layout, block_x - x0, block_y - y0, column_lo, column_hi, row_lo, row_hi),
+            block(cover_block(edges, layout, block_x - origin_x, block_y - origin_y, column_lo, column_hi, row_lo,
+                              row_hi),
                   block_x, block_y);
         }
     }
+}
+
+// The same from the triangle's vertices.
+template <class Block>
+inline void for_each_block(const int32_t x[3], const int32_t y[3], const BlockLayout& layout, int x0, int x1, int y0,
+                           int y1, int end_x, int end_y, Block&& block) {
+    const BlockEdges edges(x, y, x0, y0);
+    for_each_block(edges, x0, y0, layout, x0, x1, y0, y1, end_x, end_y, block);
 }
 
 // Whether any lane of a mask part is set.
