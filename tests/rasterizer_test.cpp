@@ -278,9 +278,10 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
     // needs clipping, all small) and one at a time otherwise: both must make the same records.
     // A dense sphere cut by the image's edges (groups mixing visible triangles, triangles
     // wholly outside a plane and culled ones), a coarse one (triangles too big for lanes),
-    // and a floor through the near plane (clipped triangles amid the groups), for every
-    // culling mode and shading method: the same image, bit for bit, and the same count of
-    // triangles reaching the tiles.
+    // and a floor through the near plane (clipped triangles amid the groups; without it no
+    // vertex needs clipping, and setup skips the outcodes), for every culling mode and
+    // shading method: the same image, bit for bit, and the same count of triangles reaching
+    // the tiles.
     Scene scene = empty_scene(160, 120);
     light_by_normal_z(scene);
     scene.camera.position = {0.3f, 0.2f, 1.6f};
@@ -293,38 +294,42 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
         scene.mesh.normals.push_back(coarse.normals[v]);
     }
     for (uint32_t index : coarse.indices) scene.mesh.indices.push_back(base + index);
+    const Scene spheres = scene;
     const Vec3 up{0, 1, 0};
     for (int strip = 0; strip < 8; ++strip) {
         const float x0 = -4.0f + float(strip), x1 = x0 + 1.0f;
         add_triangle(scene.mesh, {x0, -0.8f, -6}, {x0, -0.8f, 6}, {x1, -0.8f, 6}, up, up, up);
         add_triangle(scene.mesh, {x0, -0.8f, -6}, {x1, -0.8f, 6}, {x1, -0.8f, -6}, up, up, up);
     }
-    scene.mesh.material_ids.assign(scene.mesh.triangle_count(), 0);
-    for (Culling cull : {Culling::None, Culling::Back, Culling::Front})
-        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
-            scene.shading.cull = cull;
-            scene.shading.method = method;
-            Rasterizer r(scene);
-            RenderOptions options;
-            options.threads = 2;
-            const RenderOutput lanes = r.render(options);
-            options.lane_setup = false;
-            const RenderOutput one_by_one = r.render(options);
-            ASSERT_EQ(lanes.color.pixels.size(), one_by_one.color.pixels.size());
-            size_t differing = 0, lit = 0;
-            for (size_t i = 0; i < lanes.color.pixels.size(); ++i) {
-                const Color &a = lanes.color.pixels[i], &b = one_by_one.color.pixels[i];
-                differing += a.x != b.x || a.y != b.y || a.z != b.z;
-                lit += a.x > 0;
+    for (bool floor : {true, false})
+        for (Culling cull : {Culling::None, Culling::Back, Culling::Front})
+            for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+                Scene drawn = floor ? scene : spheres;
+                drawn.mesh.material_ids.assign(drawn.mesh.triangle_count(), 0);
+                drawn.shading.cull = cull;
+                drawn.shading.method = method;
+                Rasterizer r(drawn);
+                RenderOptions options;
+                options.threads = 2;
+                const RenderOutput lanes = r.render(options);
+                options.lane_setup = false;
+                const RenderOutput one_by_one = r.render(options);
+                ASSERT_EQ(lanes.color.pixels.size(), one_by_one.color.pixels.size());
+                size_t differing = 0, lit = 0;
+                for (size_t i = 0; i < lanes.color.pixels.size(); ++i) {
+                    const Color &a = lanes.color.pixels[i], &b = one_by_one.color.pixels[i];
+                    differing += a.x != b.x || a.y != b.y || a.z != b.z;
+                    lit += a.x > 0;
+                }
+                SCOPED_TRACE(::testing::Message()
+                             << "floor " << floor << ", cull " << int(cull) << ", method " << int(method));
+                EXPECT_EQ(differing, 0u);
+                EXPECT_EQ(lanes.stats.screen_triangles, one_by_one.stats.screen_triangles);
+                // Not vacuous: thousands of triangles drawn, a good part of the image lit (the
+                // outside of the sphere with back faces culled or none, its inside with front faces).
+                EXPECT_GT(lanes.stats.screen_triangles, 2500u);
+                EXPECT_GT(lit, lanes.color.pixels.size() / 10);
             }
-            SCOPED_TRACE(::testing::Message() << "cull " << int(cull) << ", method " << int(method));
-            EXPECT_EQ(differing, 0u);
-            EXPECT_EQ(lanes.stats.screen_triangles, one_by_one.stats.screen_triangles);
-            // Not vacuous: thousands of triangles drawn, a good part of the image lit (the
-            // outside of the sphere with back faces culled or none, its inside with front faces).
-            EXPECT_GT(lanes.stats.screen_triangles, 2500u);
-            EXPECT_GT(lit, lanes.color.pixels.size() / 10);
-        }
 }
 
 TEST(Rasterizer, SupersamplingAveragesCoverage) {

@@ -422,13 +422,16 @@ private:
         MaskLanes screen_x, screen_y;
         FloatLanes depth, inv_w;
         project_of(x, y, z, w, screen_x, screen_y, depth, inv_w);
+        bool any_needs_clip = false;
         for (int i = 0; i < count; ++i) {
             const size_t v = v_begin + size_t(i);
+            any_needs_clip = any_needs_clip || needs_clip[i];
             ws_.clip[v] = Vec4{x[i], y[i], z[i], w[i]};
             ws_.outcode[v] = uint8_t(code[i] | (needs_clip[i] & kNeedsClip));
             // Meaningless where the vertex needs clipping: its triangles never read it.
             ws_.screen[v] = ScreenVertex{screen_x[i], screen_y[i], depth[i], inv_w[i]};
         }
+        if (any_needs_clip) any_needs_clip_.store(true, std::memory_order_relaxed);
         if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end, p);
     }
 
@@ -451,12 +454,12 @@ private:
             }
             const Material& material = scene_.materials[vertex_material[v_begin]];
             for (int side = 0; side < sides_; ++side) {
-                LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, side == 0 ? n : -n, material);
-                for (int i = 0; i < kLanes; ++i) {
-                    LightingTerms terms = lane(lanes, i);
-                    ws_.vertex_color[side][v_begin + i] = lighting_.finish(terms);
-                    if (passes_) ws_.vertex_terms[side][v_begin + i] = terms;
-                }
+                const LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, side == 0 ? n : -n, material);
+                const Vec3Of<FloatLanes> color = lighting_.finish(lanes);
+                Color* const out = &ws_.vertex_color[side][v_begin];
+                for (int i = 0; i < kLanes; ++i) out[i] = Color{color.x[i], color.y[i], color.z[i]};
+                if (passes_)
+                    for (int i = 0; i < kLanes; ++i) ws_.vertex_terms[side][v_begin + i] = lane(lanes, i);
             }
             return;
         }
@@ -660,13 +663,18 @@ private:
         const int32_t* const first = reinterpret_cast<const int32_t*>(r_.indices_.data() + 3 * t);
         // The index stream, a few groups ahead: gathers do not set the hardware prefetcher going.
         for (int line = 0; line < 3 * kPartLanes; line += 16) __builtin_prefetch(first + 12 * kPartLanes + line);
-        I vertex[3], code[3];
-        for (int k = 0; k < 3; ++k) {
-            vertex[k] = gather_lanes(first + k, corner_of_lane);
-            code[k] = gather_bytes(ws_.outcode.data(), vertex[k]);
+        I vertex[3];
+        for (int k = 0; k < 3; ++k) vertex[k] = gather_lanes(first + k, corner_of_lane);
+        // Lanes not wholly outside one plane. In a frame where no vertex needs clipping every
+        // vertex has a screen position, so the outcodes need not be read: a triangle outside
+        // the viewport then has no pixels in its bounds, and is dropped there.
+        I live = I{} - 1;
+        if (any_needs_clip_.load(std::memory_order_relaxed)) {
+            I code[3];
+            for (int k = 0; k < 3; ++k) code[k] = gather_bytes(ws_.outcode.data(), vertex[k]);
+            live = (code[0] & code[1] & code[2] & int32_t(kOutsidePlanes)) == 0;
+            if (any_lane(live & (((code[0] | code[1] | code[2]) & int32_t(kNeedsClip)) != 0))) return false;
         }
-        const I live = (code[0] & code[1] & code[2] & int32_t(kOutsidePlanes)) == 0;  // not wholly outside a plane
-        if (any_lane(live & (((code[0] | code[1] | code[2]) & int32_t(kNeedsClip)) != 0))) return false;
         static_assert(sizeof(ScreenVertex) == 4 * sizeof(int32_t));
         const int32_t* const screen = reinterpret_cast<const int32_t*>(ws_.screen.data());
         I x[3], y[3];
@@ -1418,6 +1426,7 @@ private:
     const BlockLayout block_layout_;
     const bool small_path_;
     const bool lane_setup_;
+    std::atomic<bool> any_needs_clip_{false};  // some vertex of this frame needs clipping
     const int samples_;
     const ShadingSettings& shading_;
     const ShadingMethod method_;

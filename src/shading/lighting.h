@@ -117,6 +117,15 @@ public:
     // The colour the pixel gets: the sum, clamped to [0, 1] in the classic mode.
     Color shade(const Vec3& p, const Vec3& n, const Material& material) const { return finish(evaluate(p, n, material)); }
     Color finish(const LightingTerms& terms) const { return clamp_ ? clamp01(terms.sum()) : terms.sum(); }
+    // The same for kLanes points: the same sum and clamp on every lane.
+    Vec3Of<FloatLanes> finish(const LightingTermsOf<FloatLanes>& t) const {
+        Vec3Of<FloatLanes> c = t.emission + t.ambient + t.diffuse + t.specular + t.reflection;
+        if (clamp_) {
+            auto clamp = [](FloatLanes v) { return v < 0.0f ? FloatLanes{} : (1.0f < v ? FloatLanes{} + 1.0f : v); };
+            c = {clamp(c.x), clamp(c.y), clamp(c.z)};
+        }
+        return c;
+    }
     bool clamps() const { return clamp_; }
 
 private:
