@@ -892,6 +892,8 @@ private:
                             const PartFloats old_depth = load_part<kRowEntries, kRowStride, PartFloats>(depth + at);
                             const PartInts pass = inside & (z < old_depth);
                             if (!any_lane(pass)) continue;
+                            // The shade stage reads this triangle's record soon after: fetch it now.
+                            __builtin_prefetch(&chunk.shade[local]);
                             store_part<kRowEntries, kRowStride>(PartFloats(pass ? z : old_depth), depth + at);
                             const PartInts old_triangle = load_part<kRowEntries, kRowStride, PartInts>(triangle + at);
                             store_part<kRowEntries, kRowStride>(PartInts(pass ? PartInts{} + int32_t(id) : old_triangle),
