@@ -858,6 +858,12 @@ private:
         int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
         for (size_t c = 0; c < chunk_count_; ++c) {
             const Chunk& chunk = ws_.chunks[c];
+            // The start of a later chunk's records for this tile, a cache miss each otherwise.
+            if (c + 2 < chunk_count_) {
+                const RasterTriangle* ahead = ws_.chunks[c + 2].bins[tile].data();
+                __builtin_prefetch(ahead);
+                __builtin_prefetch(ahead + 1);
+            }
             for (const RasterTriangle& s : chunk.bins[tile]) {
                 const uint32_t local = s.tag & RasterTriangle::kIndexMask;
                 const uint32_t id = uint32_t(c << kLocalBits) | local;
