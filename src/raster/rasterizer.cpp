@@ -27,8 +27,11 @@ namespace senca {
 
 namespace {
 
-constexpr int kTileBits = 6;
-constexpr int kTileSize = 1 << kTileBits;  // 64x64-pixel tiles
+constexpr int kTileBits = 7;
+// 128x128-pixel tiles: on the million-triangle sphere a Gouraud frame about 4 % faster than
+// with 64x64 (fewer triangles binned to two tiles, fewer bins to start per tile); Phong
+// frames within a few per cent either way.
+constexpr int kTileSize = 1 << kTileBits;
 constexpr uint32_t kNoTriangle = 0xffffffffu;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.

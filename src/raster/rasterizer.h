@@ -5,7 +5,7 @@
 //            wherever the lighting model is evaluated (vertices, triangles or samples)
 //   vertex   clip-space positions; Gouraud: the lighting model at every vertex
 //   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
-//            flat: the lighting model once per triangle; binning into 64x64 tiles
+//            flat: the lighting model once per triangle; binning into 128x128 tiles
 //   raster   per tile, in submission order: coverage by edge functions with the top-left
 //            rule, depth test; the tile keeps the nearest triangle of every sample.
 //            Triangles under 64 pixels across are covered 16 samples at a time (a 4x4-pixel
