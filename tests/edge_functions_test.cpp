@@ -219,3 +219,51 @@ TEST(EdgeFunctions, BlockCoverageEqualsTheGeneralScan) {
     EXPECT_GT(compared, 9000);
     EXPECT_GT(covered_samples, 500000);
 }
+
+TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
+    // Setup drops a triangle whose covered pixels span at most 2 x 2 when it covers none of
+    // their sample points (one sample per pixel, at the pixel's centre): random triangles of
+    // up to three pixels across, many with vertices on a coarse grid so that samples fall
+    // on edges and the top-left rule decides. The test must say "covers" exactly when the
+    // general scan finds a sample, for one triangle and for a register's worth on lanes.
+    std::mt19937 rng(77);
+    const SamplePattern pattern = sample_pattern(1);
+    const int32_t sample_x = pattern.offsets[0].x, sample_y = pattern.offsets[0].y;
+    int tested = 0, empty = 0, covering = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const int32_t grid = (trial % 2) ? 1 : 64;
+        std::uniform_int_distribution<int32_t> coord(0, 3 * 256 / grid);
+        int32_t x[3], y[3];
+        const int32_t base_x = int32_t(rng() % (32 * 256)), base_y = int32_t(rng() % (32 * 256));
+        for (int k = 0; k < 3; ++k) x[k] = base_x + coord(rng) * grid, y[k] = base_y + coord(rng) * grid;
+        if (signed_area(x, y) == 0) continue;
+        if (signed_area(x, y) < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
+        // The pixels whose sample point lies in the bounding box, as setup bounds them.
+        const int32_t min_x = *std::min_element(x, x + 3), max_x = *std::max_element(x, x + 3);
+        const int32_t min_y = *std::min_element(y, y + 3), max_y = *std::max_element(y, y + 3);
+        const int px0 = -((sample_x - min_x) >> kSubpixelBits), px1 = (max_x - sample_x) >> kSubpixelBits;
+        const int py0 = -((sample_y - min_y) >> kSubpixelBits), py1 = (max_y - sample_y) >> kSubpixelBits;
+        if (px0 > px1 || py0 > py1 || px1 - px0 > 1 || py1 - py0 > 1) continue;
+        bool scan_covers = false;
+        for_each_covered_sample(EdgeFunctions(x, y), pattern, px0, px1, py0, py1,
+                                [&](int, int, int, int64_t, int64_t, int64_t) { scan_covers = true; });
+        int32_t at[3], a[3], b[3], bias[3];
+        edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at, a, b, bias);
+        const bool covers = tiny_triangle_covers<int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
+        ASSERT_EQ(covers, scan_covers) << "trial " << trial;
+        // The same triangle on every lane of a part.
+        PartInts lx[3], ly[3], lat[3], la[3], lb[3], lbias[3];
+        for (int k = 0; k < 3; ++k) lx[k] = PartInts{} + x[k], ly[k] = PartInts{} + y[k];
+        edges_at_corner<PartInts>(lx, ly, PartInts{} + px0 * kSubpixelScale, PartInts{} + py0 * kSubpixelScale, lat, la,
+                                  lb, lbias);
+        const PartInts lanes = tiny_triangle_covers<PartInts>(lat, la, lb, lbias, PartInts{} + px0, PartInts{} + px1,
+                                                              PartInts{} + py0, PartInts{} + py1, sample_x, sample_y);
+        for (int l = 0; l < kPartLanes; ++l) ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
+        ++tested;
+        (scan_covers ? covering : empty) += 1;
+    }
+    // Both outcomes occur often (the test is not vacuous).
+    EXPECT_GT(tested, 5000);
+    EXPECT_GT(empty, 1000);
+    EXPECT_GT(covering, 1000);
+}

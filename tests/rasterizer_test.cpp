@@ -327,7 +327,7 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
                 EXPECT_EQ(lanes.stats.screen_triangles, one_by_one.stats.screen_triangles);
                 // Not vacuous: thousands of triangles drawn, a good part of the image lit (the
                 // outside of the sphere with back faces culled or none, its inside with front faces).
-                EXPECT_GT(lanes.stats.screen_triangles, 2500u);
+                EXPECT_GT(lanes.stats.screen_triangles, 2000u);
                 EXPECT_GT(lit, lanes.color.pixels.size() / 10);
             }
 }

@@ -505,7 +505,7 @@ private:
         // The frame's constants as locals: the compiler then keeps them in registers instead of
         // reloading them after every store of a record (which might alias a member).
         const EmitContext context{sample_offset_min_.x, sample_offset_min_.y, sample_offset_max_.x, sample_offset_max_.y,
-                                  width_ - 1, height_ - 1, tiles_x_, shading_.cull, chunk.bins.data()};
+                                  width_ - 1, height_ - 1, tiles_x_, shading_.cull, samples_ == 1, chunk.bins.data()};
         const uint32_t* const indices = r_.indices_.data();
         const uint8_t* const outcode = ws_.outcode.data();
         const ScreenVertex* const screen = ws_.screen.data();
@@ -554,6 +554,7 @@ private:
         int last_x, last_y;  // the viewport's last pixel
         int tiles_x;
         Culling cull;
+        bool one_sample;  // one sample per pixel, at offset_min (= offset_max)
         std::vector<RasterTriangle>* bins;  // the chunk's, per tile
     };
 
@@ -594,6 +595,9 @@ private:
         if (small) {
             int32_t at_corner[3], edge_a[3], edge_b[3], bias[3];
             edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
+            if (context.one_sample && !tiny_triangle_covers<int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+                                                                     context.offset_min_x, context.offset_min_y))
+                return;
             set_edges(r, at_corner, edge_a, edge_b, bias);
         } else {
             std::copy_n(x, 3, r.vertices.x);
@@ -720,6 +724,9 @@ private:
         const I xs[3] = {x[0], x1, x2}, ys[3] = {y[0], y1, y2};
         I at_corner[3], edge_a[3], edge_b[3], bias[3];
         edges_at_corner<I>(xs, ys, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
+        if (context.one_sample)
+            keep &= tiny_triangle_covers<I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1, context.offset_min_x,
+                                            context.offset_min_y);
         for (int l = 0; l < kPartLanes; ++l) {
             if (!keep[l]) continue;
             RasterTriangle r;
