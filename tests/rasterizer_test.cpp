@@ -231,26 +231,52 @@ TEST(Rasterizer, SameImageForAnyThreadCount) {
     EXPECT_TRUE(one.pixels == three.pixels);
 }
 
-TEST(Rasterizer, BlockPathGivesTheGeneralPathsImage) {
-    // A dense sphere (triangles of one to a few pixels, one block each) and a coarse one
-    // (triangles of several blocks), across tile edges, rendered with the block path and with every triangle through the general scan: the
-    // same samples covered with the same depths, so the same image, bit for bit, for each
-    // sample count and shading method. Both faces are drawn (no culling), so the depth test
-    // decides between overlapping triangles at every pixel.
+namespace {
+
+// A dense sphere (triangles of one to a few pixels) at the origin and a coarse one (triangles
+// of several 4x4 blocks) at coarse_centre, seen from (0.3, 0.2, 1.6), lit by normal z.
+Scene dense_and_coarse_spheres(Vec3 look_at, Vec3 coarse_centre) {
     Scene scene = empty_scene(160, 120);
     light_by_normal_z(scene);
     scene.camera.position = {0.3f, 0.2f, 1.6f};
-    scene.camera.look_at = {0, 0, 0};
+    scene.camera.look_at = look_at;
     scene.mesh = make_uv_sphere(180, 90);
-    // And a coarse sphere beside it, of triangles several blocks across.
     const Mesh coarse = make_uv_sphere(14, 7);
     const uint32_t base = uint32_t(scene.mesh.positions.size());
     for (size_t v = 0; v < coarse.positions.size(); ++v) {
-        scene.mesh.positions.push_back(coarse.positions[v] * 0.6f + Vec3{-1.1f, 0.4f, -0.3f});
+        scene.mesh.positions.push_back(coarse.positions[v] * 0.6f + coarse_centre);
         scene.mesh.normals.push_back(coarse.normals[v]);
     }
     for (uint32_t index : coarse.indices) scene.mesh.indices.push_back(base + index);
     scene.mesh.material_ids.assign(scene.mesh.triangle_count(), 0);
+    return scene;
+}
+
+// Pixels whose colours differ at all between two images of one size.
+size_t differing_pixels(const Image& a, const Image& b) {
+    size_t differing = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) {
+        const Color &p = a.pixels[i], &q = b.pixels[i];
+        differing += p.x != q.x || p.y != q.y || p.z != q.z;
+    }
+    return differing;
+}
+
+size_t lit_pixels(const Image& image) {
+    size_t lit = 0;
+    for (const Color& c : image.pixels) lit += c.x > 0;
+    return lit;
+}
+
+}  // namespace
+
+TEST(Rasterizer, BlockPathGivesTheGeneralPathsImage) {
+    // A dense sphere (triangles of one to a few pixels, one block each) and a coarse one
+    // (triangles of several blocks), across tile edges, rendered with the block path and with
+    // every triangle through the general scan: the same samples covered with the same depths,
+    // so the same image, bit for bit, for each sample count and shading method. Both faces are drawn (no culling), so the depth test
+    // decides between overlapping triangles at every pixel.
+    Scene scene = dense_and_coarse_spheres({0, 0, 0}, {-1.1f, 0.4f, -0.3f});
     for (int samples : {1, 4, 16})
         for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
             scene.output.samples = samples;
@@ -262,14 +288,8 @@ TEST(Rasterizer, BlockPathGivesTheGeneralPathsImage) {
             options.block_path = false;
             Image general = r.render(options).color;
             ASSERT_EQ(block.pixels.size(), general.pixels.size());
-            size_t differing = 0, lit = 0;
-            for (size_t i = 0; i < block.pixels.size(); ++i) {
-                const Color &a = block.pixels[i], &b = general.pixels[i];
-                differing += a.x != b.x || a.y != b.y || a.z != b.z;
-                lit += a.x > 0;
-            }
-            EXPECT_EQ(differing, 0u) << samples << " samples, method " << int(method);
-            EXPECT_GT(lit, block.pixels.size() / 4);  // the sphere fills a good part of the image
+            EXPECT_EQ(differing_pixels(block, general), 0u) << samples << " samples, method " << int(method);
+            EXPECT_GT(lit_pixels(block), block.pixels.size() / 4);  // the sphere fills a good part of the image
         }
 }
 
@@ -282,18 +302,7 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
     // vertex needs clipping, and setup skips the outcodes), for every culling mode and
     // shading method: the same image, bit for bit, and the same count of triangles reaching
     // the tiles.
-    Scene scene = empty_scene(160, 120);
-    light_by_normal_z(scene);
-    scene.camera.position = {0.3f, 0.2f, 1.6f};
-    scene.camera.look_at = {0.9f, 0.1f, 0};
-    scene.mesh = make_uv_sphere(180, 90);
-    const Mesh coarse = make_uv_sphere(14, 7);
-    const uint32_t base = uint32_t(scene.mesh.positions.size());
-    for (size_t v = 0; v < coarse.positions.size(); ++v) {
-        scene.mesh.positions.push_back(coarse.positions[v] * 0.6f + Vec3{1.6f, 0.4f, -0.3f});
-        scene.mesh.normals.push_back(coarse.normals[v]);
-    }
-    for (uint32_t index : coarse.indices) scene.mesh.indices.push_back(base + index);
+    Scene scene = dense_and_coarse_spheres({0.9f, 0.1f, 0}, {1.6f, 0.4f, -0.3f});
     const Scene spheres = scene;
     const Vec3 up{0, 1, 0};
     for (int strip = 0; strip < 8; ++strip) {
@@ -315,20 +324,14 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
                 options.lane_setup = false;
                 const RenderOutput one_by_one = r.render(options);
                 ASSERT_EQ(lanes.color.pixels.size(), one_by_one.color.pixels.size());
-                size_t differing = 0, lit = 0;
-                for (size_t i = 0; i < lanes.color.pixels.size(); ++i) {
-                    const Color &a = lanes.color.pixels[i], &b = one_by_one.color.pixels[i];
-                    differing += a.x != b.x || a.y != b.y || a.z != b.z;
-                    lit += a.x > 0;
-                }
                 SCOPED_TRACE(::testing::Message()
                              << "floor " << floor << ", cull " << int(cull) << ", method " << int(method));
-                EXPECT_EQ(differing, 0u);
+                EXPECT_EQ(differing_pixels(lanes.color, one_by_one.color), 0u);
                 EXPECT_EQ(lanes.stats.screen_triangles, one_by_one.stats.screen_triangles);
                 // Not vacuous: thousands of triangles drawn, a good part of the image lit (the
                 // outside of the sphere with back faces culled or none, its inside with front faces).
                 EXPECT_GT(lanes.stats.screen_triangles, 2000u);
-                EXPECT_GT(lit, lanes.color.pixels.size() / 10);
+                EXPECT_GT(lit_pixels(lanes.color), lanes.color.pixels.size() / 10);
             }
 }
 
