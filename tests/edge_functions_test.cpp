@@ -221,9 +221,9 @@ TEST(EdgeFunctions, BlockCoverageEqualsTheGeneralScan) {
 }
 
 TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
-    // Setup drops a triangle whose covered pixels span at most 2 x 2 when it covers none of
-    // their sample points (one sample per pixel, at the pixel's centre): random triangles of
-    // up to three pixels across, many with vertices on a coarse grid so that samples fall
+    // Setup drops a triangle whose covered pixels span at most 3 x 3 (2 x 2 tested too) when
+    // it covers none of their sample points (one sample per pixel, at the pixel's centre):
+    // random triangles of up to four pixels across, many with vertices on a coarse grid so that samples fall
     // on edges and the top-left rule decides. The test must say "covers" exactly when the
     // general scan finds a sample, for one triangle and for a register's worth on lanes.
     std::mt19937 rng(77);
@@ -232,7 +232,7 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
     int tested = 0, empty = 0, covering = 0;
     for (int trial = 0; trial < 20000; ++trial) {
         const int32_t grid = (trial % 2) ? 1 : 64;
-        std::uniform_int_distribution<int32_t> coord(0, 3 * 256 / grid);
+        std::uniform_int_distribution<int32_t> coord(0, 4 * 256 / grid);
         int32_t x[3], y[3];
         const int32_t base_x = int32_t(rng() % (32 * 256)), base_y = int32_t(rng() % (32 * 256));
         for (int k = 0; k < 3; ++k) x[k] = base_x + coord(rng) * grid, y[k] = base_y + coord(rng) * grid;
@@ -243,21 +243,27 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
         const int32_t min_y = *std::min_element(y, y + 3), max_y = *std::max_element(y, y + 3);
         const int px0 = -((sample_x - min_x) >> kSubpixelBits), px1 = (max_x - sample_x) >> kSubpixelBits;
         const int py0 = -((sample_y - min_y) >> kSubpixelBits), py1 = (max_y - sample_y) >> kSubpixelBits;
-        if (px0 > px1 || py0 > py1 || px1 - px0 > 1 || py1 - py0 > 1) continue;
+        if (px0 > px1 || py0 > py1 || px1 - px0 > 2 || py1 - py0 > 2) continue;
         bool scan_covers = false;
         for_each_covered_sample(EdgeFunctions(x, y), pattern, px0, px1, py0, py1,
                                 [&](int, int, int, int64_t, int64_t, int64_t) { scan_covers = true; });
         int32_t at[3], a[3], b[3], bias[3];
         edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at, a, b, bias);
-        const bool covers = tiny_triangle_covers<int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
+        const bool covers =
+            tiny_triangle_covers<3, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
         ASSERT_EQ(covers, scan_covers) << "trial " << trial;
+        // Bounds beyond the span are not tested: "covers".
+        const bool small_bounds = px1 - px0 <= 1 && py1 - py0 <= 1;
+        const bool covers_2 =
+            tiny_triangle_covers<2, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
+        ASSERT_EQ(covers_2, small_bounds ? scan_covers : true) << "trial " << trial;
         // The same triangle on every lane of a part.
         PartInts lx[3], ly[3], lat[3], la[3], lb[3], lbias[3];
         for (int k = 0; k < 3; ++k) lx[k] = PartInts{} + x[k], ly[k] = PartInts{} + y[k];
         edges_at_corner<PartInts>(lx, ly, PartInts{} + px0 * kSubpixelScale, PartInts{} + py0 * kSubpixelScale, lat, la,
                                   lb, lbias);
-        const PartInts lanes = tiny_triangle_covers<PartInts>(lat, la, lb, lbias, PartInts{} + px0, PartInts{} + px1,
-                                                              PartInts{} + py0, PartInts{} + py1, sample_x, sample_y);
+        const PartInts lanes = tiny_triangle_covers<3, PartInts>(lat, la, lb, lbias, PartInts{} + px0, PartInts{} + px1,
+                                                                 PartInts{} + py0, PartInts{} + py1, sample_x, sample_y);
         for (int l = 0; l < kPartLanes; ++l) ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
         ++tested;
         (scan_covers ? covering : empty) += 1;

@@ -33,6 +33,9 @@ constexpr int kTileBits = 7;
 // frames within a few per cent either way.
 constexpr int kTileSize = 1 << kTileBits;
 constexpr uint32_t kNoTriangle = 0xffffffffu;
+// Setup drops triangles covering no sample when their bounds span at most this many pixels
+// (tiny_triangle_covers): 3 measured faster than 2 and 4 on the million-triangle sphere.
+constexpr int kTinySpan = 3;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.
 constexpr size_t kChunkTriangles = 16384;
@@ -595,7 +598,7 @@ private:
         if (small) {
             int32_t at_corner[3], edge_a[3], edge_b[3], bias[3];
             edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
-            if (context.one_sample && !tiny_triangle_covers<int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+            if (context.one_sample && !tiny_triangle_covers<kTinySpan, int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
                                                                      context.offset_min_x, context.offset_min_y))
                 return;
             set_edges(r, at_corner, edge_a, edge_b, bias);
@@ -725,7 +728,7 @@ private:
         I at_corner[3], edge_a[3], edge_b[3], bias[3];
         edges_at_corner<I>(xs, ys, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
         if (context.one_sample)
-            keep &= tiny_triangle_covers<I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1, context.offset_min_x,
+            keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1, context.offset_min_x,
                                             context.offset_min_y);
         for (int l = 0; l < kPartLanes; ++l) {
             if (!keep[l]) continue;

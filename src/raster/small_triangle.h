@@ -104,19 +104,19 @@ inline void edges_at_corner(const I x[3], const I y[3], I corner_x, I corner_y, 
     }
 }
 
-// Whether a triangle whose covered pixels [px0, px1] x [py0, py1] span at most 2 x 2 covers
-// the one sample point (sample_x, sample_y from a pixel's corner, 1/256 pixel) of any of
-// them, by edges_at_corner's values at the corner of pixel (px0, py0): the block path's test
-// (the same integers, the same top-left rule), made in setup. -1 (true) for larger bounds,
-// which it does not test. A third of a dense mesh's triangles cover no sample at all; so
-// found before they are stored and binned, they cost the raster stage nothing.
-template <class I>
+// Whether a triangle whose covered pixels [px0, px1] x [py0, py1] span at most kSpan x kSpan
+// covers the one sample point (sample_x, sample_y from a pixel's corner, 1/256 pixel) of any
+// of them, by edges_at_corner's values at the corner of pixel (px0, py0): the block path's
+// test (the same integers, the same top-left rule), made in setup. -1 (true) for larger
+// bounds, which it does not test. A third of a dense mesh's triangles cover no sample at all;
+// so found before they are stored and binned, they cost the raster stage nothing.
+template <int kSpan, class I>
 inline I tiny_triangle_covers(const I at_corner[3], const I a[3], const I b[3], const I bias[3], I px0, I px1, I py0,
                               I py1, int32_t sample_x, int32_t sample_y) {
-    const I tiny = as_mask(px1 - px0 <= 1) & as_mask(py1 - py0 <= 1);
+    const I tiny = as_mask(px1 - px0 < kSpan) & as_mask(py1 - py0 < kSpan);
     I covers = I{};
-    for (int dy = 0; dy < 2; ++dy)
-        for (int dx = 0; dx < 2; ++dx) {
+    for (int dy = 0; dy < kSpan; ++dy)
+        for (int dx = 0; dx < kSpan; ++dx) {
             const int32_t x = dx * kSubpixelScale + sample_x, y = dy * kSubpixelScale + sample_y;
             const I in_bounds = as_mask(px0 + dx <= px1) & as_mask(py0 + dy <= py1);
             const I biased_or = (at_corner[0] + a[0] * x + b[0] * y + bias[0]) |
