@@ -47,7 +47,8 @@ struct RenderStats {
     double vertex_ms = 0;  // transform, outcodes, Gouraud lighting
     double setup_ms = 0;   // clipping, snapping, culling, flat lighting, binning
     double tiles_ms = 0;   // coverage, depth, shading, resolve
-    size_t screen_triangles = 0;  // triangles that reached the tiles (after culling and clipping)
+    size_t screen_triangles = 0;  // triangles that reached the tiles (after culling, clipping, and
+                                  // dropping tiny ones that cover no sample)
 };
 
 struct RenderOutput {
