@@ -409,10 +409,17 @@ private:
     void process_vertex_block(size_t block) {
         const size_t v_begin = block * kLanes, v_end = std::min(vertex_count_, v_begin + kLanes);
         const int count = int(v_end - v_begin);
+        static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(Vec4) == 4 * sizeof(float));
+        static_assert(sizeof(ScreenVertex) == 4 * sizeof(float));
+        const bool whole = count == kLanes;
         Vec3Of<FloatLanes> p;
-        for (int i = 0; i < kLanes; ++i) {
-            const Vec3& pi = r_.positions_[v_begin + size_t(std::min(i, count - 1))];
-            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+        if (whole) {
+            p = load_interleaved3(&r_.positions_[v_begin].x);
+        } else {
+            for (int i = 0; i < kLanes; ++i) {
+                const Vec3& pi = r_.positions_[v_begin + size_t(std::min(i, count - 1))];
+                p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+            }
         }
         // view_projection_ * (p, 1), the terms in Mat4 * Vec4's order.
         const Mat4& m = view_projection_;
@@ -432,10 +439,18 @@ private:
         for (int i = 0; i < count; ++i) {
             const size_t v = v_begin + size_t(i);
             any_needs_clip = any_needs_clip || needs_clip[i];
-            ws_.clip[v] = Vec4{x[i], y[i], z[i], w[i]};
             ws_.outcode[v] = uint8_t(code[i] | (needs_clip[i] & kNeedsClip));
-            // Meaningless where the vertex needs clipping: its triangles never read it.
-            ws_.screen[v] = ScreenVertex{screen_x[i], screen_y[i], depth[i], inv_w[i]};
+        }
+        // The screen position is meaningless where the vertex needs clipping: its triangles
+        // never read it.
+        if (whole) {
+            store_interleaved4(x, y, z, w, &ws_.clip[v_begin]);
+            store_interleaved4(FloatLanes(screen_x), FloatLanes(screen_y), depth, inv_w, &ws_.screen[v_begin]);
+        } else {
+            for (int i = 0; i < count; ++i) {
+                ws_.clip[v_begin + size_t(i)] = Vec4{x[i], y[i], z[i], w[i]};
+                ws_.screen[v_begin + size_t(i)] = ScreenVertex{screen_x[i], screen_y[i], depth[i], inv_w[i]};
+            }
         }
         if (any_needs_clip) any_needs_clip_.store(true, std::memory_order_relaxed);
         if (method_ == ShadingMethod::Gouraud) light_vertices(v_begin, v_end, p);
@@ -453,17 +468,11 @@ private:
         one_material = one_material && vertex_material[v_begin] != kNoTriangle && !textured_[vertex_material[v_begin]];
         if (one_material) {
             const Vec3Of<FloatLanes>& p = block_positions;
-            Vec3Of<FloatLanes> n;
-            for (int i = 0; i < kLanes; ++i) {
-                const Vec3& ni = normals[v_begin + i];
-                n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
-            }
+            const Vec3Of<FloatLanes> n = load_interleaved3(&normals[v_begin].x);
             const Material& material = scene_.materials[vertex_material[v_begin]];
             for (int side = 0; side < sides_; ++side) {
                 const LightingTermsOf<FloatLanes> lanes = lighting_.evaluate(p, side == 0 ? n : -n, material);
-                const Vec3Of<FloatLanes> color = lighting_.finish(lanes);
-                Color* const out = &ws_.vertex_color[side][v_begin];
-                for (int i = 0; i < kLanes; ++i) out[i] = Color{color.x[i], color.y[i], color.z[i]};
+                store_interleaved3(lighting_.finish(lanes), &ws_.vertex_color[side][v_begin].x);
                 if (passes_)
                     for (int i = 0; i < kLanes; ++i) ws_.vertex_terms[side][v_begin + i] = lane(lanes, i);
             }

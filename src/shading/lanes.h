@@ -128,4 +128,68 @@ inline Vec3Of<F> normalize(const Vec3Of<F>& a) {
     return a * inv;
 }
 
+// kLanes consecutive 3- or 4-float records (Vec3, Vec4, a screen vertex) to and from one
+// lanes vector per component, by two-register shuffles (a few per vector) instead of a
+// scalar insert or extract per float. The shuffle masks, made once:
+// deinterleave: component c of record l is float 3l + c of three consecutive vectors,
+// taken from the first two, then the third; interleave the other way round.
+struct InterleaveMasks {
+    MaskLanes from3_first[3], from3_second[3];  // three vectors to x, y, z
+    MaskLanes to3_first[3], to3_second[3];      // x, y (first), then z, to three vectors
+    MaskLanes to4_low[4], to4_high[4], to4_pick[4];  // x, y / z, w, then the pick, to four vectors
+};
+inline const InterleaveMasks& interleave_masks() {
+    static const InterleaveMasks masks = [] {
+        InterleaveMasks m{};
+        constexpr int K = kLanes;
+        for (int c = 0; c < 3; ++c)
+            for (int l = 0; l < K; ++l) {
+                const int at = 3 * l + c;  // in the three vectors' concatenation
+                m.from3_first[c][l] = at < 2 * K ? at : 0;
+                m.from3_second[c][l] = at < 2 * K ? l : K + at - 2 * K;
+            }
+        for (int v = 0; v < 3; ++v)
+            for (int i = 0; i < K; ++i) {
+                const int j = v * K + i, c = j % 3, record = j / 3;
+                m.to3_first[v][i] = c == 0 ? record : c == 1 ? K + record : 0;
+                m.to3_second[v][i] = c == 2 ? K + record : i;
+            }
+        for (int v = 0; v < 4; ++v)
+            for (int i = 0; i < K; ++i) {
+                const int j = v * K + i, c = j % 4, record = j / 4;
+                m.to4_low[v][i] = c == 0 ? record : K + record;   // x or y
+                m.to4_high[v][i] = c == 2 ? record : K + record;  // z or w
+                m.to4_pick[v][i] = c < 2 ? i : K + i;
+            }
+        return m;
+    }();
+    return masks;
+}
+// Records from at (3 kLanes floats) as x, y, z lanes.
+inline Vec3Of<FloatLanes> load_interleaved3(const float* at) {
+    FloatLanes v[3];
+    __builtin_memcpy(v, at, sizeof v);
+    const InterleaveMasks& m = interleave_masks();
+    Vec3Of<FloatLanes> r;
+    FloatLanes* out[3] = {&r.x, &r.y, &r.z};
+    for (int c = 0; c < 3; ++c)
+        *out[c] = __builtin_shuffle(__builtin_shuffle(v[0], v[1], m.from3_first[c]), v[2], m.from3_second[c]);
+    return r;
+}
+// x, y, z lanes as kLanes records of 3 floats at at.
+inline void store_interleaved3(const Vec3Of<FloatLanes>& r, float* at) {
+    const InterleaveMasks& m = interleave_masks();
+    FloatLanes v[3];
+    for (int k = 0; k < 3; ++k) v[k] = __builtin_shuffle(__builtin_shuffle(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
+    __builtin_memcpy(at, v, sizeof v);
+}
+// x, y, z, w lanes as kLanes records of 4 floats (or float-sized values) at at.
+inline void store_interleaved4(FloatLanes x, FloatLanes y, FloatLanes z, FloatLanes w, void* at) {
+    const InterleaveMasks& m = interleave_masks();
+    FloatLanes v[4];
+    for (int k = 0; k < 4; ++k)
+        v[k] = __builtin_shuffle(__builtin_shuffle(x, y, m.to4_low[k]), __builtin_shuffle(z, w, m.to4_high[k]), m.to4_pick[k]);
+    __builtin_memcpy(at, v, sizeof v);
+}
+
 }  // namespace senca
