@@ -3,8 +3,11 @@
 // Stages (llvmpipe's shape, each a narrow interface):
 //   shadows  the depth maps of the shadow-casting lights (raster/shadow_maps.h), looked up
 //            wherever the lighting model is evaluated (vertices, triangles or samples)
-//   vertex   clip-space positions; Gouraud: the lighting model at every vertex
-//   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
+//   vertex   clip-space positions; Gouraud: the lighting model at every vertex (a SIMD
+//            register's worth of vertices at a time)
+//   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling, the
+//            small triangles' edge functions, dropping tiny triangles that cover no sample
+//            (a register's worth of triangles at a time where none needs clipping);
 //            flat: the lighting model once per triangle; binning into 128x128 tiles
 //   raster   per tile, in submission order: coverage by edge functions with the top-left
 //            rule, depth test; the tile keeps the nearest triangle of every sample.
