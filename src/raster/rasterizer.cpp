@@ -680,8 +680,9 @@ private:
         I corner_of_lane;  // where lane l's vertex indices start, from triangle t's
         for (int l = 0; l < kPartLanes; ++l) corner_of_lane[l] = 3 * l;
         const int32_t* const first = reinterpret_cast<const int32_t*>(r_.indices_.data() + 3 * t);
-        // The index stream, a few groups ahead: gathers do not set the hardware prefetcher going.
-        for (int line = 0; line < 3 * kPartLanes; line += 16) __builtin_prefetch(first + 12 * kPartLanes + line);
+        // The index stream, four groups ahead: gathers do not set the hardware prefetcher going.
+        if (t + 5 * kPartLanes <= triangle_count_)
+            for (int line = 0; line < 3 * kPartLanes; line += 16) __builtin_prefetch(first + 12 * kPartLanes + line);
         I vertex[3];
         for (int k = 0; k < 3; ++k) vertex[k] = gather_lanes(first + k, corner_of_lane);
         // Lanes not wholly outside one plane. In a frame where no vertex needs clipping every
@@ -882,9 +883,10 @@ private:
             const Chunk& chunk = ws_.chunks[c];
             // The start of a later chunk's records for this tile, a cache miss each otherwise.
             if (c + 2 < chunk_count_) {
-                const RasterTriangle* ahead = ws_.chunks[c + 2].bins[tile].data();
-                __builtin_prefetch(ahead);
-                __builtin_prefetch(ahead + 1);
+                const std::vector<RasterTriangle>& ahead = ws_.chunks[c + 2].bins[tile];
+                // The first records' lines (a 48-byte record may end in the next line).
+                if (!ahead.empty()) __builtin_prefetch(ahead.data());
+                if (ahead.size() > 1) __builtin_prefetch(ahead.data() + 1);
             }
             for (const RasterTriangle& s : chunk.bins[tile]) {
                 const uint32_t local = s.tag & RasterTriangle::kIndexMask;
