@@ -274,8 +274,8 @@ TEST(Rasterizer, BlockPathGivesTheGeneralPathsImage) {
     // A dense sphere (triangles of one to a few pixels, one block each) and a coarse one
     // (triangles of several blocks), across tile edges, rendered with the block path and with
     // every triangle through the general scan: the same samples covered with the same depths,
-    // so the same image, bit for bit, for each sample count and shading method. Both faces are drawn (no culling), so the depth test
-    // decides between overlapping triangles at every pixel.
+    // so the same image, bit for bit, for each sample count and shading method. Both faces are
+    // drawn (no culling), so the depth test decides between overlapping triangles at every pixel.
     Scene scene = dense_and_coarse_spheres({0, 0, 0}, {-1.1f, 0.4f, -0.3f});
     for (int samples : {1, 4, 16})
         for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {

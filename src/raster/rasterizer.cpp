@@ -588,13 +588,9 @@ private:
         }
         const int32_t min_x = std::min({a.x, b.x, d.x}), max_x = std::max({a.x, b.x, d.x});
         const int32_t min_y = std::min({a.y, b.y, d.y}), max_y = std::max({a.y, b.y, d.y});
-        // Pixels with a sample point inside the bounding box: px*256 + offset in
-        // [min_x, max_x] (arithmetic shift = floor). A sliver between sample points
-        // covers none and stops here.
-        const int px0 = std::max(0, -((context.offset_max_x - min_x) >> kSubpixelBits));
-        const int py0 = std::max(0, -((context.offset_max_y - min_y) >> kSubpixelBits));
-        const int px1 = std::min(context.last_x, (max_x - context.offset_min_x) >> kSubpixelBits);
-        const int py1 = std::min(context.last_y, (max_y - context.offset_min_y) >> kSubpixelBits);
+        // A sliver between sample points covers none and stops here.
+        int32_t px0, px1, py0, py1;
+        pixel_bounds(context, min_x, max_x, min_y, max_y, px0, px1, py0, py1);
         if (px0 > px1 || py0 > py1) return;
         const float inv_area = 1.0f / float(area);
         RasterTriangle r;
@@ -607,8 +603,9 @@ private:
         if (small) {
             int32_t at_corner[3], edge_a[3], edge_b[3], bias[3];
             edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
-            if (context.one_sample && !tiny_triangle_covers<kTinySpan, int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
-                                                                     context.offset_min_x, context.offset_min_y))
+            if (context.one_sample &&
+                !tiny_triangle_covers<kTinySpan, int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+                                                          context.offset_min_x, context.offset_min_y))
                 return;
             set_edges(r, at_corner, edge_a, edge_b, bias);
         } else {
@@ -618,6 +615,20 @@ private:
         }
         const float inv_w[3] = {a.inv_w, b.inv_w, d.inv_w};
         store_triangle(context, chunk, t, r, inv_area, inv_w, swapped, front, bary, x, y, flat_done);
+    }
+
+    // The pixels with a sample point inside a bounding box [min_x, max_x] x [min_y, max_y]
+    // (1/256 pixel), clipped to the viewport: px*256 + offset in [min_x, max_x] (arithmetic
+    // shift = floor). For one triangle (I = int32_t) or a register's worth (I = PartInts).
+    template <class I>
+    static void pixel_bounds(const EmitContext& context, I min_x, I max_x, I min_y, I max_y, I& px0, I& px1, I& py0,
+                             I& py1) {
+        auto larger = [](I a, I b) { return a > b ? a : b; };
+        auto smaller = [](I a, I b) { return a < b ? a : b; };
+        px0 = larger(-((context.offset_max_x - min_x) >> kSubpixelBits), I{});
+        py0 = larger(-((context.offset_max_y - min_y) >> kSubpixelBits), I{});
+        px1 = smaller((max_x - context.offset_min_x) >> kSubpixelBits, I{} + context.last_x);
+        py1 = smaller((max_y - context.offset_min_y) >> kSubpixelBits, I{} + context.last_y);
     }
 
     // A small triangle's record: its edges, and kSmall with the bias bits in its tag.
@@ -630,6 +641,18 @@ private:
             r.edges.b[k] = int16_t(b[k]);
             r.tag |= bias[k] ? 1u << (RasterTriangle::kBiasShift + k) : 0u;
         }
+    }
+    // And back: the block path's edges of a small triangle's record, at the corner of pixel
+    // (px0, py0).
+    static BlockEdges block_edges(const RasterTriangle& r) {
+        BlockEdges edges;
+        for (int k = 0; k < 3; ++k) {
+            edges.at_origin[k] = r.edges.at_corner[k];
+            edges.a[k] = r.edges.a[k];
+            edges.b[k] = r.edges.b[k];
+            edges.bias[k] = -int32_t((r.tag >> (RasterTriangle::kBiasShift + k)) & 1u);
+        }
+        return edges;
     }
 
     // Stores an emitted triangle: its shade record, its raster record (r, all but its index in
@@ -649,7 +672,7 @@ private:
         if (bary) {
             sh.clipped = int32_t(chunk.clipped.size());
             ClippedTriangle& clipped = chunk.clipped.emplace_back();
-            clipped.bary = swapped ? std::array<Vec3, 3>{bary[0], bary[2], bary[1]} : std::array<Vec3, 3>{bary[0], bary[1], bary[2]};
+            clipped.bary = {bary[0], bary[swapped ? 2 : 1], bary[swapped ? 1 : 2]};
             std::copy_n(x, 3, clipped.x);
             std::copy_n(y, 3, clipped.y);
         }
@@ -724,12 +747,8 @@ private:
         const F z1 = swapped ? z[2] : z[1], z2 = swapped ? z[1] : z[2];
         const F w1 = swapped ? inv_w[2] : inv_w[1], w2 = swapped ? inv_w[1] : inv_w[2];
         const I area = swapped ? -signed_area : signed_area;
-        auto max0 = [](I a) { return a > 0 ? a : I{}; };
-        auto min_with = [](I a, int32_t b) { return a < b ? a : I{} + b; };
-        const I px0 = max0(-((context.offset_max_x - min_x) >> kSubpixelBits));
-        const I py0 = max0(-((context.offset_max_y - min_y) >> kSubpixelBits));
-        const I px1 = min_with((max_x - context.offset_min_x) >> kSubpixelBits, context.last_x);
-        const I py1 = min_with((max_y - context.offset_min_y) >> kSubpixelBits, context.last_y);
+        I px0, px1, py0, py1;
+        pixel_bounds(context, min_x, max_x, min_y, max_y, px0, px1, py0, py1);
         keep &= (px0 <= px1) & (py0 <= py1);
         if (!any_lane(keep)) return true;
         const F inv_area = 1.0f / __builtin_convertvector(keep ? area : I{} + 1, F);
@@ -738,8 +757,8 @@ private:
         I at_corner[3], edge_a[3], edge_b[3], bias[3];
         edges_at_corner<I>(xs, ys, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
         if (context.one_sample)
-            keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1, context.offset_min_x,
-                                            context.offset_min_y);
+            keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+                                                       context.offset_min_x, context.offset_min_y);
         for (int l = 0; l < kPartLanes; ++l) {
             if (!keep[l]) continue;
             RasterTriangle r;
@@ -902,15 +921,8 @@ private:
                 if (small_path_ && (s.tag & RasterTriangle::kSmall) && !mask) {
                     // The block path: all samples of a block at once; blocks stay inside the
                     // tile's buffer (which is whole tiles even at the image's edge).
-                    BlockEdges edges;
-                    for (int k = 0; k < 3; ++k) {
-                        edges.at_origin[k] = s.edges.at_corner[k];
-                        edges.a[k] = s.edges.a[k];
-                        edges.b[k] = s.edges.b[k];
-                        edges.bias[k] = -int32_t((s.tag >> (RasterTriangle::kBiasShift + k)) & 1u);
-                    }
-                    for_each_block(edges, s.px0, s.py0, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize, rect.y0 + kTileSize,
-                                   [&](const BlockCoverage& cover, int bx, int by) {
+                    for_each_block(block_edges(s), s.px0, s.py0, block_layout_, x0, x1, y0, y1, rect.x0 + kTileSize,
+                                   rect.y0 + kTileSize, [&](const BlockCoverage& cover, int bx, int by) {
                         const size_t first = (size_t(by - rect.y0) * kTileSize + size_t(bx - rect.x0)) * kSamples;
                         for (int p = 0; p < kBlockParts; ++p) {
                             const PartInts inside = cover.inside.part[p];

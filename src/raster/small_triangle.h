@@ -237,7 +237,8 @@ inline PartInts gather_lanes(const int32_t* base, const PartInts& index) {
 #if defined(__AVX512F__)
     return PartInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 4));
 #elif defined(__AVX2__)
-    return PartInts(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, __m256i(index), _mm256_set1_epi32(-1), 4));
+    return PartInts(
+        _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, __m256i(index), _mm256_set1_epi32(-1), 4));
 #else
     PartInts lanes;
     for (int l = 0; l < kPartLanes; ++l) lanes[l] = base[index[l]];

@@ -180,7 +180,8 @@ inline Vec3Of<FloatLanes> load_interleaved3(const float* at) {
 inline void store_interleaved3(const Vec3Of<FloatLanes>& r, float* at) {
     const InterleaveMasks& m = interleave_masks();
     FloatLanes v[3];
-    for (int k = 0; k < 3; ++k) v[k] = __builtin_shuffle(__builtin_shuffle(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
+    for (int k = 0; k < 3; ++k)
+        v[k] = __builtin_shuffle(__builtin_shuffle(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
     __builtin_memcpy(at, v, sizeof v);
 }
 // x, y, z, w lanes as kLanes records of 4 floats (or float-sized values) at at.
@@ -188,7 +189,8 @@ inline void store_interleaved4(FloatLanes x, FloatLanes y, FloatLanes z, FloatLa
     const InterleaveMasks& m = interleave_masks();
     FloatLanes v[4];
     for (int k = 0; k < 4; ++k)
-        v[k] = __builtin_shuffle(__builtin_shuffle(x, y, m.to4_low[k]), __builtin_shuffle(z, w, m.to4_high[k]), m.to4_pick[k]);
+        v[k] = __builtin_shuffle(__builtin_shuffle(x, y, m.to4_low[k]), __builtin_shuffle(z, w, m.to4_high[k]),
+                                 m.to4_pick[k]);
     __builtin_memcpy(at, v, sizeof v);
 }
 
