@@ -42,15 +42,17 @@ find_package(embree 3 REQUIRED)
 # tinygltf (Debian libtinygltf-dev): glTF 2.0 models, src/scene/gltf_loader.cpp.
 find_package(TinyGLTF REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# libepoxy (Debian libepoxy-dev): OpenGL and EGL entry points for the GL backend, src/gl/.
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 # The library: every concept in its own file under src/<area>/.
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp
-  src/texture/*.cpp)
+  src/texture/*.cpp src/render/*.cpp src/gl/*.cpp)
 add_library(senca_lib STATIC ${SENCA_SOURCES})
 target_include_directories(senca_lib PUBLIC src)
 target_link_libraries(senca_lib PUBLIC
-  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF)
+  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF PkgConfig::EPOXY)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 # The lighting model is evaluated on one float and on SIMD lanes and must give the same bits
 # both ways (the image may not depend on how points were grouped); GCC would otherwise fuse

@@ -16,6 +16,9 @@ packages=(
   libgtest-dev           # tests
   fonts-dejavu-core      # the font of `senca compare` labels
   libosmesa6-dev         # OSMesa (Mesa's llvmpipe off-screen): the OpenGL reference, bench/reference/
+  libepoxy-dev           # OpenGL and EGL entry points: the GL backend, src/gl/
+  libegl-dev libegl-mesa0 libgl1-mesa-dri  # EGL, and Mesa's llvmpipe behind it where no GPU driver is
+  glslang-tools          # glslangValidator: the tests validate every generated shader
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

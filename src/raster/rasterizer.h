@@ -25,41 +25,12 @@
 #include <vector>
 
 #include "core/image.h"
+#include "render/render_options.h"
 #include "scene/scene.h"
 
 namespace senca {
 
 class EnvironmentMap;  // shading/environment_map.h
-
-struct RenderOptions {
-    int threads = 0;      // 0: one per core
-    bool passes = false;  // also produce the ambient, diffuse, specular and emission images
-    // Small triangles take the block path (every sample of a 4x4-pixel block tested at once);
-    // false sends every triangle through the general scan, which covers the same samples.
-    bool block_path = true;
-    // Triangles are set up a SIMD register's worth at a time where a group allows it; false
-    // sets every triangle up alone, which makes the same records.
-    bool lane_setup = true;
-    // Called from worker threads with the fraction of tiles done; must be thread-safe.
-    std::function<void(float)> progress;
-};
-
-// Where a frame's time went, for benchmarks and profiles.
-struct RenderStats {
-    double shadow_ms = 0;  // drawing the shadow maps
-    double vertex_ms = 0;  // transform, outcodes, Gouraud lighting
-    double setup_ms = 0;   // clipping, snapping, culling, flat lighting, binning
-    double tiles_ms = 0;   // coverage, depth, shading, resolve
-    size_t screen_triangles = 0;  // triangles that reached the tiles (after culling, clipping, and
-                                  // dropping tiny ones that cover no sample)
-};
-
-struct RenderOutput {
-    Image color;  // linear, fogged, the background where nothing was drawn
-    // With RenderOptions::passes: the lighting terms alone, unclamped and unfogged.
-    Image ambient, diffuse, specular, emission;
-    RenderStats stats;
-};
 
 class Rasterizer {
 public:

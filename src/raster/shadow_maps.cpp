@@ -208,17 +208,15 @@ void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, 
 
 }  // namespace
 
-void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
-                       const std::vector<Vec2>& texcoords, const std::vector<uint32_t>& material_ids) {
+void ShadowMaps::plan(const Scene& scene, const std::vector<Vec3>& positions, bool any_triangles) {
     settings_ = scene.shadows;
     lights_.resize(scene.lights.size());
     Bounds bounds;
     for (const Vec3& p : positions) bounds.add(p);
-    const bool any_geometry = !indices.empty() && !bounds.empty();
+    const bool any_geometry = any_triangles && !bounds.empty();
     const int margin = margin_texels(settings_);
 
     // Lay out the views of every shadow-casting light.
-    std::vector<View*> all_views;
     for (size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& light = scene.lights[i];
         LightMaps& maps = lights_[i];
@@ -277,8 +275,15 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
                 }
             }
         }
-        for (View& v : maps.views) all_views.push_back(&v);
     }
+}
+
+void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
+                       const std::vector<Vec2>& texcoords, const std::vector<uint32_t>& material_ids) {
+    plan(scene, positions, !indices.empty());
+    std::vector<View*> all_views;
+    for (LightMaps& maps : lights_)
+        for (View& v : maps.views) all_views.push_back(&v);
     if (all_views.empty()) return;
 
     // The cut-out triangles, each with what its alpha test reads.

@@ -46,6 +46,10 @@ public:
     void build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
                const std::vector<Vec2>& texcoords = {}, const std::vector<uint32_t>& material_ids = {});
 
+    // Lays out the views of every shadow-casting light (frames, extents, sizes) without drawing
+    // them: their depth stays empty. The GL backend draws the same views on the GPU.
+    void plan(const Scene& scene, const std::vector<Vec3>& positions, bool any_triangles);
+
     bool casts_shadows(size_t light) const override { return light < lights_.size() && !lights_[light].views.empty(); }
     float visibility(size_t light, const Vec3& p, const Vec3& n) const override;
 

@@ -88,6 +88,12 @@ class CameraRays {
 public:
     CameraRays(const Camera& camera, int width, int height);
     Vec3 direction(float x, float y) const;
+    // The frame the directions are made of (right and up scaled by the half extents at distance
+    // 1), for a GPU shader that makes the same rays.
+    const Vec3& forward() const { return forward_; }
+    const Vec3& right() const { return right_; }
+    const Vec3& up() const { return up_; }
+    bool orthographic() const { return orthographic_; }
 
 private:
     Vec3 forward_, right_, up_;  // right_ and up_ scaled by the half extents at distance 1

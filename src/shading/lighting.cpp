@@ -38,14 +38,6 @@ FloatLanes visibility_of(const LightVisibility& v, size_t light, const Vec3Of<Fl
     return result;
 }
 
-// The colour a material mirrors the environment with (lighting.h's rho): its reflectivity, or for
-// a mirror given none, its specular colour.
-Color reflectivity_of(const Material& m) {
-    const bool black = !(m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0);
-    if (black && m.bsdf == ScatteringModel::Mirror && !m.textures.reflectivity) return m.specular;
-    return m.reflectivity;
-}
-
 // The prefiltered environment along r, at one point or at each lane's (looked up lane by lane).
 Vec3Of<float> environment_along(const EnvironmentMap& environment, const Vec3Of<float>& r, float roughness) {
     const Color c = environment.prefiltered({r.x, r.y, r.z}, roughness);
@@ -66,6 +58,12 @@ Vec3Of<F> product(const Vec3Of<F>& a, const Vec3Of<F>& b) {
 }
 
 }  // namespace
+
+Color reflectivity_of(const Material& m) {
+    const bool black = !(m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0);
+    if (black && m.bsdf == ScatteringModel::Mirror && !m.textures.reflectivity) return m.specular;
+    return m.reflectivity;
+}
 
 float attenuation(const Light& light, float distance) {
     if (light.type == LightType::Directional) return 1.0f;

@@ -158,6 +158,10 @@ private:
     bool orthographic_;  // the camera's: the reflected view vector is toward_viewer_ everywhere
 };
 
+// The colour a material mirrors the environment with (rho above): its reflectivity, or for a
+// mirror given none, its specular colour.
+Color reflectivity_of(const Material& material);
+
 // Distance attenuation 1 / (k_c + k_l d + k_q d^2) (OpenGL 2.1 spec, eq. 2.5's att_i).
 float attenuation(const Light& light, float distance);
 

@@ -1,0 +1,406 @@
+#include "gl/gl_programs.h"
+
+#include <epoxy/gl.h>
+
+#include "core/error.h"
+#include "gl/glsl_library.h"
+
+namespace senca::gl {
+
+std::string program_header(const ProgramVariant& v) {
+    std::string s = "#version 450 core\n";
+    s += v.method == ShadingMethod::Flat      ? "#define SENCA_FLAT 1\n"
+         : v.method == ShadingMethod::Gouraud ? "#define SENCA_GOURAUD 1\n"
+                                              : "#define SENCA_PHONG 1\n";
+    s += std::string("#define SENCA_INTERP ") + (v.screen_interpolation ? "noperspective" : "smooth") + "\n";
+    if (v.provoking_vertex) s += "#define SENCA_PROVOKING_VERTEX 1\n";
+    if (v.screen_interpolation) s += "#define SENCA_SCREEN 1\n";
+    if (v.passes) s += "#define SENCA_PASSES 1\n";
+    s += kGlslDeclarations;
+    s += kGlslLighting;
+    s += kGlslShadows;
+    return s;
+}
+
+namespace {
+
+// The varyings of a lit colour and, with passes, its four terms, for one side (0 front, 1 back).
+constexpr const char* kLitBlock = R"glsl(
+    vec3 color;
+#ifdef SENCA_PASSES
+    vec3 ambient, diffuse, specular, emission;
+#endif
+)glsl";
+
+constexpr const char* kVertex = R"glsl(
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_view_projection;
+
+out SENCA_INTERP vec3 v_position;
+out SENCA_INTERP vec3 v_normal;
+#ifdef SENCA_GOURAUD
+out SENCA_INTERP vec3 v_color[2];
+#ifdef SENCA_PASSES
+out SENCA_INTERP vec3 v_terms[8];  // ambient, diffuse, specular, emission; front then back
+#endif
+#endif
+
+void main() {
+    gl_Position = u_view_projection * vec4(a_position, 1.0);
+    v_position = a_position;
+    v_normal = a_normal;
+#ifdef SENCA_GOURAUD
+    SencaMaterial m = senca_materials[u_material];
+    for (int side = 0; side < (u_two_sided ? 2 : 1); ++side) {
+        SencaTerms t = senca_evaluate(a_position, side == 0 ? a_normal : -a_normal, m);
+        v_color[side] = senca_finish(t);
+#ifdef SENCA_PASSES
+        v_terms[4 * side + 0] = t.ambient;
+        v_terms[4 * side + 1] = t.diffuse;
+        v_terms[4 * side + 2] = t.specular;
+        v_terms[4 * side + 3] = t.emission;
+#endif
+    }
+    if (!u_two_sided) {
+        v_color[1] = v_color[0];
+#ifdef SENCA_PASSES
+        for (int i = 0; i < 4; ++i) v_terms[4 + i] = v_terms[i];
+#endif
+    }
+#endif
+}
+)glsl";
+
+constexpr const char* kGeometry = R"glsl(
+layout(triangles) in;
+layout(triangle_strip, max_vertices = 3) out;
+in vec3 v_position[];
+in vec3 v_normal[];
+out SENCA_INTERP vec3 f_position;
+flat out vec3 f_color[2];
+#ifdef SENCA_PASSES
+flat out vec3 f_terms[8];
+#endif
+
+void main() {
+    vec3 a = v_position[0], b = v_position[1], d = v_position[2];
+#ifdef SENCA_PROVOKING_VERTEX
+    vec3 p = d;
+    vec3 n = v_normal[2];
+#else
+    vec3 p = (a + b + d) * (1.0 / 3.0);
+    vec3 n = normalize(cross(b - a, d - a));
+#endif
+    SencaMaterial m = senca_materials[u_material];
+    vec3 color[2];
+    vec3 terms[8];
+    for (int side = 0; side < 2; ++side) {
+        if (side == 1 && !u_two_sided) {
+            color[1] = color[0];
+            for (int i = 0; i < 4; ++i) terms[4 + i] = terms[i];
+            break;
+        }
+        SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
+        color[side] = senca_finish(t);
+        terms[4 * side + 0] = t.ambient;
+        terms[4 * side + 1] = t.diffuse;
+        terms[4 * side + 2] = t.specular;
+        terms[4 * side + 3] = t.emission;
+    }
+    for (int k = 0; k < 3; ++k) {
+        gl_Position = gl_in[k].gl_Position;
+        gl_PrimitiveID = gl_PrimitiveIDIn;
+        f_position = v_position[k];
+        f_color[0] = color[0];
+        f_color[1] = color[1];
+#ifdef SENCA_PASSES
+        for (int i = 0; i < 8; ++i) f_terms[i] = terms[i];
+#endif
+        EmitVertex();
+    }
+    EndPrimitive();
+}
+)glsl";
+
+constexpr const char* kFragment = R"glsl(
+layout(location = 0) out vec4 o_color;
+#ifdef SENCA_PASSES
+layout(location = 1) out vec4 o_ambient;
+layout(location = 2) out vec4 o_diffuse;
+layout(location = 3) out vec4 o_specular;
+layout(location = 4) out vec4 o_emission;
+#endif
+
+#ifdef SENCA_FLAT
+in SENCA_INTERP vec3 f_position;
+flat in vec3 f_color[2];
+#ifdef SENCA_PASSES
+flat in vec3 f_terms[8];
+#endif
+#else
+in SENCA_INTERP vec3 v_position;
+in SENCA_INTERP vec3 v_normal;
+#ifdef SENCA_GOURAUD
+in SENCA_INTERP vec3 v_color[2];
+#ifdef SENCA_PASSES
+in SENCA_INTERP vec3 v_terms[8];
+#endif
+#endif
+#endif
+
+#ifdef SENCA_SCREEN
+// Screen-linear interpolation as the rasterizer defines it (raster/rasterizer.cpp,
+// screen_linear_weights): linear in the screen positions of the mesh triangle's own vertices, so
+// that the pieces a clipper cuts a triangle into interpolate as the whole would (a GL clipper
+// gives new vertices clip-space weights). The triangle's vertices come from the mesh's buffers by
+// gl_PrimitiveID; defined where all three lie in front of the eye (w > 0), else the varyings'
+// own noperspective interpolation stands.
+layout(std430, binding = 4) readonly buffer SencaIndices { uint senca_indices[]; };
+layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positions[]; };
+layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
+uniform int u_first_triangle;  // this draw's first triangle in the index buffer
+uniform vec2 u_viewport;
+uniform mat4 u_view_projection;
+
+vec3 senca_vertex(int i, bool normal) {
+    uint v = senca_indices[3 * (u_first_triangle + gl_PrimitiveID) + i];
+    return normal ? vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2])
+                  : vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]);
+}
+
+// The weights of the three vertices at this fragment; false where a vertex is behind the eye.
+bool senca_screen_weights(out vec3 b) {
+    vec2 q[3];
+    for (int i = 0; i < 3; ++i) {
+        vec4 clip = u_view_projection * vec4(senca_vertex(i, false), 1.0);
+        if (!(clip.w > 0.0)) return false;
+        q[i] = clip.xy / clip.w;
+    }
+    vec2 f = gl_FragCoord.xy / u_viewport * 2.0 - 1.0;
+    float area = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[1].y - q[0].y) * (q[2].x - q[0].x);
+    if (area == 0.0) return false;
+    float w1 = ((f.x - q[0].x) * (q[2].y - q[0].y) - (f.y - q[0].y) * (q[2].x - q[0].x)) / area;
+    float w2 = ((q[1].x - q[0].x) * (f.y - q[0].y) - (q[1].y - q[0].y) * (f.x - q[0].x)) / area;
+    b = vec3(1.0 - w1 - w2, w1, w2);
+    return true;
+}
+#endif
+
+void main() {
+    // The side drawn: the back where two-sided lighting sees a back face (counter-clockwise
+    // on screen is the front, as in the rasterizer).
+    int side = (u_two_sided && !gl_FrontFacing) ? 1 : 0;
+    vec3 color, position;
+    vec3 ambient = vec3(0.0), diffuse = vec3(0.0), specular = vec3(0.0), emission = vec3(0.0);
+#ifdef SENCA_SCREEN
+    vec3 b;
+    bool exact = senca_screen_weights(b);
+#endif
+#if defined(SENCA_FLAT)
+    position = f_position;
+#ifdef SENCA_SCREEN
+    if (exact) position = senca_vertex(0, false) * b.x + senca_vertex(1, false) * b.y + senca_vertex(2, false) * b.z;
+#endif
+    color = f_color[side];
+#ifdef SENCA_PASSES
+    ambient = f_terms[4 * side]; diffuse = f_terms[4 * side + 1];
+    specular = f_terms[4 * side + 2]; emission = f_terms[4 * side + 3];
+#endif
+#elif defined(SENCA_GOURAUD)
+    position = v_position;
+    color = v_color[side];
+#ifdef SENCA_PASSES
+    ambient = v_terms[4 * side]; diffuse = v_terms[4 * side + 1];
+    specular = v_terms[4 * side + 2]; emission = v_terms[4 * side + 3];
+#endif
+#ifdef SENCA_SCREEN
+    if (exact) {
+        // The vertex colours again (the same function of the same vertex, so the same values as
+        // the vertex shader's), weighted by the triangle's own screen weights.
+        position = vec3(0.0);
+        color = vec3(0.0);
+        ambient = diffuse = specular = emission = vec3(0.0);
+        SencaMaterial m = senca_materials[u_material];
+        for (int i = 0; i < 3; ++i) {
+            vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
+            SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
+            position += p * b[i];
+            color += senca_finish(t) * b[i];
+            ambient += t.ambient * b[i];
+            diffuse += t.diffuse * b[i];
+            specular += t.specular * b[i];
+            emission += t.emission * b[i];
+        }
+    }
+#endif
+#else
+    position = v_position;
+    vec3 normal = v_normal;
+#ifdef SENCA_SCREEN
+    if (exact) {
+        position = senca_vertex(0, false) * b.x + senca_vertex(1, false) * b.y + senca_vertex(2, false) * b.z;
+        normal = senca_vertex(0, true) * b.x + senca_vertex(1, true) * b.y + senca_vertex(2, true) * b.z;
+    }
+#endif
+    vec3 n = normalize(normal);
+    if (side == 1) n = -n;
+    SencaTerms t = senca_evaluate(position, n, senca_materials[u_material]);
+    color = senca_finish(t);
+    ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission;
+#endif
+    o_color = vec4(senca_apply_fog(color, position), 1.0);
+#ifdef SENCA_PASSES
+    o_ambient = vec4(ambient, 1.0);
+    o_diffuse = vec4(diffuse, 1.0);
+    o_specular = vec4(specular, 1.0);
+    o_emission = vec4(emission, 1.0);
+#endif
+}
+)glsl";
+
+unsigned compile_stage(GLenum type, const std::string& source, const std::string& what, const char* stage) {
+    GLuint shader = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[1024] = {};
+        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+        glDeleteShader(shader);
+        std::string first(log);
+        if (size_t nl = first.find('\n'); nl != std::string::npos) first.resize(nl);
+        throw RenderError("--backend gl: the " + std::string(stage) + " shader of " + what + " does not compile: " + first);
+    }
+    return shader;
+}
+
+}  // namespace
+
+ProgramSources program_sources(const ProgramVariant& variant) {
+    ProgramSources s;
+    const std::string head = program_header(variant);
+    s.vertex = head + kVertex;
+    if (variant.method == ShadingMethod::Flat) s.geometry = head + kGeometry;
+    s.fragment = head + std::string(kGlslFog) + kFragment;
+    return s;
+}
+
+constexpr const char* kFullscreenVertex = R"glsl(#version 450 core
+void main() {
+    // One triangle over the whole viewport.
+    vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+    gl_Position = vec4(corner * 2.0 - 1.0, 0.0, 1.0);
+}
+)glsl";
+
+ProgramSources background_sources(bool passes) {
+    ProgramVariant variant;
+    variant.passes = passes;
+    ProgramSources s;
+    s.vertex = kFullscreenVertex;
+    s.fragment = program_header(variant) + R"glsl(
+uniform vec3 u_ray_forward, u_ray_right, u_ray_up;  // CameraRays' frame
+uniform bool u_ray_orthographic;
+uniform vec2 u_sample_offset;  // the sample point in its pixel, from the pixel's top-left corner
+uniform vec2 u_viewport;
+layout(location = 0) out vec4 o_color;
+#ifdef SENCA_PASSES
+layout(location = 1) out vec4 o_ambient;
+layout(location = 2) out vec4 o_diffuse;
+layout(location = 3) out vec4 o_specular;
+layout(location = 4) out vec4 o_emission;
+#endif
+void main() {
+    // The image is drawn upside down (gl_renderer.cpp): window y is senca's screen y.
+    vec2 at = floor(gl_FragCoord.xy) + u_sample_offset;
+    vec3 d = u_ray_orthographic ? u_ray_forward
+                                : normalize(u_ray_forward + u_ray_right * (2.0 * at.x / u_viewport.x - 1.0) +
+                                            u_ray_up * (1.0 - 2.0 * at.y / u_viewport.y));
+    o_color = vec4(senca_environment_radiance(d), 1.0);
+#ifdef SENCA_PASSES
+    o_ambient = o_diffuse = o_specular = o_emission = vec4(0.0);
+#endif
+}
+)glsl";
+    return s;
+}
+
+ProgramSources accumulate_sources(int images) {
+    ProgramSources s;
+    s.vertex = kFullscreenVertex;
+    s.fragment = "#version 450 core\n#define SENCA_IMAGES " + std::to_string(images) + "\n" + R"glsl(
+layout(binding = 0) uniform sampler2D u_images[SENCA_IMAGES];
+layout(location = 0) out vec4 o_sum[SENCA_IMAGES];
+void main() {
+    ivec2 at = ivec2(gl_FragCoord.xy);
+    for (int i = 0; i < SENCA_IMAGES; ++i) o_sum[i] = texelFetch(u_images[i], at, 0);
+}
+)glsl";
+    return s;
+}
+
+unsigned compile_program(const ProgramSources& sources, const std::string& what) {
+    GLuint program = glCreateProgram();
+    std::vector<GLuint> shaders;
+    try {
+        shaders.push_back(compile_stage(GL_VERTEX_SHADER, sources.vertex, what, "vertex"));
+        if (!sources.geometry.empty())
+            shaders.push_back(compile_stage(GL_GEOMETRY_SHADER, sources.geometry, what, "geometry"));
+        shaders.push_back(compile_stage(GL_FRAGMENT_SHADER, sources.fragment, what, "fragment"));
+    } catch (...) {
+        for (GLuint s : shaders) glDeleteShader(s);
+        glDeleteProgram(program);
+        throw;
+    }
+    for (GLuint s : shaders) glAttachShader(program, s);
+    glLinkProgram(program);
+    for (GLuint s : shaders) glDeleteShader(s);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[1024] = {};
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        glDeleteProgram(program);
+        std::string first(log);
+        if (size_t nl = first.find('\n'); nl != std::string::npos) first.resize(nl);
+        throw RenderError("--backend gl: the program of " + what + " does not link: " + first);
+    }
+    return program;
+}
+
+unsigned compile_compute_program(const std::string& source, const std::string& what) {
+    GLuint shader = compile_stage(GL_COMPUTE_SHADER, source, what, "compute");
+    GLuint program = glCreateProgram();
+    glAttachShader(program, shader);
+    glLinkProgram(program);
+    glDeleteShader(shader);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[1024] = {};
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        glDeleteProgram(program);
+        throw RenderError("--backend gl: the program of " + what + " does not link: " + std::string(log));
+    }
+    return program;
+}
+
+ProgramCache::~ProgramCache() {
+    for (auto& [variant, program] : programs_) glDeleteProgram(program);
+}
+
+unsigned ProgramCache::get(const ProgramVariant& variant) {
+    auto it = programs_.find(variant);
+    if (it != programs_.end()) return it->second;
+    const char* method = variant.method == ShadingMethod::Flat      ? "flat"
+                         : variant.method == ShadingMethod::Gouraud ? "Gouraud"
+                                                                    : "Phong";
+    const unsigned program = compile_program(program_sources(variant), std::string(method) + " shading");
+    programs_.emplace(variant, program);
+    return program;
+}
+
+}  // namespace senca::gl

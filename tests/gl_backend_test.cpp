@@ -1,0 +1,695 @@
+// The GL backend (src/gl/) against the C++ it repeats.
+//
+//   Functions  a compute shader evaluates the GLSL lighting model (gl/glsl_library.cpp) and fog
+//              on a grid of points, normals, lights, materials (every bsdf, shininess 1..128)
+//              and settings, and the results are compared with LightingModel::evaluate and
+//              FogModel::factor_at (shading/). Tolerance: 2e-4 of max(1, |value|) per term;
+//              both sides are float, the GPU's sqrt, exp and pow (non-integer exponents) are
+//              not correctly rounded (GLSL 4.50 section 4.7.1 allows 3 ulp for sqrt, (3 + 2|x|)
+//              ulp for exp), and the errors of a sum of up to six lights add up.
+//   Images     every scene of scenes/ without the features the backend does not draw yet, by
+//              `raster` and `gl` at one sample per pixel in each method: at least 99 % of the
+//              pixels within 2/255 in every channel (8-bit, the scene's encoding), and every
+//              pixel beyond that within one pixel of a silhouette (a coverage edge of either
+//              image; the background is set to pure green, which no case draws, to find them)
+//              or of a step of 32/255 or more in the raster image (a spot cone's rim: there the
+//              lighting model is discontinuous and one ulp of a cosine decides), or within 3
+//              pixels of a shadow's edge (the boundary of where shadows change the raster
+//              image): the GPU draws the shadow maps with GL's fill rule, the CPU with inclusive
+//              edges, so a texel on a triangle's edge may differ and the filtered share with it.
+//              The GPU interpolates attributes in float by its own plane equations, the CPU by
+//              edge functions on snapped vertices: they differ in the last bits inside a
+//              triangle and by a pixel's coverage on its edges.
+//
+// SENCA_GL_TEST_KEEP=DIR writes both images of every case there.
+// Without an OpenGL 4.5 context the tests skip, except in CI (CI set), where they fail.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include "core/error.h"
+#include "core/image.h"
+#include "core/image_file.h"
+#include "core/tone_map.h"
+#include "gl/gl_context.h"
+#include "gl/gl_programs.h"
+#include "gl/gl_renderer.h"
+#include "gl/glsl_library.h"
+#include "gl/gpu_scene.h"
+#include "raster/rasterizer.h"
+#include "render/renderer.h"
+#include "render/scene_overrides.h"
+#include "scene/scene_loader.h"
+#include "shading/environment_map.h"
+#include "shading/fog.h"
+#include "shading/lighting.h"
+#include "test_support.h"
+
+using namespace senca;
+
+namespace {
+
+// The one context of this test program (made once; contexts are cheap but not free on llvmpipe).
+std::shared_ptr<gl::GlContext> shared_context(std::string& why) {
+    static std::shared_ptr<gl::GlContext> context;
+    static std::string failure;
+    static bool tried = false;
+    if (!tried) {
+        tried = true;
+        try {
+            context = gl::GlContext::create_headless();
+        } catch (const RenderError& e) {
+            failure = e.what();
+        }
+    }
+    why = failure;
+    if (context) context->make_current();
+    return context;
+}
+
+#define REQUIRE_GL_CONTEXT(context)                                                        \
+    std::string why_no_context;                                                            \
+    std::shared_ptr<gl::GlContext> context = shared_context(why_no_context);               \
+    if (!context) {                                                                        \
+        if (std::getenv("CI")) FAIL() << "no OpenGL 4.5 context in CI: " << why_no_context; \
+        GTEST_SKIP() << why_no_context;                                                    \
+    }
+
+// ---- Function level --------------------------------------------------------------------------
+
+struct Probe {
+    Vec3 p, n;
+    int material;
+};
+
+constexpr const char* kProbeShader = R"glsl(
+layout(local_size_x = 64) in;
+struct SencaProbe { vec4 p; vec4 n; };  // n.w: the material
+layout(std430, binding = 2) readonly buffer Probes { SencaProbe probes[]; };
+layout(std430, binding = 3) writeonly buffer Results { vec4 results[]; };  // 6 per probe
+uniform int u_probes;
+void main() {
+    int i = int(gl_GlobalInvocationID.x);
+    if (i >= u_probes) return;
+    SencaProbe probe = probes[i];
+    SencaTerms t = senca_evaluate(probe.p.xyz, probe.n.xyz, senca_materials[int(probe.n.w)]);
+    results[6 * i + 0] = vec4(t.emission, 0.0);
+    results[6 * i + 1] = vec4(t.ambient, 0.0);
+    results[6 * i + 2] = vec4(t.diffuse, 0.0);
+    results[6 * i + 3] = vec4(t.specular, 0.0);
+    results[6 * i + 4] = vec4(senca_finish(t), 0.0);
+    results[6 * i + 5] = vec4(senca_fog_factor(probe.p.xyz), 0.0, 0.0, 0.0);
+}
+)glsl";
+
+// The scene the functions are probed in: every light type and every bsdf.
+Scene probe_scene() {
+    Scene scene;
+    scene.camera.position = {0.3f, 1.5f, 6.0f};
+    scene.camera.look_at = {0, 0, 0};
+    scene.shading.global_ambient = {0.1f, 0.12f, 0.15f};
+    Light sun;
+    sun.type = LightType::Directional;
+    sun.direction = normalize(Vec3{-0.4f, -1.0f, -0.3f});
+    sun.diffuse = {0.9f, 0.8f, 0.7f};
+    sun.specular = {1, 1, 1};
+    sun.ambient = {0.05f, 0.05f, 0.05f};
+    Light lamp;
+    lamp.type = LightType::Point;
+    lamp.position = {1.5f, 2.0f, 1.0f};
+    lamp.diffuse = {0.6f, 0.7f, 1.0f};
+    lamp.constant_attenuation = 0.5f, lamp.linear_attenuation = 0.2f, lamp.quadratic_attenuation = 0.05f;
+    Light spot;
+    spot.type = LightType::Spot;
+    spot.position = {-1.0f, 3.0f, 0.5f};
+    spot.direction = normalize(Vec3{0.3f, -1.0f, -0.1f});
+    spot.cutoff_degrees = 35.0f;
+    spot.exponent = 12.0f;
+    spot.diffuse = {1.0f, 0.9f, 0.6f};
+    Light soft = spot;
+    soft.position = {1.0f, 2.5f, -0.5f};
+    soft.direction = normalize(Vec3{-0.2f, -1.0f, 0.2f});
+    soft.exponent = 0.0f;
+    soft.inner_cutoff_degrees = 20.0f;
+    soft.cutoff_degrees = 40.0f;
+    scene.lights = {sun, lamp, spot, soft};
+    const ScatteringModel models[] = {ScatteringModel::Auto,      ScatteringModel::Lambert,  ScatteringModel::OrenNayar,
+                                      ScatteringModel::Phong,     ScatteringModel::Conductor, ScatteringModel::Plastic,
+                                      ScatteringModel::MetallicRoughness};
+    const float shininess[] = {1, 5, 17.5f, 32, 77, 128};
+    for (ScatteringModel model : models)
+        for (float f : shininess) {
+            Material m;
+            m.bsdf = model;
+            m.ambient = {0.2f, 0.15f, 0.1f};
+            m.diffuse = {0.7f, 0.5f, 0.3f};
+            m.specular = {0.6f, 0.6f, 0.5f};
+            m.emission = {0.02f, 0.0f, 0.01f};
+            m.shininess = f;
+            m.roughness = 0.1f + f / 160.0f;
+            m.metallic = f / 128.0f;
+            scene.materials.push_back(m);
+        }
+    // Mirrors of the constant sky: each combine mode, with and without Fresnel, and a bsdf mirror.
+    const ReflectionMode modes[] = {ReflectionMode::Mix, ReflectionMode::Add, ReflectionMode::Multiply};
+    for (int k = 0; k < 6; ++k) {
+        Material m;
+        m.diffuse = {0.4f, 0.5f, 0.6f};
+        m.specular = {0.5f, 0.5f, 0.5f};
+        m.shininess = 20;
+        m.reflectivity = {0.3f, 0.5f, 0.7f};
+        m.reflection_mode = modes[k % 3];
+        m.fresnel = k >= 3;
+        scene.materials.push_back(m);
+    }
+    Material mirror;
+    mirror.bsdf = ScatteringModel::Mirror;
+    mirror.specular = {0.9f, 0.85f, 0.8f};
+    scene.materials.push_back(mirror);
+    scene.output.background = {0.3f, 0.6f, 0.9f};
+    scene.fog.color = {0.5f, 0.6f, 0.7f};
+    scene.fog.start = 1, scene.fog.end = 12, scene.fog.density = 0.15f;
+    scene.fog.height = 0.5f, scene.fog.falloff = 0.8f;
+    return scene;
+}
+
+std::vector<Probe> probes_for(const Scene& scene) {
+    std::vector<Probe> probes;
+    int material = 0;
+    for (int ix = -3; ix <= 3; ++ix)
+        for (int iz = -3; iz <= 3; ++iz)
+            for (int k = 0; k < 6; ++k) {
+                const Vec3 p{0.7f * ix, 0.3f * float(k % 3) - 0.3f, 0.7f * iz};
+                const float a = 0.9f * float(k) + 0.3f * float(ix), b = 0.5f * float(iz);
+                const Vec3 n = normalize(Vec3{std::cos(a) * std::sin(b + 1.2f), std::cos(b + 1.2f), std::sin(a) * std::sin(b + 1.2f)});
+                probes.push_back({p, n, material});
+                material = (material + 1) % int(scene.materials.size());
+            }
+    probes.push_back({{0, 0, 0}, {0, 0, 0}, 0});  // a zero normal lights only ambient and emission
+    return probes;
+}
+
+float worst_relative(const Color& gpu, const Color& cpu) {
+    float worst = 0;
+    for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(gpu[c] - cpu[c]) / std::max(1.0f, std::abs(cpu[c])));
+    return worst;
+}
+
+// Evaluates the GLSL library at the probes in every combination of settings and checks it against
+// LightingModel and FogModel.
+TEST(GlFunctions, LightingAndFogMatchTheCpp) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = probe_scene();
+    const std::vector<Probe> probes = probes_for(scene);
+    gl::ProgramVariant variant;  // only the library's text matters here
+    const std::string source = gl::program_header(variant) + std::string(gl::kGlslFog) + kProbeShader;
+    std::string text = source;
+    for (auto& line : {"#define SENCA_PHONG 1\n"}) text.erase(text.find(line), std::string(line).size());
+    const GLuint program = gl::compile_compute_program(text, "the function probe");
+
+    std::vector<float> probe_data;
+    for (const Probe& pr : probes) probe_data.insert(probe_data.end(), {pr.p.x, pr.p.y, pr.p.z, 0, pr.n.x, pr.n.y, pr.n.z, float(pr.material)});
+    GLuint buffers[4];
+    glCreateBuffers(4, buffers);
+    glNamedBufferData(buffers[2], GLsizeiptr(probe_data.size() * sizeof(float)), probe_data.data(), GL_STATIC_DRAW);
+    glNamedBufferData(buffers[3], GLsizeiptr(probes.size() * 6 * 16), nullptr, GL_DYNAMIC_READ);
+    for (int b = 0; b < 4; ++b) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, GLuint(b), buffers[b]);
+
+    float worst_term = 0, worst_fog = 0;
+    int cases = 0;
+    for (int settings = 0; settings < 16; ++settings) {
+        scene.shading.specular = settings & 1 ? SpecularModel::Blinn : SpecularModel::Phong;
+        scene.shading.local_viewer = settings & 2;
+        scene.shading.clamp = settings & 4;
+        scene.fog.mode = (settings >> 2) % 4 == 0 ? FogMode::Linear
+                         : (settings >> 2) % 4 == 1 ? FogMode::Exp
+                         : (settings >> 2) % 4 == 2 ? FogMode::Exp2
+                                                    : FogMode::Height;
+        scene.fog.distance = settings & 8 ? FogDistance::Radial : FogDistance::Planar;
+        const std::vector<gl::GpuLight> lights = gl::gpu_lights(scene);
+        const std::vector<gl::GpuMaterial> materials = gl::gpu_materials(scene);
+        glNamedBufferData(buffers[0], GLsizeiptr(lights.size() * sizeof(gl::GpuLight)), lights.data(), GL_STATIC_DRAW);
+        glNamedBufferData(buffers[1], GLsizeiptr(materials.size() * sizeof(gl::GpuMaterial)), materials.data(), GL_STATIC_DRAW);
+        auto set_int = [&](const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); };
+        auto set_vec3 = [&](const char* name, Vec3 v) { glProgramUniform3f(program, glGetUniformLocation(program, name), v.x, v.y, v.z); };
+        set_int("u_probes", int(probes.size()));
+        set_int("u_light_count", int(lights.size()));
+        set_vec3("u_global_ambient", scene.shading.global_ambient);
+        set_vec3("u_eye", scene.camera.position);
+        set_vec3("u_toward_viewer", -scene.camera.forward());
+        set_vec3("u_camera_forward", scene.camera.forward());
+        set_int("u_local_viewer", scene.shading.local_viewer);
+        set_int("u_blinn", scene.shading.specular == SpecularModel::Blinn);
+        set_int("u_clamp", scene.shading.clamp);
+        set_int("u_orthographic", 0);
+        set_vec3("u_environment_color", scene.output.background);
+        const int mode = scene.fog.mode == FogMode::Linear ? 1 : scene.fog.mode == FogMode::Exp ? 2 : scene.fog.mode == FogMode::Exp2 ? 3 : 4;
+        set_int("u_fog_mode", mode);
+        set_int("u_fog_radial", scene.fog.distance == FogDistance::Radial);
+        glProgramUniform4f(program, glGetUniformLocation(program, "u_fog"), scene.fog.start, scene.fog.end, scene.fog.density,
+                           scene.fog.falloff);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_fog_height"), scene.fog.height);
+        glUseProgram(program);
+        glDispatchCompute(GLuint((probes.size() + 63) / 64), 1, 1);
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        std::vector<float> out(probes.size() * 24);
+        glGetNamedBufferSubData(buffers[3], 0, GLsizeiptr(out.size() * sizeof(float)), out.data());
+
+        const EnvironmentMap sky(scene.output.background);
+        const LightingModel lighting(scene, nullptr, &sky);
+        const FogModel fog(scene.fog, scene.camera);
+        for (size_t i = 0; i < probes.size(); ++i) {
+            const Probe& pr = probes[i];
+            const Material& m = scene.materials[size_t(pr.material)];
+            const LightingTerms t = lighting.evaluate(pr.p, pr.n, m);
+            auto gpu = [&](int k) { return Color{out[24 * i + 4 * k], out[24 * i + 4 * k + 1], out[24 * i + 4 * k + 2]}; };
+            const Color cpu[5] = {t.emission, t.ambient, t.diffuse, t.specular, lighting.finish(t)};
+            for (int k = 0; k < 5; ++k) {
+                const float e = worst_relative(gpu(k), cpu[k]);
+                worst_term = std::max(worst_term, e);
+                EXPECT_LE(e, 2e-4f) << "settings " << settings << " probe " << i << " term " << k << " bsdf "
+                                    << int(m.bsdf) << " shininess " << m.shininess << ": gpu " << gpu(k).x << " "
+                                    << gpu(k).y << " " << gpu(k).z << ", cpu " << cpu[k].x << " " << cpu[k].y << " "
+                                    << cpu[k].z;
+            }
+            const float fog_error = std::abs(out[24 * i + 20] - fog.factor_at(pr.p));
+            worst_fog = std::max(worst_fog, fog_error);
+            EXPECT_LE(fog_error, 2e-5f) << "settings " << settings << " probe " << i;
+            ++cases;
+        }
+    }
+    std::printf("gl functions: %d probes, worst term error %.3g (relative), worst fog factor error %.3g\n", cases,
+                worst_term, worst_fog);
+    glDeleteBuffers(4, buffers);
+    glDeleteProgram(program);
+}
+
+// The environment lookups (shading/environment_map.h): a map of sharp random texels, turned and
+// scaled, looked up along directions all over the sphere at roughness 0 .. 1 on the GPU and by
+// EnvironmentMap::prefiltered. A lookup point off by e texels moves a value by e times the
+// contrast of neighbouring texels (here up to 1): the bound 1e-4 allows e = 1e-4 texels (the
+// GLSL library's own atan2 keeps it near 1e-5; GLSL's atan on llvmpipe would be 2e-3).
+TEST(GlFunctions, EnvironmentLookupsMatchTheCpp) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene;
+    Environment environment;
+    environment.image = Image(96, 48);
+    uint32_t state = 12345;
+    for (Color& c : environment.image.pixels)
+        for (int k = 0; k < 3; ++k) {
+            state = state * 1664525u + 1013904223u;
+            c[k] = float(state >> 8) / float(1 << 24);
+        }
+    environment.intensity = 1.7f;
+    environment.rotation_degrees = 33.0f;
+    scene.environment = environment;
+    const EnvironmentMap map(*scene.environment);
+    gl::GlRenderer renderer(scene, context);  // uploads nothing for an empty mesh but makes the programs' textures
+    const std::string source = gl::program_header(gl::ProgramVariant{}) + R"glsl(
+layout(local_size_x = 64) in;
+layout(std430, binding = 2) readonly buffer Directions { vec4 directions[]; };  // w: roughness
+layout(std430, binding = 3) writeonly buffer Results { vec4 results[]; };
+uniform int u_count;
+void main() {
+    int i = int(gl_GlobalInvocationID.x);
+    if (i >= u_count) return;
+    results[i] = vec4(senca_environment(directions[i].xyz, directions[i].w), 0.0);
+}
+)glsl";
+    std::string text = source;
+    text.erase(text.find("#define SENCA_PHONG 1\n"), std::string("#define SENCA_PHONG 1\n").size());
+    const GLuint program = gl::compile_compute_program(text, "the environment probe");
+    std::vector<float> directions;
+    std::vector<Vec3> dirs;
+    std::vector<float> roughness;
+    for (int i = 0; i < 4000; ++i) {
+        const float z = 1.0f - 2.0f * (float(i) + 0.5f) / 4000.0f, phi = 2.39996323f * float(i);
+        const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+        const Vec3 d{r * std::cos(phi), z, r * std::sin(phi)};
+        const float rough = float(i % 8) / 7.0f;
+        dirs.push_back(d);
+        roughness.push_back(rough);
+        directions.insert(directions.end(), {d.x, d.y, d.z, rough});
+    }
+    GLuint buffers[2];
+    glCreateBuffers(2, buffers);
+    glNamedBufferData(buffers[0], GLsizeiptr(directions.size() * sizeof(float)), directions.data(), GL_STATIC_DRAW);
+    glNamedBufferData(buffers[1], GLsizeiptr(dirs.size() * 16), nullptr, GL_DYNAMIC_READ);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, buffers[0]);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, buffers[1]);
+    RenderOutput ignored = renderer.render(RenderOptions{});  // binds the environment's levels
+    glProgramUniform1i(program, glGetUniformLocation(program, "u_count"), int(dirs.size()));
+    glProgramUniform1i(program, glGetUniformLocation(program, "u_environment_map"), 1);
+    glProgramUniform1f(program, glGetUniformLocation(program, "u_environment_scale"), environment.intensity);
+    glProgramUniform1f(program, glGetUniformLocation(program, "u_environment_rotation"), radians(environment.rotation_degrees));
+    glUseProgram(program);
+    glDispatchCompute(GLuint((dirs.size() + 63) / 64), 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<float> out(dirs.size() * 4);
+    glGetNamedBufferSubData(buffers[1], 0, GLsizeiptr(out.size() * sizeof(float)), out.data());
+    float worst = 0;
+    for (size_t i = 0; i < dirs.size(); ++i) {
+        const Color cpu = map.prefiltered(dirs[i], roughness[i]);
+        for (int k = 0; k < 3; ++k) {
+            const float e = std::abs(out[4 * i + size_t(k)] - cpu[k]) / environment.intensity;
+            worst = std::max(worst, e);
+            EXPECT_LE(e, 1e-4f) << "direction " << i << " roughness " << roughness[i];
+        }
+    }
+    std::printf("gl environment: %zu lookups, worst difference %.3g (of texel contrast up to 1)\n", dirs.size(), worst);
+    glDeleteBuffers(2, buffers);
+    glDeleteProgram(program);
+}
+
+// ---- Image level -----------------------------------------------------------------------------
+
+struct Agreement {
+    double within = 0;        // the share of pixels within 2/255 in every channel
+    int beyond_edges = 0;     // pixels beyond 2/255 that are not within a pixel of a silhouette
+    double psnr = 0;
+    int max_difference = 0;   // in 8-bit code values
+    double covered = 0;       // the share of pixels either image draws
+};
+
+std::vector<uint8_t> encoded(const Image& image, const Scene& scene) {
+    const Image shown = apply_tone_mapping(image, scene.output.tone_mapping);
+    std::vector<uint8_t> bytes;
+    bytes.reserve(shown.pixels.size() * 3);
+    for (const Color& c : shown.pixels)
+        for (int k = 0; k < 3; ++k) bytes.push_back(encode_8bit(c[k], scene.output.encoding));
+    return bytes;
+}
+
+// unshadowed: the rasterizer's image without shadows, or null: pixels within 3 of a boundary of
+// the shadowed region (where it differs from the image with shadows by more than 2/255) are on a
+// shadow edge, where the GPU's and the CPU's shadow maps may cover a texel differently (GL's fill
+// rule against the CPU's inclusive edges) and the filtered visibility differs by a fraction.
+Agreement compare_images(const Image& cpu, const Image& gpu, const Scene& scene, const Image* unshadowed = nullptr) {
+    const std::vector<uint8_t> a = encoded(cpu, scene), b = encoded(gpu, scene);
+    std::vector<uint8_t> shadowed;
+    if (unshadowed) {
+        const std::vector<uint8_t> u = encoded(*unshadowed, scene);
+        shadowed.resize(a.size() / 3);
+        for (size_t p = 0; p < shadowed.size(); ++p)
+            for (int k = 0; k < 3; ++k) shadowed[p] |= std::abs(int(u[3 * p + size_t(k)]) - int(a[3 * p + size_t(k)])) > 2;
+    }
+    const int w = cpu.width, h = cpu.height;
+    auto covered = [&](const std::vector<uint8_t>& img, int x, int y) {
+        const uint8_t* p = &img[3 * (size_t(y) * size_t(w) + size_t(x))];
+        return !(p[0] == 0 && p[1] == 255 && p[2] == 0);
+    };
+    // A step of at least 32/255 between neighbours of the raster image: a discontinuity of the
+    // lighting itself (a spot cone's rim, where one ulp of the cosine decides).
+    auto step_at = [&](int x, int y) {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                for (int k = 0; k < 3; ++k)
+                    if (std::abs(int(a[3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k)]) -
+                                 int(a[3 * (size_t(ny) * size_t(w) + size_t(nx)) + size_t(k)])) >= 32)
+                        return true;
+            }
+        return false;
+    };
+    auto near_shadow_edge = [&](int x, int y) {
+        if (shadowed.empty()) return false;
+        const uint8_t here = shadowed[size_t(y) * size_t(w) + size_t(x)];
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx >= 0 && ny >= 0 && nx < w && ny < h && shadowed[size_t(ny) * size_t(w) + size_t(nx)] != here) return true;
+            }
+        return false;
+    };
+    auto near_edge = [&](int x, int y) {
+        if (step_at(x, y) || near_shadow_edge(x, y)) return true;
+        for (const auto* img : {&a, &b}) {
+            const bool here = covered(*img, x, y);
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && covered(*img, nx, ny) != here) return true;
+                }
+        }
+        return false;
+    };
+    Agreement r;
+    int within = 0, drawn = 0;
+    double squared = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int worst = 0;
+            for (int k = 0; k < 3; ++k) {
+                const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k);
+                const int d = std::abs(int(a[i]) - int(b[i]));
+                worst = std::max(worst, d);
+                squared += double(d) * d;
+            }
+            r.max_difference = std::max(r.max_difference, worst);
+            within += worst <= 2;
+            drawn += covered(a, x, y) || covered(b, x, y);
+            if (worst > 2 && !near_edge(x, y)) {
+                if (r.beyond_edges < 6 && std::getenv("SENCA_GL_TEST_KEEP")) {
+                    const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x));
+                    std::printf("  beyond an edge: (%d, %d) raster %d %d %d, gl %d %d %d\n", x, y, a[i], a[i + 1], a[i + 2],
+                                b[i], b[i + 1], b[i + 2]);
+                }
+                ++r.beyond_edges;
+            }
+        }
+    r.within = double(within) / (double(w) * h);
+    r.covered = double(drawn) / (double(w) * h);
+    const double mse = squared / (3.0 * w * h);
+    r.psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0;
+    return r;
+}
+
+// Why a scene is not compared yet (empty: it is).
+std::string not_drawn_yet(const Scene& scene) {
+    for (const Material& m : scene.materials) {
+        if (!m.textures.empty() || m.textures.perturbs_normal() || m.textures.opacity) return "texture nodes";
+        if (m.alpha_cutoff >= 0) return "alpha masks";
+        if (m.reflection_environment) return "materials' own reflection maps";
+    }
+    return "";
+}
+
+class GlScenes : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GlScenes, AgreeWithTheRasterizer) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = load_scene(test::source_dir() + "/scenes/" + GetParam());
+    SceneOverrides size;
+    size.width = 240;
+    size.height = int(std::lround(240.0 * scene.output.height / scene.output.width));
+    size.samples = 1;
+    apply_overrides(scene, size);
+    if (const std::string why = not_drawn_yet(scene); !why.empty()) GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
+    scene.output.background = {0, 1, 0};
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        scene.shading.method = method;
+        RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
+        gl::GlRenderer renderer(scene, context);
+        RenderOutput gpu = renderer.render(RenderOptions{});
+        Scene without_shadows = scene;
+        without_shadows.shadows.enabled = false;
+        const RenderOutput unshadowed = Rasterizer(without_shadows).render(RenderOptions{});
+        const Agreement r = compare_images(cpu.color, gpu.color, scene, &unshadowed.color);
+        std::printf("gl image: %s %s psnr=%.1f dB within2=%.3f%% max=%d beyond-edges=%d covered=%.1f%%\n",
+                    GetParam().c_str(), method_name(method), r.psnr, 100 * r.within, r.max_difference, r.beyond_edges,
+                    100 * r.covered);
+        if (const char* keep = std::getenv("SENCA_GL_TEST_KEEP")) {
+            const std::string stem = std::string(keep) + "/" + GetParam().substr(0, GetParam().size() - 5) + "-" + method_name(method);
+            write_image(stem + "-raster.png", cpu.color, scene.output.encoding);
+            write_image(stem + "-gl.png", gpu.color, scene.output.encoding);
+        }
+        EXPECT_GE(r.within, 0.99) << method_name(method);
+        EXPECT_EQ(r.beyond_edges, 0) << method_name(method);
+        EXPECT_GT(r.covered, 0.01) << method_name(method);
+    }
+}
+
+std::vector<std::string> scene_files() {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() + "/scenes"))
+        if (entry.path().extension() == ".toml") names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, GlScenes, ::testing::ValuesIn(scene_files()), [](const auto& info) {
+    std::string name = info.param.substr(0, info.param.size() - 5);
+    for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return name;
+});
+
+}  // namespace
+
+namespace {
+
+// ---- The generated shaders, validated by the reference compiler ------------------------------
+
+// Every program variant's stages through glslangValidator (Debian's glslang-tools), the Khronos
+// reference front end: a shader that only one driver accepts fails here.
+TEST(GlShaders, EveryVariantValidates) {
+    if (test::run_command("command -v glslangValidator").exit_code != 0) {
+        if (std::getenv("CI")) FAIL() << "glslangValidator is missing (scripts/install-deps.sh installs glslang-tools)";
+        GTEST_SKIP() << "glslangValidator is missing";
+    }
+    const std::string dir = test::scratch_dir();
+    int validated = 0;
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong})
+        for (int flags = 0; flags < 8; ++flags) {
+            gl::ProgramVariant variant;
+            variant.method = method;
+            variant.screen_interpolation = flags & 1;
+            variant.passes = flags & 2;
+            variant.provoking_vertex = flags & 4;
+            if (variant.provoking_vertex && method != ShadingMethod::Flat) continue;
+            const gl::ProgramSources sources = gl::program_sources(variant);
+            const std::string stem = dir + "/" + std::string(method_name(method)) + "-" + std::to_string(flags);
+            std::vector<std::pair<std::string, std::string>> stages = {{".vert", sources.vertex}, {".frag", sources.fragment}};
+            if (!sources.geometry.empty()) stages.push_back({".geom", sources.geometry});
+            for (const auto& [extension, text] : stages) {
+                const std::string path = test::write_file(dir, stem.substr(dir.size() + 1) + extension, text);
+                const test::CommandResult r = test::run_command("glslangValidator '" + path + "'");
+                EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.output;
+                ++validated;
+            }
+        }
+    for (int images : {1, 5}) {
+        const gl::ProgramSources sum = gl::accumulate_sources(images);
+        for (const auto& [extension, text] : {std::pair{std::string(".vert"), sum.vertex}, std::pair{std::string(".frag"), sum.fragment}}) {
+            const std::string path = test::write_file(dir, "sum-" + std::to_string(images) + extension, text);
+            const test::CommandResult r = test::run_command("glslangValidator '" + path + "'");
+            EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.output;
+            ++validated;
+        }
+    }
+    EXPECT_GE(validated, 40);
+    std::printf("glslangValidator: %d shader stages valid\n", validated);
+}
+
+}  // namespace
+
+namespace {
+
+// Supersampling draws the rasterizer's sample pattern (the frame once per sample, shifted), and
+// the passes are the same terms: both against the rasterizer, with the image test's criterion.
+TEST(GlImages, SamplesAndPassesAgreeWithTheRasterizer) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = load_scene(test::source_dir() + "/scenes/demo.toml");
+    SceneOverrides size;
+    size.width = 192, size.height = 108;
+    apply_overrides(scene, size);
+    scene.shadows.enabled = false;
+    scene.output.background = {0, 1, 0};
+    for (int samples : {1, 4, 16})
+        for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+            scene.output.samples = samples;
+            scene.shading.method = method;
+            RenderOptions options;
+            options.passes = true;
+            const RenderOutput cpu = Rasterizer(scene).render(options);
+            gl::GlRenderer renderer(scene, context);
+            const RenderOutput gpu = renderer.render(options);
+            const Image RenderOutput::*images[] = {&RenderOutput::color, &RenderOutput::ambient, &RenderOutput::diffuse,
+                                                   &RenderOutput::specular, &RenderOutput::emission};
+            const char* names[] = {"color", "ambient", "diffuse", "specular", "emission"};
+            for (int i = 0; i < 5; ++i) {
+                Image a = cpu.*images[i], b = gpu.*images[i];
+                if (i > 0) {
+                    // The passes have no background: give both the test's green where nothing is drawn.
+                    for (size_t p = 0; p < a.pixels.size(); ++p)
+                        if (cpu.color.pixels[p].x == 0 && cpu.color.pixels[p].y == 1 && cpu.color.pixels[p].z == 0) {
+                            a.pixels[p] = {0, 1, 0};
+                            b.pixels[p] = gpu.color.pixels[p].x == 0 && gpu.color.pixels[p].y == 1 ? Color{0, 1, 0} : b.pixels[p];
+                        }
+                }
+                const Agreement r = compare_images(a, b, scene);
+                std::printf("gl samples: demo %s %d samples %s psnr=%.1f dB within2=%.3f%% max=%d\n", method_name(method),
+                            samples, names[i], r.psnr, 100 * r.within, r.max_difference);
+                EXPECT_GE(r.within, 0.99) << names[i] << " at " << samples << " samples";
+                EXPECT_EQ(r.beyond_edges, 0) << names[i] << " at " << samples << " samples";
+            }
+        }
+}
+
+// Lights and materials are read at every frame: an edit between two frames is drawn by the next.
+TEST(GlImages, ChangesBetweenFramesAreDrawn) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = load_scene(test::source_dir() + "/scenes/demo.toml");
+    SceneOverrides size;
+    size.width = 160, size.height = 90, size.samples = 1;
+    apply_overrides(scene, size);
+    scene.shadows.enabled = false;
+    gl::GlRenderer renderer(scene, context);
+    const RenderOutput before = renderer.render(RenderOptions{});
+    scene.lights[0].diffuse = scene.lights[0].diffuse * 0.25f;
+    scene.materials[0].diffuse = {0.1f, 0.9f, 0.2f};
+    scene.camera.position = scene.camera.position + Vec3{0.3f, 0.2f, 0.0f};
+    const RenderOutput after = renderer.render(RenderOptions{});
+    gl::GlRenderer fresh(scene, context);
+    const RenderOutput expected = fresh.render(RenderOptions{});
+    ASSERT_EQ(after.color.pixels.size(), expected.color.pixels.size());
+    size_t changed = 0;
+    for (size_t i = 0; i < after.color.pixels.size(); ++i) {
+        for (int c = 0; c < 3; ++c) ASSERT_EQ(after.color.pixels[i][c], expected.color.pixels[i][c]) << "pixel " << i;
+        changed += !(after.color.pixels[i].x == before.color.pixels[i].x && after.color.pixels[i].y == before.color.pixels[i].y);
+    }
+    EXPECT_GT(changed, after.color.pixels.size() / 4);
+}
+
+// ---- The command line -----------------------------------------------------------------------
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+TEST(GlCommand, RendersComparesAndReports) {
+    REQUIRE_GL_CONTEXT(context);
+    const std::string dir = test::scratch_dir();
+    const std::string demo = quote(test::source_dir() + "/scenes/demo.toml");
+    test::CommandResult r = test::run_senca("render " + demo + " --backend gl --size 160x90 --repeat 3 --passes -o " +
+                                            quote(dir + "/gl.png"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* key : {"load_ms=", "upload_ms=", "render_ms_median=", "gpu_ms_median="})
+        EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+    for (const char* name : {"gl.png", "gl-ambient.png", "gl-diffuse.png", "gl-specular.png", "gl-emission.png"})
+        EXPECT_TRUE(test::file_exists(dir + "/" + name)) << name;
+
+    r = test::run_senca("compare " + demo + " --backends raster,gl --size 160x90 --quiet -o " + quote(dir + "/both.png"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(test::file_exists(dir + "/both.png"));
+
+    r = test::run_senca("info --gl");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* key : {"platform:", "vendor:", "renderer:", "version:    4."})
+        EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
+}
+
+TEST(GlCommand, RefusesWhatItCannotDo) {
+    const std::string dir = test::scratch_dir();
+    const std::string demo = quote(test::source_dir() + "/scenes/demo.toml");
+    // An EGL device that does not exist: one line, exit 1, no file.
+    test::CommandResult r = test::run_senca("render " + demo + " --backend gl --gpu 63 --quiet -o " + quote(dir + "/x.png"));
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("senca: --gpu 63"), std::string::npos) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(test::file_exists(dir + "/x.png"));
+    // --gpu belongs to the GL backend.
+    r = test::run_senca("render " + demo + " --gpu 0 --quiet -o " + quote(dir + "/y.png"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("--gpu: chooses the device of --backend gl only"), std::string::npos) << r.output;
+    EXPECT_FALSE(test::file_exists(dir + "/y.png"));
+}
+
+}  // namespace
