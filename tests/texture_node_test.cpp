@@ -357,3 +357,73 @@ TEST(TextureNodes, NodeFilesAndTheCommand) {
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.output.find(kindless + ":1: a node file needs 'texture'"), std::string::npos) << r.output;
 }
+
+// Nodes as data: every kind's description names its kind, carries the parameters its evaluate
+// reads and its inputs by name.
+TEST(TextureNodes, DescriptionsGiveKindParametersAndNamedInputs) {
+    TextureCache cache;
+    const TextureNodePtr node = parse(R"(
+[diffuse]
+texture = "mix"
+a = { texture = "bricks", scale = 4, mortar = 0.06, rotation = 30 }
+b = { texture = "marble", scale = [3, 2, 1], frequency = 1.5, octaves = 7 }
+factor = { texture = "ramp", input = { texture = "fbm", gain = 0.4 }, stops = [{ at = 0.45, color = [0, 0, 0] }, { at = 0.55, color = [1, 1, 1] }] }
+)",
+                                      cache);
+    const TextureNodeDescription mix = node->description();
+    EXPECT_EQ(mix.kind, TextureNodeKind::Mix);
+    EXPECT_TRUE(std::holds_alternative<std::monostate>(mix.parameters));
+    ASSERT_EQ(mix.inputs.size(), 3u);
+    EXPECT_EQ(mix.inputs[0].name, "a");
+    EXPECT_EQ(mix.inputs[1].name, "b");
+    EXPECT_EQ(mix.inputs[2].name, "factor");
+
+    const TextureNodeDescription bricks = mix.inputs[0].node->description();
+    EXPECT_EQ(bricks.kind, TextureNodeKind::Bricks);
+    EXPECT_EQ(texture_node_kind_name(bricks.kind), "bricks");
+    const auto& b = std::get<Pattern2DParameters>(bricks.parameters);
+    EXPECT_EQ(b.transform.scale.x, 4.0f);
+    EXPECT_EQ(b.transform.rotation_degrees, 30.0f);
+    EXPECT_EQ(b.bricks.mortar, 0.06f);
+    ASSERT_EQ(bricks.inputs.size(), 2u);
+    EXPECT_EQ(bricks.inputs[0].node->constant_value(), Color(0.0f));  // the defaults a = 0, b = 1
+    EXPECT_EQ(bricks.inputs[1].node->constant_value(), Color(1.0f));
+
+    const TextureNodeDescription marble = mix.inputs[1].node->description();
+    EXPECT_EQ(marble.kind, TextureNodeKind::Marble);
+    const auto& m = std::get<SolidParameters>(marble.parameters);
+    EXPECT_EQ(m.transform.scale, Vec3(3, 2, 1));
+    EXPECT_EQ(m.transform.footprint_scale(), 3.0f);
+    EXPECT_EQ(m.marble.frequency, 1.5f);
+    EXPECT_EQ(m.marble.octaves.octaves, 7);
+    EXPECT_EQ(std::get<ConstantParameters>(marble.inputs[0].node->description().parameters).value, Color(0.92f, 0.9f, 0.86f));
+
+    const TextureNodeDescription ramp = mix.inputs[2].node->description();
+    EXPECT_EQ(ramp.kind, TextureNodeKind::Ramp);
+    const auto& stops = std::get<RampParameters>(ramp.parameters).stops;
+    ASSERT_EQ(stops.size(), 2u);
+    EXPECT_EQ(stops[1].position, 0.55f);
+    ASSERT_EQ(ramp.inputs.size(), 1u);
+    EXPECT_EQ(ramp.inputs[0].name, "input");
+    const TextureNodeDescription fbm = ramp.inputs[0].node->description();
+    EXPECT_EQ(fbm.kind, TextureNodeKind::Fbm);
+    EXPECT_EQ(std::get<SolidParameters>(fbm.parameters).octaves.gain, 0.4f);
+
+    // The kinds the loaders build, and a node class of someone else's: Custom, no inputs.
+    const ImageTexture texture = index_texture(4, 4, TextureFilter::Bilinear);
+    const auto image = std::make_shared<ImageNode>(texture, UvTransform{{2.0f, 2.0f}, {0.5f, 0.0f}, 0.0f});
+    const TextureNodeDescription i = image->description();
+    EXPECT_EQ(i.kind, TextureNodeKind::Image);
+    EXPECT_EQ(&std::get<ImageParameters>(i.parameters).texture.pyramid(), &texture.pyramid());
+    EXPECT_EQ(std::get<ImageParameters>(i.parameters).transform.m[0][2], 0.5f);
+    EXPECT_EQ(ImageAlphaChannelNode(image).description().kind, TextureNodeKind::ImageAlpha);
+    const TextureNodeDescription channel = ChannelNode(image, 2).description();
+    EXPECT_EQ(channel.kind, TextureNodeKind::Channel);
+    EXPECT_EQ(std::get<ChannelParameters>(channel.parameters).channel, 2);
+    EXPECT_EQ(ScaleNode(image, image).description().kind, TextureNodeKind::Scale);
+    struct Elsewhere final : TextureNode {
+        Color evaluate(const ShadingPoint&) const override { return Color(0.5f); }
+    };
+    EXPECT_EQ(Elsewhere().description().kind, TextureNodeKind::Custom);
+    EXPECT_TRUE(Elsewhere().description().inputs.empty());
+}

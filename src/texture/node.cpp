@@ -57,17 +57,21 @@ UvAffine UvTransform::affine() const {
            UvAffine::scaling(scale);
 }
 
-float SolidTransform::footprint(const ShadingPoint& p) const {
-    return p.object_footprint * std::max({std::abs(scale.x), std::abs(scale.y), std::abs(scale.z)});
-}
+float SolidTransform::footprint_scale() const { return std::max({std::abs(scale.x), std::abs(scale.y), std::abs(scale.z)}); }
+
+float SolidTransform::footprint(const ShadingPoint& p) const { return p.object_footprint * footprint_scale(); }
 
 Color ImageNode::evaluate(const ShadingPoint& point) const {
-    return texture_.sample(transform_.apply(point.lookup)).xyz();
+    return p_.texture.sample(p_.transform.apply(point.lookup)).xyz();
+}
+
+float ImageAlphaChannelNode::evaluate_scalar(const ShadingPoint& point) const {
+    return image_->texture().sample(image_->transform().apply(point.lookup)).w;
 }
 
 Color ChannelNode::evaluate(const ShadingPoint& point) const {
     const Color c = input_->evaluate(point);
-    return Color(channel_ == 0 ? c.x : channel_ == 1 ? c.y : c.z);
+    return Color(p_.channel == 0 ? c.x : p_.channel == 1 ? c.y : c.z);
 }
 
 Color PatternNode::evaluate(const ShadingPoint& point) const {
@@ -111,9 +115,10 @@ Color MixNode::evaluate(const ShadingPoint& point) const {
 }
 
 Color RampNode::at(float t) const {
-    if (!(t > stops_.front().position)) return stops_.front().color;  // NaN too
-    if (t >= stops_.back().position) return stops_.back().color;
-    auto hi = std::upper_bound(stops_.begin(), stops_.end(), t,
+    const std::vector<RampStop>& stops = p_.stops;
+    if (!(t > stops.front().position)) return stops.front().color;  // NaN too
+    if (t >= stops.back().position) return stops.back().color;
+    auto hi = std::upper_bound(stops.begin(), stops.end(), t,
                                [](float x, const RampStop& s) { return x < s.position; });
     auto lo = hi - 1;
     const float span = hi->position - lo->position;
@@ -121,5 +126,61 @@ Color RampNode::at(float t) const {
 }
 
 Color RampNode::evaluate(const ShadingPoint& point) const { return at(input_->evaluate_scalar(point)); }
+
+// ---- Descriptions -------------------------------------------------------------------------
+
+std::string_view texture_node_kind_name(TextureNodeKind kind) {
+    switch (kind) {
+        case TextureNodeKind::Constant: return "constant";
+        case TextureNodeKind::Image: return "image";
+        case TextureNodeKind::Checker: return "checker";
+        case TextureNodeKind::Stripes: return "stripes";
+        case TextureNodeKind::Grid: return "grid";
+        case TextureNodeKind::Bricks: return "bricks";
+        case TextureNodeKind::Noise: return "noise";
+        case TextureNodeKind::Fbm: return "fbm";
+        case TextureNodeKind::Turbulence: return "turbulence";
+        case TextureNodeKind::Marble: return "marble";
+        case TextureNodeKind::Wood: return "wood";
+        case TextureNodeKind::Granite: return "granite";
+        case TextureNodeKind::Scale: return "scale";
+        case TextureNodeKind::Mix: return "mix";
+        case TextureNodeKind::Ramp: return "ramp";
+        case TextureNodeKind::Channel: return "channel";
+        case TextureNodeKind::ImageAlpha: return "image-alpha";
+        case TextureNodeKind::Custom: return "custom";
+    }
+    return "custom";
+}
+
+TextureNodeDescription ConstantNode::description() const { return {TextureNodeKind::Constant, ConstantParameters{value_}, {}}; }
+
+TextureNodeDescription ImageNode::description() const { return {TextureNodeKind::Image, p_, {}}; }
+
+TextureNodeDescription ImageAlphaChannelNode::description() const {
+    return {TextureNodeKind::ImageAlpha, ImageParameters{image_->texture(), image_->transform()}, {}};
+}
+
+TextureNodeDescription Pattern2DNode::description() const {
+    constexpr TextureNodeKind kinds[] = {TextureNodeKind::Checker, TextureNodeKind::Stripes, TextureNodeKind::Grid,
+                                         TextureNodeKind::Bricks};
+    return {kinds[int(p_.kind)], p_, {{"a", a_}, {"b", b_}}};
+}
+
+TextureNodeDescription SolidNode::description() const {
+    constexpr TextureNodeKind kinds[] = {TextureNodeKind::Noise,  TextureNodeKind::Fbm,  TextureNodeKind::Turbulence,
+                                         TextureNodeKind::Marble, TextureNodeKind::Wood, TextureNodeKind::Granite};
+    return {kinds[int(p_.kind)], p_, {{"a", a_}, {"b", b_}}};
+}
+
+TextureNodeDescription ScaleNode::description() const { return {TextureNodeKind::Scale, std::monostate{}, {{"a", a_}, {"b", b_}}}; }
+
+TextureNodeDescription ChannelNode::description() const { return {TextureNodeKind::Channel, p_, {{"input", input_}}}; }
+
+TextureNodeDescription MixNode::description() const {
+    return {TextureNodeKind::Mix, std::monostate{}, {{"a", a_}, {"b", b_}, {"factor", factor_}}};
+}
+
+TextureNodeDescription RampNode::description() const { return {TextureNodeKind::Ramp, p_, {{"input", input_}}}; }
 
 }  // namespace senca
