@@ -16,6 +16,7 @@ packages=(
   libgtest-dev           # tests
   fonts-dejavu-core      # the font of `senca compare` labels
   libosmesa6-dev         # OSMesa (Mesa's llvmpipe off-screen): the OpenGL reference, bench/reference/
+  glslang-tools          # glslangValidator: tests/texture_glsl_test.cpp validates the GLSL of texture nodes
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

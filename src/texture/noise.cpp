@@ -67,6 +67,8 @@ NoiseSample perlin_noise_gradient(const Vec3& p) {
 
 float perlin_noise(const Vec3& p) { return perlin_noise_gradient(p).value; }
 
+std::span<const uint8_t, 256> perlin_permutation() { return kPermutation; }
+
 float smoothstep(float e0, float e1, float x) {
     const float t = clamp01((x - e0) / (e1 - e0));
     return t * t * (3.0f - 2.0f * t);

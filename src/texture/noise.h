@@ -16,6 +16,9 @@
 // octaves of turbulence go to the mean of |noise| instead of 0, so the average shade stays.
 #pragma once
 
+#include <cstdint>
+#include <span>
+
 #include "core/math.h"
 
 namespace senca {
@@ -27,6 +30,8 @@ struct NoiseSample {
 };
 
 float perlin_noise(const Vec3& p);
+// The permutation of 0..255 the noise hashes with (Perlin 2002's table).
+std::span<const uint8_t, 256> perlin_permutation();
 NoiseSample perlin_noise_gradient(const Vec3& p);
 
 // The mean of |perlin_noise| over space, measured from 8e6 random points (checked in

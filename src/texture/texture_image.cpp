@@ -89,7 +89,8 @@ int wrap_texel(int i, int size, WrapMode mode) {
     return 0;
 }
 
-MipPyramid::MipPyramid(const Image& image, const std::vector<float>* alpha) {
+MipPyramid::MipPyramid(const Image& image, const std::vector<float>* alpha, std::optional<TextureColorSpace> decoded_from)
+    : decoded_from_(decoded_from) {
     if (image.width < 1 || image.height < 1) throw InputError("an image texture needs at least one texel");
     TextureLevel base{image.width, image.height, std::vector<Vec4>(image.pixels.size())};
     for (size_t i = 0; i < image.pixels.size(); ++i)
@@ -165,7 +166,7 @@ Vec4 ImageTexture::sample(const TextureLookup& lookup) const {
 
 std::shared_ptr<const MipPyramid> load_mip_pyramid(const std::string& path, TextureColorSpace space) {
     const Image image = read_image(path, space == TextureColorSpace::Srgb ? OutputEncoding::Srgb : OutputEncoding::Linear);
-    return std::make_shared<const MipPyramid>(image);
+    return std::make_shared<const MipPyramid>(image, nullptr, space);
 }
 
 }  // namespace senca

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,18 +44,22 @@ struct TextureLevel {
 // separably (rows, then columns).
 class MipPyramid {
 public:
-    // alpha, when given, has the image's size; otherwise alpha is 1.
-    explicit MipPyramid(const Image& image, const std::vector<float>* alpha = nullptr);
+    // alpha, when given, has the image's size; otherwise alpha is 1. decoded_from: the colour
+    // space the file's codes were decoded from, when known (a GPU backend lists it).
+    explicit MipPyramid(const Image& image, const std::vector<float>* alpha = nullptr,
+                        std::optional<TextureColorSpace> decoded_from = std::nullopt);
     explicit MipPyramid(TextureLevel base);
 
     int levels() const { return int(levels_.size()); }
     const TextureLevel& level(int k) const { return levels_[size_t(k)]; }
     int width() const { return levels_.front().width; }
     int height() const { return levels_.front().height; }
+    std::optional<TextureColorSpace> decoded_from() const { return decoded_from_; }
 
 private:
     void build();
     std::vector<TextureLevel> levels_;
+    std::optional<TextureColorSpace> decoded_from_;
 };
 
 // How a pyramid is read.
