@@ -56,6 +56,15 @@ float senca_clamp01(float x) { return x < 0.0 ? 0.0 : (1.0 < x ? 1.0 : x); }
 
 // TextureNode::evaluate_scalar: the mean of the channels.
 float senca_scalar(vec3 c) { return (c.x + c.y + c.z) / 3.0; }
+
+// The point a bump map's finite differences read (shading/surface.cpp, perturbed_normal): uv
+// moved by duv, the object-space point along dp/du and dp/dv with it, the footprint kept.
+SencaShadingPoint senca_shifted(SencaShadingPoint p, vec2 duv, vec3 dp_du, vec3 dp_dv) {
+    SencaShadingPoint q = p;
+    q.uv = vec2(p.uv.x + duv.x, p.uv.y + duv.y);
+    q.object_position = p.object_position + dp_du * duv.x + dp_dv * duv.y;
+    return q;
+}
 )";
 
 // The C++ constants kPi (core/math.h) and kMeanAbsNoise (noise.h), written exactly.
