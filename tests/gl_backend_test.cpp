@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -209,12 +210,17 @@ TEST(GlFunctions, LightingAndFogMatchTheCpp) {
     REQUIRE_GL_CONTEXT(context);
     Scene scene = probe_scene();
     const std::vector<Probe> probes = probes_for(scene);
-    gl::ProgramVariant variant;  // only the library's text matters here
-    const std::string source = gl::program_header(variant) + std::string(gl::kGlslFog) + kProbeShader;
-    std::string text = source;
-    for (auto& line : {"#define SENCA_PHONG 1\n"}) text.erase(text.find(line), std::string(line).size());
-    const GLuint program = gl::compile_compute_program(text, "the function probe");
-
+    // One program per material variant, as the renderer compiles them (gl/gl_programs.h).
+    std::map<gl::ProgramVariant, GLuint> programs;
+    std::vector<gl::ProgramVariant> probe_variant;
+    for (const Probe& pr : probes) {
+        const gl::ProgramVariant variant = gl::material_variant(gl::ProgramVariant{}, scene.materials[size_t(pr.material)]);
+        probe_variant.push_back(variant);
+        if (programs.count(variant)) continue;
+        std::string text = gl::program_header(variant) + std::string(gl::kGlslFog) + kProbeShader;
+        text.erase(text.find("#define SENCA_PHONG 1\n"), std::string("#define SENCA_PHONG 1\n").size());
+        programs[variant] = gl::compile_compute_program(text, "the function probe");
+    }
     std::vector<float> probe_data;
     for (const Probe& pr : probes) probe_data.insert(probe_data.end(), {pr.p.x, pr.p.y, pr.p.z, 0, pr.n.x, pr.n.y, pr.n.z, float(pr.material)});
     GLuint buffers[4];
@@ -238,31 +244,35 @@ TEST(GlFunctions, LightingAndFogMatchTheCpp) {
         const std::vector<gl::GpuMaterial> materials = gl::gpu_materials(scene);
         glNamedBufferData(buffers[0], GLsizeiptr(lights.size() * sizeof(gl::GpuLight)), lights.data(), GL_STATIC_DRAW);
         glNamedBufferData(buffers[1], GLsizeiptr(materials.size() * sizeof(gl::GpuMaterial)), materials.data(), GL_STATIC_DRAW);
-        auto set_int = [&](const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); };
-        auto set_vec3 = [&](const char* name, Vec3 v) { glProgramUniform3f(program, glGetUniformLocation(program, name), v.x, v.y, v.z); };
-        set_int("u_probes", int(probes.size()));
-        set_int("u_light_count", int(lights.size()));
-        set_vec3("u_global_ambient", scene.shading.global_ambient);
-        set_vec3("u_eye", scene.camera.position);
-        set_vec3("u_toward_viewer", -scene.camera.forward());
-        set_vec3("u_camera_forward", scene.camera.forward());
-        set_int("u_local_viewer", scene.shading.local_viewer);
-        set_int("u_blinn", scene.shading.specular == SpecularModel::Blinn);
-        set_int("u_clamp", scene.shading.clamp);
-        set_int("u_orthographic", 0);
-        set_vec3("u_environment_color", scene.output.background);
-        const int mode = scene.fog.mode == FogMode::Linear ? 1 : scene.fog.mode == FogMode::Exp ? 2 : scene.fog.mode == FogMode::Exp2 ? 3 : 4;
-        set_int("u_fog_mode", mode);
-        set_int("u_fog_radial", scene.fog.distance == FogDistance::Radial);
-        glProgramUniform4f(program, glGetUniformLocation(program, "u_fog"), scene.fog.start, scene.fog.end, scene.fog.density,
-                           scene.fog.falloff);
-        glProgramUniform1f(program, glGetUniformLocation(program, "u_fog_height"), scene.fog.height);
-        glUseProgram(program);
-        glDispatchCompute(GLuint((probes.size() + 63) / 64), 1, 1);
-        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
         std::vector<float> out(probes.size() * 24);
-        glGetNamedBufferSubData(buffers[3], 0, GLsizeiptr(out.size() * sizeof(float)), out.data());
-
+        for (const auto& [variant, program] : programs) {
+            auto set_int = [&](const char* name, int v) { glProgramUniform1i(program, glGetUniformLocation(program, name), v); };
+            auto set_vec3 = [&](const char* name, Vec3 v) { glProgramUniform3f(program, glGetUniformLocation(program, name), v.x, v.y, v.z); };
+            set_int("u_probes", int(probes.size()));
+            set_int("u_light_count", int(lights.size()));
+            set_vec3("u_global_ambient", scene.shading.global_ambient);
+            set_vec3("u_eye", scene.camera.position);
+            set_vec3("u_toward_viewer", -scene.camera.forward());
+            set_vec3("u_camera_forward", scene.camera.forward());
+            set_int("u_local_viewer", scene.shading.local_viewer);
+            set_int("u_blinn", scene.shading.specular == SpecularModel::Blinn);
+            set_int("u_clamp", scene.shading.clamp);
+            set_int("u_orthographic", 0);
+            set_vec3("u_environment_color", scene.output.background);
+            const int mode = scene.fog.mode == FogMode::Linear ? 1 : scene.fog.mode == FogMode::Exp ? 2 : scene.fog.mode == FogMode::Exp2 ? 3 : 4;
+            set_int("u_fog_mode", mode);
+            set_int("u_fog_radial", scene.fog.distance == FogDistance::Radial);
+            glProgramUniform4f(program, glGetUniformLocation(program, "u_fog"), scene.fog.start, scene.fog.end, scene.fog.density,
+                               scene.fog.falloff);
+            glProgramUniform1f(program, glGetUniformLocation(program, "u_fog_height"), scene.fog.height);
+            glUseProgram(program);
+            glDispatchCompute(GLuint((probes.size() + 63) / 64), 1, 1);
+            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+            std::vector<float> variant_out(probes.size() * 24);
+            glGetNamedBufferSubData(buffers[3], 0, GLsizeiptr(variant_out.size() * sizeof(float)), variant_out.data());
+            for (size_t i = 0; i < probes.size(); ++i)
+                if (probe_variant[i] == variant) std::copy_n(&variant_out[24 * i], 24, &out[24 * i]);
+        }
         const EnvironmentMap sky(scene.output.background);
         const LightingModel lighting(scene, nullptr, &sky);
         const FogModel fog(scene.fog, scene.camera);
@@ -289,7 +299,7 @@ TEST(GlFunctions, LightingAndFogMatchTheCpp) {
     std::printf("gl functions: %d probes, worst term error %.3g (relative), worst fog factor error %.3g\n", cases,
                 worst_term, worst_fog);
     glDeleteBuffers(4, buffers);
-    glDeleteProgram(program);
+    for (const auto& [variant, program] : programs) glDeleteProgram(program);
 }
 
 // The environment lookups (shading/environment_map.h): a map of sharp random texels, turned and
@@ -313,7 +323,9 @@ TEST(GlFunctions, EnvironmentLookupsMatchTheCpp) {
     scene.environment = environment;
     const EnvironmentMap map(*scene.environment);
     gl::GlRenderer renderer(scene, context);  // uploads nothing for an empty mesh but makes the programs' textures
-    const std::string source = gl::program_header(gl::ProgramVariant{}) + R"glsl(
+    gl::ProgramVariant variant;
+    variant.environment_map = true;
+    const std::string source = gl::program_header(variant) + R"glsl(
 layout(local_size_x = 64) in;
 layout(std430, binding = 2) readonly buffer Directions { vec4 directions[]; };  // w: roughness
 layout(std430, binding = 3) writeonly buffer Results { vec4 results[]; };
@@ -347,7 +359,6 @@ void main() {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, buffers[1]);
     RenderOutput ignored = renderer.render(RenderOptions{});  // binds the environment's levels
     glProgramUniform1i(program, glGetUniformLocation(program, "u_count"), int(dirs.size()));
-    glProgramUniform1i(program, glGetUniformLocation(program, "u_environment_map"), 1);
     glProgramUniform1f(program, glGetUniformLocation(program, "u_environment_scale"), environment.intensity);
     glProgramUniform1f(program, glGetUniformLocation(program, "u_environment_rotation"), radians(environment.rotation_degrees));
     glUseProgram(program);
@@ -547,36 +558,57 @@ TEST(GlShaders, EveryVariantValidates) {
         GTEST_SKIP() << "glslangValidator is missing";
     }
     const std::string dir = test::scratch_dir();
-    int validated = 0;
-    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong})
+    std::vector<std::string> paths;
+    auto add = [&](const std::string& name, const std::string& text) { paths.push_back(test::write_file(dir, name, text)); };
+    // Each method with each toggle, then each material family and reflection with and without an
+    // environment map and shadows.
+    std::vector<gl::ProgramVariant> variants;
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
         for (int flags = 0; flags < 8; ++flags) {
-            gl::ProgramVariant variant;
-            variant.method = method;
-            variant.screen_interpolation = flags & 1;
-            variant.passes = flags & 2;
-            variant.provoking_vertex = flags & 4;
-            if (variant.provoking_vertex && method != ShadingMethod::Flat) continue;
-            const gl::ProgramSources sources = gl::program_sources(variant);
-            const std::string stem = dir + "/" + std::string(method_name(method)) + "-" + std::to_string(flags);
-            std::vector<std::pair<std::string, std::string>> stages = {{".vert", sources.vertex}, {".frag", sources.fragment}};
-            if (!sources.geometry.empty()) stages.push_back({".geom", sources.geometry});
-            for (const auto& [extension, text] : stages) {
-                const std::string path = test::write_file(dir, stem.substr(dir.size() + 1) + extension, text);
-                const test::CommandResult r = test::run_command("glslangValidator '" + path + "'");
-                EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.output;
-                ++validated;
-            }
+            gl::ProgramVariant v;
+            v.method = method;
+            v.screen_interpolation = flags & 1;
+            v.passes = flags & 2;
+            v.provoking_vertex = flags & 4;
+            if (v.provoking_vertex && method != ShadingMethod::Flat) continue;
+            variants.push_back(v);
         }
+        for (int bsdf = 0; bsdf <= 4; ++bsdf)
+            for (int reflection = 0; reflection <= 3; ++reflection)
+                for (int scene_flags = 0; scene_flags < 4; ++scene_flags) {
+                    gl::ProgramVariant v;
+                    v.method = method;
+                    v.bsdf = bsdf;
+                    v.reflection = reflection;
+                    v.fresnel = reflection == 3;
+                    v.environment_map = scene_flags & 1;
+                    v.shadows = scene_flags & 2;
+                    variants.push_back(v);
+                }
+    }
+    for (size_t i = 0; i < variants.size(); ++i) {
+        const gl::ProgramSources sources = gl::program_sources(variants[i]);
+        const std::string stem = "variant-" + std::to_string(i);
+        add(stem + ".vert", sources.vertex);
+        add(stem + ".frag", sources.fragment);
+        if (!sources.geometry.empty()) add(stem + ".geom", sources.geometry);
+    }
     for (int images : {1, 5}) {
         const gl::ProgramSources sum = gl::accumulate_sources(images);
-        for (const auto& [extension, text] : {std::pair{std::string(".vert"), sum.vertex}, std::pair{std::string(".frag"), sum.fragment}}) {
-            const std::string path = test::write_file(dir, "sum-" + std::to_string(images) + extension, text);
-            const test::CommandResult r = test::run_command("glslangValidator '" + path + "'");
-            EXPECT_EQ(r.exit_code, 0) << path << "\n" << r.output;
-            ++validated;
-        }
+        add("sum-" + std::to_string(images) + ".vert", sum.vertex);
+        add("sum-" + std::to_string(images) + ".frag", sum.fragment);
     }
-    EXPECT_GE(validated, 40);
+    for (int flags = 0; flags < 4; ++flags)
+        add("background-" + std::to_string(flags) + ".frag", gl::background_sources(flags & 1, flags & 2).fragment);
+    add("shadow-depth.vert", std::string(gl::kGlslShadowDepthVertex));
+    add("shadow-depth.frag", std::string(gl::kGlslShadowDepthFragment));
+    // glslangValidator compiles each file of one invocation on its own (no -l: no linking).
+    std::string command = "glslangValidator";
+    for (const std::string& path : paths) command += " '" + path + "'";
+    const test::CommandResult r = test::run_command(command);
+    EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 4000);
+    const int validated = int(paths.size());
+    EXPECT_GE(validated, 300);
     std::printf("glslangValidator: %d shader stages valid\n", validated);
 }
 

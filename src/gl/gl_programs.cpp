@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "gl/glsl_library.h"
+#include "gl/gpu_scene.h"
 
 namespace senca::gl {
 
@@ -16,6 +17,11 @@ std::string program_header(const ProgramVariant& v) {
     if (v.provoking_vertex) s += "#define SENCA_PROVOKING_VERTEX 1\n";
     if (v.screen_interpolation) s += "#define SENCA_SCREEN 1\n";
     if (v.passes) s += "#define SENCA_PASSES 1\n";
+    s += "#define SENCA_BSDF " + std::to_string(v.bsdf) + "\n";
+    s += "#define SENCA_REFLECTION " + std::to_string(v.reflection) + "\n";
+    s += std::string("#define SENCA_FRESNEL ") + (v.fresnel ? "1" : "0") + "\n";
+    s += std::string("#define SENCA_ENVIRONMENT_MAP ") + (v.environment_map ? "1" : "0") + "\n";
+    s += std::string("#define SENCA_SHADOWS ") + (v.shadows ? "1" : "0") + "\n";
     s += kGlslDeclarations;
     s += kGlslLighting;
     s += kGlslShadows;
@@ -296,9 +302,18 @@ void main() {
 }
 )glsl";
 
-ProgramSources background_sources(bool passes) {
+ProgramVariant material_variant(ProgramVariant base, const Material& material) {
+    const GpuMaterial g = gpu_material(material);
+    base.bsdf = int(g.diffuse.w);
+    base.reflection = int(g.reflection.x);
+    base.fresnel = g.reflection.y != 0.0f;
+    return base;
+}
+
+ProgramSources background_sources(bool passes, bool environment_map) {
     ProgramVariant variant;
     variant.passes = passes;
+    variant.environment_map = environment_map;
     ProgramSources s;
     s.vertex = kFullscreenVertex;
     s.fragment = program_header(variant) + R"glsl(
@@ -398,7 +413,9 @@ unsigned ProgramCache::get(const ProgramVariant& variant) {
     const char* method = variant.method == ShadingMethod::Flat      ? "flat"
                          : variant.method == ShadingMethod::Gouraud ? "Gouraud"
                                                                     : "Phong";
-    const unsigned program = compile_program(program_sources(variant), std::string(method) + " shading");
+    const unsigned program = compile_program(program_sources(variant), std::string(method) + " shading (bsdf " +
+                                             std::to_string(variant.bsdf) + ", reflection " +
+                                             std::to_string(variant.reflection) + ")");
     programs_.emplace(variant, program);
     return program;
 }

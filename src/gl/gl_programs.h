@@ -25,9 +25,22 @@ struct ProgramVariant {
     bool screen_interpolation = false;  // noperspective varyings
     bool provoking_vertex = false;      // flat = "provoking-vertex"
     bool passes = false;
-    auto key() const { return std::tie(method, screen_interpolation, provoking_vertex, passes); }
+    // The material's formulas and the scene's features, compiled in (glsl_library.cpp).
+    int bsdf = 0;        // GlslBsdf
+    int reflection = 0;  // 0 none, 1 mix, 2 add, 3 multiply
+    bool fresnel = false;
+    bool environment_map = false;
+    bool shadows = false;
+    auto key() const {
+        return std::tie(method, screen_interpolation, provoking_vertex, passes, bsdf, reflection, fresnel, environment_map,
+                        shadows);
+    }
     bool operator<(const ProgramVariant& o) const { return key() < o.key(); }
+    bool operator==(const ProgramVariant& o) const { return key() == o.key(); }
 };
+
+// The variant of `base` (the scene's settings) for a material: its bsdf family and reflection.
+ProgramVariant material_variant(ProgramVariant base, const Material& material);
 
 struct ProgramSources {
     std::string vertex, geometry, fragment;  // geometry empty where none
@@ -37,7 +50,7 @@ ProgramSources program_sources(const ProgramVariant& variant);
 
 // The fullscreen pass that draws the environment where nothing else will be: the sky along each
 // sample's camera ray (shading/environment_map.h CameraRays), zero in the passes.
-ProgramSources background_sources(bool passes);
+ProgramSources background_sources(bool passes, bool environment_map);
 
 // The fullscreen pass that adds one sample's images into the running sums.
 ProgramSources accumulate_sources(int images);

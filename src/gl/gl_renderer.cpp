@@ -107,7 +107,7 @@ struct GlRenderer::Resources {
     Framebuffer sample, sums;
     ProgramCache programs;
     GLuint accumulate[kMaxImages + 1] = {};  // by image count
-    GLuint background[2] = {};               // without and with passes
+    GLuint background[2][2] = {};            // [passes][environment map]
     // The environment map's levels (shading/environment_map.h), prefiltered once on the CPU.
     std::unique_ptr<EnvironmentMap> environment;
     const Image* environment_image = nullptr;  // the image they were made of
@@ -118,8 +118,9 @@ struct GlRenderer::Resources {
         sums.destroy();
         for (GLuint p : accumulate)
             if (p) glDeleteProgram(p);
-        for (GLuint p : background)
-            if (p) glDeleteProgram(p);
+        for (auto& pair : background)
+            for (GLuint p : pair)
+                if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
         GLuint buffers[] = {positions, normals, indices, lights, materials};
         glDeleteBuffers(5, buffers);
@@ -247,49 +248,59 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
 
+    // One program per material variant (its bsdf family and reflection, the scene's features).
     const ShadingSettings& shading = scene_.shading;
-    ProgramVariant variant;
-    variant.method = shading.method;
-    variant.screen_interpolation = shading.interpolation == Interpolation::Screen;
-    variant.provoking_vertex = shading.flat == FlatSource::ProvokingVertex;
-    variant.passes = passes;
-    const GLuint program = r.programs.get(variant);
+    const std::optional<Environment>& environment = scene_.environment;
+    ProgramVariant base;
+    base.method = shading.method;
+    base.screen_interpolation = shading.interpolation == Interpolation::Screen;
+    base.provoking_vertex = shading.flat == FlatSource::ProvokingVertex;
+    base.passes = passes;
+    base.environment_map = environment && environment->has_image();
+    for (size_t i = 0; i < scene_.lights.size(); ++i) base.shadows |= r.shadows.first_layer(i) >= 0;
+    std::vector<GLuint> material_program(scene_.materials.size(), 0);
+    std::vector<GLuint> programs;  // the distinct ones
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+        if (!r.material_count[m]) continue;
+        material_program[m] = r.programs.get(material_variant(base, scene_.materials[m]));
+        if (std::find(programs.begin(), programs.end(), material_program[m]) == programs.end())
+            programs.push_back(material_program[m]);
+    }
     const Camera& camera = scene_.camera;
     const Mat4 projection = camera.projection_matrix(float(width) / float(height));
     const Mat4 view = camera.view();
-    set_int(program, "u_light_count", light_count);
-    set_vec3(program, "u_global_ambient", shading.global_ambient);
-    set_vec3(program, "u_eye", camera.position);
-    set_vec3(program, "u_toward_viewer", -camera.forward());
-    set_vec3(program, "u_camera_forward", camera.forward());
-    set_int(program, "u_local_viewer", shading.local_viewer);
-    set_int(program, "u_blinn", shading.specular == SpecularModel::Blinn);
-    set_int(program, "u_clamp", shading.clamp);
-    set_int(program, "u_two_sided", shading.two_sided);
-    glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
-    set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
-    const std::optional<Environment>& environment = scene_.environment;
-    const bool environment_map = environment && environment->has_image();
     const Color sky = environment ? environment->color * environment->intensity : scene_.output.background;
     const float environment_scale = environment ? environment->intensity : 1.0f;
     const float environment_rotation = environment ? radians(environment->rotation_degrees) : 0.0f;
     auto set_environment = [&](GLuint p) {
         set_vec3(p, "u_environment_color", sky);
-        set_int(p, "u_environment_map", environment_map);
         glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_scale"), environment_scale);
         glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_rotation"), environment_rotation);
     };
-    set_environment(program);
     for (int k = 0; k < EnvironmentMap::kLevels; ++k) glBindTextureUnit(GLuint(9 + k), r.environment_levels[k]);
     const Fog& fog = scene_.fog;
-    set_int(program, "u_fog_mode", fog_mode_code(fog.mode));
-    set_int(program, "u_fog_radial", fog.distance == FogDistance::Radial);
-    set_vec3(program, "u_fog_color", fog.color);
-    glProgramUniform4f(program, glGetUniformLocation(program, "u_fog"), fog.start, fog.end, fog.density, fog.falloff);
-    glProgramUniform1f(program, glGetUniformLocation(program, "u_fog_height"), fog.height);
     const ShadowSettings& shadow = scene_.shadows;
-    glProgramUniform3f(program, glGetUniformLocation(program, "u_shadow"), shadow.bias, shadow.normal_offset,
-                       float(shadow.filter));
+    for (GLuint program : programs) {
+        set_int(program, "u_light_count", light_count);
+        set_vec3(program, "u_global_ambient", shading.global_ambient);
+        set_vec3(program, "u_eye", camera.position);
+        set_vec3(program, "u_toward_viewer", -camera.forward());
+        set_vec3(program, "u_camera_forward", camera.forward());
+        set_int(program, "u_local_viewer", shading.local_viewer);
+        set_int(program, "u_blinn", shading.specular == SpecularModel::Blinn);
+        set_int(program, "u_clamp", shading.clamp);
+        set_int(program, "u_two_sided", shading.two_sided);
+        glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
+        set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
+        set_environment(program);
+        set_int(program, "u_fog_mode", fog_mode_code(fog.mode));
+        set_int(program, "u_fog_radial", fog.distance == FogDistance::Radial);
+        set_vec3(program, "u_fog_color", fog.color);
+        glProgramUniform4f(program, glGetUniformLocation(program, "u_fog"), fog.start, fog.end, fog.density, fog.falloff);
+        glProgramUniform1f(program, glGetUniformLocation(program, "u_fog_height"), fog.height);
+        glProgramUniform3f(program, glGetUniformLocation(program, "u_shadow"), shadow.bias, shadow.normal_offset,
+                           float(shadow.filter));
+    }
 
     if (r.sample.width != width || r.sample.height != height || r.sample.images != images) {
         r.sample.create(width, height, images, true);
@@ -299,8 +310,8 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     // With an [environment] the background is the sky along each sample's camera ray.
     GLuint background_program = 0;
     if (environment) {
-        GLuint& b = r.background[passes ? 1 : 0];
-        if (!b) b = compile_program(background_sources(passes), "the environment background");
+        GLuint& b = r.background[passes ? 1 : 0][base.environment_map ? 1 : 0];
+        if (!b) b = compile_program(background_sources(passes, base.environment_map), "the environment background");
         background_program = b;
         const CameraRays rays(camera, width, height);
         set_vec3(b, "u_ray_forward", rays.forward());
@@ -327,7 +338,8 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     for (int s = 0; s < pattern.count; ++s) {
         const SampleOffset& o = pattern.offsets[size_t(s)];
         const float dx = 0.5f - float(o.x) / float(kSubpixelScale), dy = 0.5f - float(o.y) / float(kSubpixelScale);
-        set_matrix(program, "u_view_projection", shifted(projection, dx, dy, width, height) * view);
+        const Mat4 view_projection = shifted(projection, dx, dy, width, height) * view;
+        for (GLuint program : programs) set_matrix(program, "u_view_projection", view_projection);
 
         glBindFramebuffer(GL_FRAMEBUFFER, r.sample.fbo);
         glClearNamedFramebufferfv(r.sample.fbo, GL_COLOR, 0, background);
@@ -355,10 +367,11 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
             glCullFace(shading.cull == Culling::Back ? GL_BACK : GL_FRONT);
         }
         glFrontFace(GL_CW);
-        glUseProgram(program);
         glBindVertexArray(r.vao);
         for (size_t m = 0; m < materials.size(); ++m) {
             if (!r.material_count[m]) continue;
+            const GLuint program = material_program[m];
+            glUseProgram(program);
             set_int(program, "u_material", int(m));
             set_int(program, "u_first_triangle", int(r.material_first[m]));
             glDrawElements(GL_TRIANGLES, GLsizei(3 * r.material_count[m]), GL_UNSIGNED_INT,

@@ -5,6 +5,25 @@ namespace senca::gl {
 const std::string_view kGlslDeclarations = R"glsl(
 const float SENCA_PI = 3.14159265358979323846;
 
+// The program's specialisation (gl/gl_programs.h ProgramVariant): what a material and the scene
+// use is compiled in, the rest left out (a GPU runs both sides of a divergent branch, and
+// llvmpipe every side of every branch).
+#ifndef SENCA_BSDF
+#define SENCA_BSDF 0          // gl/glsl_library.h GlslBsdf
+#endif
+#ifndef SENCA_REFLECTION
+#define SENCA_REFLECTION 0    // 0 none, 1 mix, 2 add, 3 multiply
+#endif
+#ifndef SENCA_FRESNEL
+#define SENCA_FRESNEL 0
+#endif
+#ifndef SENCA_ENVIRONMENT_MAP
+#define SENCA_ENVIRONMENT_MAP 0  // 0: a constant sky
+#endif
+#ifndef SENCA_SHADOWS
+#define SENCA_SHADOWS 0       // some light has a shadow map
+#endif
+
 // A light (gl/gpu_scene.h GpuLight): position.w is the type (0 directional, 1 point, 2 spot),
 // attenuation = (k_c, k_l, k_q, cos cutoff), spot = (exponent, 0 no cone / 1 cone / 2 cone with a
 // penumbra, the penumbra ramp's scale and offset), direction.w the light's shadow map (-1: none).
@@ -118,7 +137,6 @@ SencaTerms senca_evaluate(vec3 p, vec3 n, SencaMaterial m) {
     t.specular = vec3(0.0);
     t.reflection = vec3(0.0);
     vec3 v = u_local_viewer ? normalize(u_eye - p) : u_toward_viewer;
-    int bsdf = int(m.diffuse.w);
     float shininess = m.ambient.w;
     float alpha = m.specular.w;
     for (int i = 0; i < u_light_count; ++i) {
@@ -148,13 +166,16 @@ SencaTerms senca_evaluate(vec3 p, vec3 n, SencaMaterial m) {
         float n_dot_l = dot(n, l);
         if (!(n_dot_l > 0.0)) continue;
         float direct_scale = scale;
+#if SENCA_SHADOWS
         if (light.direction.w >= 0.0) {
             float visible = senca_visibility(i, p, n);
             if (!(visible > 0.0)) continue;
             direct_scale = scale * visible;
         }
+#endif
         float lit_scale = direct_scale * n_dot_l;
-        if (bsdf == 0) {
+#if SENCA_BSDF == 0
+        {
             t.diffuse += light.diffuse.rgb * m.diffuse.rgb * lit_scale;
             float cos_spec;
             if (u_blinn) {
@@ -165,20 +186,21 @@ SencaTerms senca_evaluate(vec3 p, vec3 n, SencaMaterial m) {
             }
             float spec = senca_power(max(cos_spec, 0.0), shininess);
             t.specular += light.specular.rgb * m.specular.rgb * (direct_scale * spec);
-            continue;
         }
+#else
         float n_dot_v = max(dot(n, v), 1e-4);
-        if (bsdf == 1) {
-            t.diffuse += light.diffuse.rgb * m.diffuse.rgb * lit_scale;
-        } else if (bsdf == 2) {
-            float factor = senca_oren_nayar_factor(n_dot_l, n_dot_v, dot(l, v), m.coat_f0.w, m.base.w);
-            t.diffuse += light.diffuse.rgb * m.diffuse.rgb * (lit_scale * factor);
-        } else if (bsdf == 3) {
-            t.diffuse += light.diffuse.rgb * m.diffuse.rgb * lit_scale;
-            vec3 r = n * (2.0 * n_dot_l) - l;
-            float lobe = SENCA_PI * senca_phong_lobe(dot(r, v), shininess);
-            t.specular += light.specular.rgb * m.specular.rgb * (lit_scale * lobe);
-        } else {
+#if SENCA_BSDF == 1
+        t.diffuse += light.diffuse.rgb * m.diffuse.rgb * lit_scale;
+#elif SENCA_BSDF == 2
+        float factor = senca_oren_nayar_factor(n_dot_l, n_dot_v, dot(l, v), m.coat_f0.w, m.base.w);
+        t.diffuse += light.diffuse.rgb * m.diffuse.rgb * (lit_scale * factor);
+#elif SENCA_BSDF == 3
+        t.diffuse += light.diffuse.rgb * m.diffuse.rgb * lit_scale;
+        vec3 r = n * (2.0 * n_dot_l) - l;
+        float lobe = SENCA_PI * senca_phong_lobe(dot(r, v), shininess);
+        t.specular += light.specular.rgb * m.specular.rgb * (lit_scale * lobe);
+#else
+        {
             vec3 sum = l + v;
             float sum_length = sqrt(dot(sum, sum));
             vec3 h = sum * (sum_length > 0.0 ? 1.0 / sum_length : 0.0);
@@ -200,6 +222,8 @@ SencaTerms senca_evaluate(vec3 p, vec3 n, SencaMaterial m) {
                 t.diffuse += transmitted * (light.diffuse.rgb * base * lit_scale);
             }
         }
+#endif
+#endif
     }
     senca_reflect_environment(t, p, n, m);
     return t;
@@ -209,7 +233,6 @@ SencaTerms senca_evaluate(vec3 p, vec3 n, SencaMaterial m) {
 // 1..6 prefiltered on the CPU for roughness k / 6), bilinear between texel centres, wrapping in
 // u and clamped in v, times the intensity; or a constant sky (u_environment_color, intensity
 // included) where there is no map.
-uniform bool u_environment_map;
 uniform float u_environment_scale;     // the intensity
 uniform float u_environment_rotation;  // radians about +y
 layout(binding = 9) uniform sampler2D u_environment_level0;
@@ -283,10 +306,16 @@ vec3 senca_environment_lookup(int k, vec3 d) {
 
 // The radiance from direction d (the background), and prefiltered for a roughness (mirrors).
 vec3 senca_environment_radiance(vec3 d) {
-    return u_environment_map ? senca_environment_lookup(0, d) : u_environment_color;
+#if SENCA_ENVIRONMENT_MAP
+    return senca_environment_lookup(0, d);
+#else
+    return u_environment_color;
+#endif
 }
 vec3 senca_environment(vec3 r, float roughness) {
-    if (!u_environment_map) return u_environment_color;
+#if !SENCA_ENVIRONMENT_MAP
+    return u_environment_color;
+#endif
     float t = clamp(roughness, 0.0, 1.0) * 6.0;
     int k = min(int(t), 5);
     float f = t - float(k);
@@ -298,15 +327,19 @@ vec3 senca_environment(vec3 r, float roughness) {
 
 // LightingModel::reflect_environment: the environment reflection joined to the local terms.
 void senca_reflect_environment(inout SencaTerms t, vec3 p, vec3 n, SencaMaterial m) {
-    int mode = int(m.reflection.x);
-    if (mode == 0) return;
+#if SENCA_REFLECTION != 0
+    const int mode = SENCA_REFLECTION;
     vec3 rho = m.reflectivity.rgb;
     vec3 v = u_orthographic ? u_toward_viewer : normalize(u_eye - p);
     float n_dot_v = dot(n, v);
     vec3 r = n * (2.0 * n_dot_v) - v;
     vec3 e = senca_environment(r, m.reflectivity.w);
     float has_normal = dot(n, n) > 0.0 ? 1.0 : 0.0;
-    vec3 w = m.reflection.y != 0.0 ? (rho + (1.0 - rho) * senca_schlick_weight(n_dot_v)) * has_normal : rho * has_normal;
+#if SENCA_FRESNEL
+    vec3 w = (rho + (1.0 - rho) * senca_schlick_weight(n_dot_v)) * has_normal;
+#else
+    vec3 w = rho * has_normal;
+#endif
     if (mode == 2) {
         t.reflection = e * w;
         return;
@@ -318,6 +351,7 @@ void senca_reflect_environment(inout SencaTerms t, vec3 p, vec3 n, SencaMaterial
     t.ambient *= keep;
     t.diffuse *= keep;
     t.specular *= keep;
+#endif
 }
 
 // LightingModel::finish: the sum, clamped to [0, 1] in the classic mode.
