@@ -58,31 +58,8 @@ using namespace senca;
 
 namespace {
 
-// The one context of this test program (made once; contexts are cheap but not free on llvmpipe).
-std::shared_ptr<gl::GlContext> shared_context(std::string& why) {
-    static std::shared_ptr<gl::GlContext> context;
-    static std::string failure;
-    static bool tried = false;
-    if (!tried) {
-        tried = true;
-        try {
-            context = gl::GlContext::create_headless();
-        } catch (const RenderError& e) {
-            failure = e.what();
-        }
-    }
-    why = failure;
-    if (context) context->make_current();
-    return context;
-}
-
-#define REQUIRE_GL_CONTEXT(context)                                                        \
-    std::string why_no_context;                                                            \
-    std::shared_ptr<gl::GlContext> context = shared_context(why_no_context);               \
-    if (!context) {                                                                        \
-        if (std::getenv("CI")) FAIL() << "no OpenGL 4.5 context in CI: " << why_no_context; \
-        GTEST_SKIP() << why_no_context;                                                    \
-    }
+using test::Agreement;
+using test::compare_images;
 
 // ---- Function level --------------------------------------------------------------------------
 
@@ -381,118 +358,7 @@ void main() {
 }
 
 // ---- Image level -----------------------------------------------------------------------------
-
-struct Agreement {
-    double within = 0;        // the share of pixels within 2/255 in every channel
-    int beyond_edges = 0;     // pixels beyond 2/255 that are not within a pixel of a silhouette
-    double psnr = 0;
-    int max_difference = 0;   // in 8-bit code values
-    double covered = 0;       // the share of pixels either image draws
-};
-
-std::vector<uint8_t> encoded(const Image& image, const Scene& scene) {
-    const Image shown = apply_tone_mapping(image, scene.output.tone_mapping);
-    std::vector<uint8_t> bytes;
-    bytes.reserve(shown.pixels.size() * 3);
-    for (const Color& c : shown.pixels)
-        for (int k = 0; k < 3; ++k) bytes.push_back(encode_8bit(c[k], scene.output.encoding));
-    return bytes;
-}
-
-// unshadowed: the rasterizer's image without shadows, or null: pixels within 3 of a boundary of
-// the shadowed region (where it differs from the image with shadows by more than 2/255) are on a
-// shadow edge, where the GPU's and the CPU's shadow maps may cover a texel differently (GL's fill
-// rule against the CPU's inclusive edges) and the filtered visibility differs by a fraction.
-Agreement compare_images(const Image& cpu, const Image& gpu, const Scene& scene, const Image* unshadowed = nullptr) {
-    const std::vector<uint8_t> a = encoded(cpu, scene), b = encoded(gpu, scene);
-    std::vector<uint8_t> shadowed;
-    if (unshadowed) {
-        const std::vector<uint8_t> u = encoded(*unshadowed, scene);
-        shadowed.resize(a.size() / 3);
-        for (size_t p = 0; p < shadowed.size(); ++p)
-            for (int k = 0; k < 3; ++k) shadowed[p] |= std::abs(int(u[3 * p + size_t(k)]) - int(a[3 * p + size_t(k)])) > 2;
-    }
-    const int w = cpu.width, h = cpu.height;
-    auto covered = [&](const std::vector<uint8_t>& img, int x, int y) {
-        const uint8_t* p = &img[3 * (size_t(y) * size_t(w) + size_t(x))];
-        return !(p[0] == 0 && p[1] == 255 && p[2] == 0);
-    };
-    // A step of at least 32/255 between neighbours of the raster image: a discontinuity of the
-    // lighting itself (a spot cone's rim, where one ulp of the cosine decides).
-    auto step_at = [&](int x, int y) {
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                for (int k = 0; k < 3; ++k)
-                    if (std::abs(int(a[3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k)]) -
-                                 int(a[3 * (size_t(ny) * size_t(w) + size_t(nx)) + size_t(k)])) >= 32)
-                        return true;
-            }
-        return false;
-    };
-    auto near_shadow_edge = [&](int x, int y) {
-        if (shadowed.empty()) return false;
-        const uint8_t here = shadowed[size_t(y) * size_t(w) + size_t(x)];
-        for (int dy = -3; dy <= 3; ++dy)
-            for (int dx = -3; dx <= 3; ++dx) {
-                const int nx = x + dx, ny = y + dy;
-                if (nx >= 0 && ny >= 0 && nx < w && ny < h && shadowed[size_t(ny) * size_t(w) + size_t(nx)] != here) return true;
-            }
-        return false;
-    };
-    auto near_edge = [&](int x, int y) {
-        if (step_at(x, y) || near_shadow_edge(x, y)) return true;
-        for (const auto* img : {&a, &b}) {
-            const bool here = covered(*img, x, y);
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int nx = x + dx, ny = y + dy;
-                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && covered(*img, nx, ny) != here) return true;
-                }
-        }
-        return false;
-    };
-    Agreement r;
-    int within = 0, drawn = 0;
-    double squared = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            int worst = 0;
-            for (int k = 0; k < 3; ++k) {
-                const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k);
-                const int d = std::abs(int(a[i]) - int(b[i]));
-                worst = std::max(worst, d);
-                squared += double(d) * d;
-            }
-            r.max_difference = std::max(r.max_difference, worst);
-            within += worst <= 2;
-            drawn += covered(a, x, y) || covered(b, x, y);
-            if (worst > 2 && !near_edge(x, y)) {
-                if (r.beyond_edges < 6 && std::getenv("SENCA_GL_TEST_KEEP")) {
-                    const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x));
-                    std::printf("  beyond an edge: (%d, %d) raster %d %d %d, gl %d %d %d\n", x, y, a[i], a[i + 1], a[i + 2],
-                                b[i], b[i + 1], b[i + 2]);
-                }
-                ++r.beyond_edges;
-            }
-        }
-    r.within = double(within) / (double(w) * h);
-    r.covered = double(drawn) / (double(w) * h);
-    const double mse = squared / (3.0 * w * h);
-    r.psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0;
-    return r;
-}
-
-// Why a scene is not compared yet (empty: it is).
-std::string not_drawn_yet(const Scene& scene) {
-    for (const Material& m : scene.materials) {
-        if (!m.textures.empty() || m.textures.perturbs_normal() || m.textures.opacity) return "texture nodes";
-        if (m.alpha_cutoff >= 0) return "alpha masks";
-        if (m.reflection_environment) return "materials' own reflection maps";
-    }
-    return "";
-}
+// The comparison is test::compare_images (tests/test_support.h).
 
 class GlScenes : public ::testing::TestWithParam<std::string> {};
 
@@ -504,7 +370,7 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
     size.height = int(std::lround(240.0 * scene.output.height / scene.output.width));
     size.samples = 1;
     apply_overrides(scene, size);
-    if (const std::string why = not_drawn_yet(scene); !why.empty()) GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
+    if (const std::string why = test::gl_not_drawn_yet(scene); !why.empty()) GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
     scene.output.background = {0, 1, 0};
     for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
         scene.shading.method = method;
@@ -524,7 +390,7 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
             write_image(stem + "-gl.png", gpu.color, scene.output.encoding);
         }
         EXPECT_GE(r.within, 0.99) << method_name(method);
-        EXPECT_EQ(r.beyond_edges, 0) << method_name(method);
+        EXPECT_EQ(r.beyond_edges, 0) << method_name(method) << r.listed_examples();
         EXPECT_GT(r.covered, 0.01) << method_name(method);
     }
 }
@@ -652,7 +518,7 @@ TEST(GlImages, SamplesAndPassesAgreeWithTheRasterizer) {
                 std::printf("gl samples: demo %s %d samples %s psnr=%.1f dB within2=%.3f%% max=%d\n", method_name(method),
                             samples, names[i], r.psnr, 100 * r.within, r.max_difference);
                 EXPECT_GE(r.within, 0.99) << names[i] << " at " << samples << " samples";
-                EXPECT_EQ(r.beyond_edges, 0) << names[i] << " at " << samples << " samples";
+                EXPECT_EQ(r.beyond_edges, 0) << names[i] << " at " << samples << " samples" << r.listed_examples();
             }
         }
 }

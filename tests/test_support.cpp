@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <array>
-#include <iterator>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <iterator>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <vector>
+
+#include "core/error.h"
+#include "core/tone_map.h"
+#include "gl/gl_context.h"
 
 namespace fs = std::filesystem;
 
@@ -86,6 +92,131 @@ Camera looking_down(float height) {
     c.near = 0.1f;
     c.far = 100;
     return c;
+}
+
+std::shared_ptr<gl::GlContext> shared_gl_context(std::string& why) {
+    static std::shared_ptr<gl::GlContext> context;
+    static std::string failure;
+    static bool tried = false;
+    if (!tried) {
+        tried = true;
+        try {
+            context = gl::GlContext::create_headless();
+        } catch (const RenderError& e) {
+            failure = e.what();
+        }
+    }
+    why = failure;
+    if (context) context->make_current();
+    return context;
+}
+
+std::string gl_not_drawn_yet(const Scene& scene) {
+    for (const Material& m : scene.materials) {
+        if (!m.textures.empty() || m.textures.perturbs_normal() || m.textures.opacity) return "texture nodes";
+        if (m.alpha_cutoff >= 0) return "alpha masks";
+        if (m.reflection_environment) return "materials' own reflection maps";
+    }
+    return "";
+}
+
+namespace {
+std::vector<uint8_t> encoded(const Image& image, const Scene& scene) {
+    const Image shown = apply_tone_mapping(image, scene.output.tone_mapping);
+    std::vector<uint8_t> bytes;
+    bytes.reserve(shown.pixels.size() * 3);
+    for (const Color& c : shown.pixels)
+        for (int k = 0; k < 3; ++k) bytes.push_back(encode_8bit(c[k], scene.output.encoding));
+    return bytes;
+}
+}  // namespace
+
+Agreement compare_images(const Image& cpu, const Image& gpu, const Scene& scene, const Image* unshadowed) {
+    const std::vector<uint8_t> a = encoded(cpu, scene), b = encoded(gpu, scene);
+    std::vector<uint8_t> shadowed;
+    if (unshadowed) {
+        const std::vector<uint8_t> u = encoded(*unshadowed, scene);
+        shadowed.resize(a.size() / 3);
+        for (size_t p = 0; p < shadowed.size(); ++p)
+            for (int k = 0; k < 3; ++k) shadowed[p] |= std::abs(int(u[3 * p + size_t(k)]) - int(a[3 * p + size_t(k)])) > 2;
+    }
+    const int w = cpu.width, h = cpu.height;
+    auto covered = [&](const std::vector<uint8_t>& img, int x, int y) {
+        const uint8_t* p = &img[3 * (size_t(y) * size_t(w) + size_t(x))];
+        return !(p[0] == 0 && p[1] == 255 && p[2] == 0);
+    };
+    // A step of at least 32/255 between neighbours of the raster image: a discontinuity of the
+    // lighting itself (a spot cone's rim, where one ulp of the cosine decides).
+    auto step_at = [&](int x, int y) {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                for (int k = 0; k < 3; ++k)
+                    if (std::abs(int(a[3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k)]) -
+                                 int(a[3 * (size_t(ny) * size_t(w) + size_t(nx)) + size_t(k)])) >= 32)
+                        return true;
+            }
+        return false;
+    };
+    auto near_shadow_edge = [&](int x, int y) {
+        if (shadowed.empty()) return false;
+        const uint8_t here = shadowed[size_t(y) * size_t(w) + size_t(x)];
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx) {
+                const int nx = x + dx, ny = y + dy;
+                if (nx >= 0 && ny >= 0 && nx < w && ny < h && shadowed[size_t(ny) * size_t(w) + size_t(nx)] != here) return true;
+            }
+        return false;
+    };
+    auto near_edge = [&](int x, int y) {
+        if (step_at(x, y) || near_shadow_edge(x, y)) return true;
+        for (const auto* img : {&a, &b}) {
+            const bool here = covered(*img, x, y);
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if (nx >= 0 && ny >= 0 && nx < w && ny < h && covered(*img, nx, ny) != here) return true;
+                }
+        }
+        return false;
+    };
+    Agreement r;
+    int within = 0, drawn = 0, drawn_cpu = 0, drawn_gpu = 0;
+    double squared = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int worst = 0;
+            for (int k = 0; k < 3; ++k) {
+                const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x)) + size_t(k);
+                const int d = std::abs(int(a[i]) - int(b[i]));
+                worst = std::max(worst, d);
+                squared += double(d) * d;
+            }
+            r.max_difference = std::max(r.max_difference, worst);
+            within += worst <= 2;
+            drawn += covered(a, x, y) || covered(b, x, y);
+            drawn_cpu += covered(a, x, y);
+            drawn_gpu += covered(b, x, y);
+            if (worst > 2 && !near_edge(x, y)) {
+                if (r.examples.size() < 6) {
+                    const size_t i = 3 * (size_t(y) * size_t(w) + size_t(x));
+                    char text[96];
+                    std::snprintf(text, sizeof text, "(%d, %d) raster %d %d %d, gl %d %d %d", x, y, a[i], a[i + 1],
+                                  a[i + 2], b[i], b[i + 1], b[i + 2]);
+                    r.examples.push_back(text);
+                }
+                ++r.beyond_edges;
+            }
+        }
+    const double pixels = double(w) * double(h);
+    r.within = double(within) / pixels;
+    r.covered = double(drawn) / pixels;
+    r.covered_cpu = double(drawn_cpu) / pixels;
+    r.covered_gpu = double(drawn_gpu) / pixels;
+    const double mse = squared / (3.0 * pixels);
+    r.psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 99.0;
+    return r;
 }
 
 }  // namespace senca::test
