@@ -1,13 +1,15 @@
 // The conformance matrix: small scenes, one feature each, as TOML text (and the OBJ meshes they
 // read), shared by the suites that render them: tests/conformance_test.cpp (senca against Mesa's
-// OpenGL).
+// OpenGL) and tests/gl_conformance_test.cpp (the GL backend against the CPU rasterizer).
 //
 // Every scene: classic mode (clamp = true), specular = "blinn", encoding = "linear",
-// samples = 1, 200x150, shadows off, background pure green (0, 1, 0), which no surface here
+// samples = 1, 200x150, shadows off (but in the GL-only shadow cases), background pure green
+// (0, 1, 0), which no surface here
 // produces (every material has red in its ambient part and every scene global ambient light,
 // or, the emission case, red emission; fog colours have red too: a covered pixel has red > 0).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -25,6 +27,7 @@ struct SceneText {
     std::string camera = "position = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov_y = 45\nnear = 0.5\nfar = 50\n";
     std::string shading;  // extra [shading] keys
     std::string body;     // [fog], [[light]], [[material]], [[object]]
+    std::string shadows;  // [shadows] keys; empty: enabled = false
 
     std::string toml() const {
         std::ostringstream s;
@@ -34,7 +37,7 @@ struct SceneText {
           << camera << "\n[shading]\nmethod = \"" << method << "\"\nspecular = \"blinn\"\nclamp = true\n"
           << shading << "\n"
           // OpenGL draws no shadows: the reference refuses scenes that ask for them.
-          << "[shadows]\nenabled = false\n\n"
+          << "[shadows]\n" << (shadows.empty() ? "enabled = false\n" : shadows) << "\n"
           << body;
         return s.str();
     }
@@ -126,8 +129,13 @@ struct Case {
     std::string name;
     SceneText scene;
     std::vector<std::pair<std::string, std::string>> files;  // written next to the scene
-    bool per_pixel = true;                                   // also in the PerPixelPhong matrix
+    // Also rendered with --shading phong: in PerPixelPhong (against Mesa's GLSL program) and by
+    // the GL backend (false: flat with the provoking vertex, where per-pixel means nothing).
+    bool per_pixel = true;
     bool fixed_function = true;  // also in the FixedFunction matrix (false: OpenGL's fixed function lacks it)
+    // In the suites against Mesa at all; false: only the GL backend's comparison with the
+    // rasterizer renders it (shadows, reflectance models, texture nodes: the reference has none).
+    bool reference = true;
     Bounds fixed, phong;  // the defaults, unless a comment at the case says why not
     std::string skip_fixed, skip_phong;  // a reason: a suspected senca bug, described there
 };
@@ -372,6 +380,46 @@ inline std::vector<Case> make_cases() {
         add("orthographic", s);
     }
 
+    // Beyond the reference, for the GL backend against the rasterizer only (reference = false).
+    // The reflectance models (bsdf), each on a sphere under a point and a directional light.
+    for (const auto& [name, keys] : std::vector<std::pair<std::string, std::string>>{
+             {"lambert", "diffuse = [0.6, 0.3, 0.2]\n"},
+             {"phong", "diffuse = [0.6, 0.3, 0.2]\nspecular = [0.3, 0.3, 0.3]\nshininess = 40\n"},
+             {"oren-nayar", "diffuse = [0.6, 0.3, 0.2]\nroughness = 1.0\n"},
+             {"conductor", "specular = [1.0, 0.71, 0.29]\nroughness = 0.35\n"},
+             {"plastic", "diffuse = [0.6, 0.3, 0.2]\nspecular = [0.04, 0.04, 0.04]\nroughness = 0.3\n"},
+             {"metallic-roughness", "diffuse = [0.95, 0.64, 0.54]\nmetallic = 0.7\nroughness = 0.5\n"}}) {
+        std::string id = name;
+        std::replace(id.begin(), id.end(), '-', '_');
+        add("bsdf_" + id, body(point_light("[2, 2, 3]") + directional_light("[-1, 0.5, -1]") +
+                               "\n[[material]]\nname = \"m\"\nbsdf = \"" + name + "\"\nambient = [0.2, 0.1, 0.1]\n" +
+                               keys + sphere(4)))
+            .reference = false;
+    }
+    // Shadows: a sphere in front of a wall casts one, from each type of light (the shadow maps'
+    // defaults: 2048 texels, a 3 x 3 filter).
+    for (const auto& [name, light] : std::vector<std::pair<std::string, std::string>>{
+             {"shadow_directional", directional_light("[-0.3, -0.4, -1]")},
+             {"shadow_point", point_light("[0.8, 1, 3]", "attenuation = [0.5, 0.1, 0]\n")},
+             {"shadow_spot", spot_light("[0.8, 1, 3]", "[-0.8, -1, -3]", 35, 2, "inner_cutoff = 25\n")}}) {
+        SceneText s = body(light + kPlastic + kMatte + wall(48) +
+                           "\n[[object]]\nmesh = \"sphere\"\nsubdivisions = 4\nmaterial = \"plastic\"\n"
+                           "scale = 0.5\ntranslate = [-0.2, -0.2, 1]\n");
+        s.shadows = "enabled = true\n";
+        add(name, s).reference = false;
+    }
+    // What the GL backend does not draw yet: a texture node and an alpha mask (a constant
+    // opacity above its cutoff: all of the surface exists); the comparison skips them, naming why.
+    add("texture_checker", body(directional_light("[-1, -1, -1]") +
+                                "\n[[material]]\nname = \"checker\"\nambient = [0.2, 0.1, 0.1]\n"
+                                "diffuse = { texture = \"checker\", scale = 6, a = [0.8, 0.6, 0.4], b = [0.3, 0.2, 0.5] }\n" +
+                                sphere(4)))
+        .reference = false;
+    add("alpha_mask", body(directional_light("[-1, -1, -1]") +
+                           "\n[[material]]\nname = \"cut\"\nambient = [0.2, 0.1, 0.1]\ndiffuse = [0.6, 0.5, 0.4]\n"
+                           "opacity = 0.8\nalpha_cutoff = 0.5\n" +
+                           sphere(4)))
+        .reference = false;
     return cases;
 }
 

@@ -11,8 +11,9 @@
 // samples = 1, 200x150, background pure green (0, 1, 0), which no surface here produces
 // (every material has red in its ambient part and every scene global ambient light, or,
 // the emission case, red emission; fog colours have red too: a covered pixel has red > 0).
-// The scenes are TOML text built in tests/conformance_cases.h, OBJ meshes are written next
-// to them; both images are PNG, read back as 8-bit code values.
+// The scenes are TOML text built in tests/conformance_cases.h (the matrix that
+// tests/gl_conformance_test.cpp renders too), OBJ meshes are written next to them; both
+// images are PNG, read back as 8-bit code values.
 //
 // The assertion, per case: at least 99.5 % of the pixels differ by at most 2/255 in every
 // channel, and every pixel that differs by more is a silhouette pixel: within 1 pixel of
@@ -258,7 +259,8 @@ TEST_P(PerPixelPhong, MatchesMesaGlsl) { check_case(all_cases()[GetParam()], Mod
 std::vector<size_t> indices(bool per_pixel) {
     std::vector<size_t> out;
     for (size_t i = 0; i < all_cases().size(); ++i)
-        if (per_pixel ? all_cases()[i].per_pixel : all_cases()[i].fixed_function) out.push_back(i);
+        if (all_cases()[i].reference && (per_pixel ? all_cases()[i].per_pixel : all_cases()[i].fixed_function))
+            out.push_back(i);
     return out;
 }
 std::string case_name(const testing::TestParamInfo<size_t>& info) { return all_cases()[info.param].name; }

@@ -358,7 +358,8 @@ void main() {
 }
 
 // ---- Image level -----------------------------------------------------------------------------
-// The comparison is test::compare_images (tests/test_support.h).
+// The comparison is test::compare_images (tests/test_support.h), which
+// tests/gl_conformance_test.cpp uses on the conformance matrix too.
 
 class GlScenes : public ::testing::TestWithParam<std::string> {};
 
