@@ -8,6 +8,43 @@
 
 namespace senca::gl {
 
+namespace {
+
+// The mesh as storage buffers (gl_renderer.cpp binds them): what screen-linear weights and the
+// texture footprint read of a fragment's triangle, found by gl_PrimitiveID.
+constexpr const char* kMeshBuffers = R"glsl(
+layout(std430, binding = 4) readonly buffer SencaIndices { uint senca_indices[]; };
+layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positions[]; };
+layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
+layout(std430, binding = 11) readonly buffer SencaTexcoords { float senca_texcoords[]; };
+layout(std430, binding = 12) readonly buffer SencaTriangleTexcoords { uint senca_triangle_textured[]; };
+uniform int u_first_triangle;  // this draw's first triangle in the index buffer
+
+uint senca_vertex_index(int triangle, int i) { return senca_indices[3 * triangle + i]; }
+vec3 senca_position_of(uint v) { return vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]); }
+vec3 senca_normal_of(uint v) { return vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2]); }
+vec2 senca_texcoord_of(uint v) { return vec2(senca_texcoords[2 * v], senca_texcoords[2 * v + 1]); }
+)glsl";
+
+// Shading points of textured materials (texture/lookup.h ShadingPoint), as the rasterizer makes
+// them: at a vertex (Gouraud) or one point of a triangle (flat), a point sample with no footprint;
+// at a fragment (Phong), the uv and its derivatives per pixel from the triangle's own screen
+// positions and 1/w (raster/rasterizer.cpp textured_point), the object footprint the longer of the
+// position's two derivatives.
+constexpr const char* kShadingPoints = R"glsl(
+SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
+    SencaShadingPoint p;
+    p.uv = uv;
+    p.duv_dx = vec2(0.0);
+    p.duv_dy = vec2(0.0);
+    p.object_position = position;
+    p.object_footprint = 0.0;
+    return p;
+}
+)glsl";
+
+}  // namespace
+
 std::string program_header(const ProgramVariant& v) {
     std::string s = "#version 450 core\n";
     s += v.method == ShadingMethod::Flat      ? "#define SENCA_FLAT 1\n"
@@ -25,6 +62,8 @@ std::string program_header(const ProgramVariant& v) {
     s += kGlslDeclarations;
     s += kGlslLighting;
     s += kGlslShadows;
+    if (v.screen_interpolation || v.textures_source) s += kMeshBuffers;
+    if (v.textures_source) s += "#define SENCA_TEXTURED 1\n" + *v.textures_source + kShadingPoints;
     return s;
 }
 
@@ -41,10 +80,12 @@ constexpr const char* kLitBlock = R"glsl(
 constexpr const char* kVertex = R"glsl(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_texcoord;
 uniform mat4 u_view_projection;
 
 out SENCA_INTERP vec3 v_position;
 out SENCA_INTERP vec3 v_normal;
+out SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 out SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -56,8 +97,12 @@ void main() {
     gl_Position = u_view_projection * vec4(a_position, 1.0);
     v_position = a_position;
     v_normal = a_normal;
+    v_texcoord = a_texcoord;
 #ifdef SENCA_GOURAUD
     SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    senca_material_at(m, senca_point_sample(a_texcoord, a_position));
+#endif
     for (int side = 0; side < (u_two_sided ? 2 : 1); ++side) {
         SencaTerms t = senca_evaluate(a_position, side == 0 ? a_normal : -a_normal, m);
         v_color[side] = senca_finish(t);
@@ -83,6 +128,7 @@ layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 in vec3 v_position[];
 in vec3 v_normal[];
+in vec2 v_texcoord[];
 out SENCA_INTERP vec3 f_position;
 flat out vec3 f_color[2];
 #ifdef SENCA_PASSES
@@ -99,6 +145,17 @@ void main() {
     vec3 n = normalize(cross(b - a, d - a));
 #endif
     SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    // One colour per triangle: its textures point-sampled where it is lit (uv (0, 0) where the
+    // triangle has no texture coordinates).
+#ifdef SENCA_PROVOKING_VERTEX
+    vec2 uv = v_texcoord[2];
+#else
+    vec2 uv = (v_texcoord[0] + v_texcoord[1] + v_texcoord[2]) * (1.0 / 3.0);
+#endif
+    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveIDIn] == 0u) uv = vec2(0.0);
+    senca_material_at(m, senca_point_sample(uv, p));
+#endif
     vec3 color[2];
     vec3 terms[8];
     for (int side = 0; side < 2; ++side) {
@@ -147,6 +204,7 @@ flat in vec3 f_terms[8];
 #else
 in SENCA_INTERP vec3 v_position;
 in SENCA_INTERP vec3 v_normal;
+in SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 in SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -155,25 +213,81 @@ in SENCA_INTERP vec3 v_terms[8];
 #endif
 #endif
 
+
+#if defined(SENCA_SCREEN) || defined(SENCA_TEXTURED)
+uniform vec2 u_viewport;
+uniform mat4 u_view_projection;
+
+// Vertex i of this fragment's triangle, from the mesh's buffers by gl_PrimitiveID.
+uint senca_vertex_of(int i) { return senca_vertex_index(u_first_triangle + gl_PrimitiveID, i); }
+vec3 senca_vertex(int i, bool normal) {
+    uint v = senca_vertex_of(i);
+    return normal ? senca_normal_of(v) : senca_position_of(v);
+}
+#endif
+
+#if defined(SENCA_TEXTURED) && defined(SENCA_PHONG)
+// The fragment's shading point (raster/rasterizer.cpp textured_point): the screen-space
+// barycentrics of the sample and their derivatives per pixel from the triangle's screen
+// vertices, made perspective-correct by 1/w (unless interpolation = "screen"), then the uv, its
+// derivatives and the position's. Where a vertex is behind the eye, the interpolated uv and its
+// quad differences stand instead.
+SencaShadingPoint senca_fragment_point(vec3 position, vec2 uv, vec2 duv_dx, vec2 duv_dy, float footprint) {
+    SencaShadingPoint p = senca_point_sample(vec2(0.0), position);
+    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] == 0u) return p;  // uv (0, 0) everywhere
+    p.uv = uv;
+    p.duv_dx = duv_dx;
+    p.duv_dy = duv_dy;
+    p.object_footprint = footprint;
+    vec2 s[3];
+    float inv_w[3];
+    vec3 P[3];
+    vec2 T[3];
+    for (int i = 0; i < 3; ++i) {
+        uint v = senca_vertex_of(i);
+        P[i] = senca_position_of(v);
+        T[i] = senca_texcoord_of(v);
+        vec4 c = u_view_projection * vec4(P[i], 1.0);
+        if (!(c.w > 0.0)) return p;
+        s[i] = (c.xy / c.w * 0.5 + 0.5) * u_viewport;  // window = senca's screen (drawn upside down)
+        inv_w[i] = 1.0 / c.w;
+    }
+    float ax = s[1].x - s[0].x, ay = s[1].y - s[0].y, bx = s[2].x - s[0].x, by = s[2].y - s[0].y;
+    float area = ax * by - ay * bx;
+    if (area == 0.0) return p;
+    float per_pixel = 1.0 / area;
+    vec2 f = gl_FragCoord.xy - s[0];
+    vec3 b, dbx, dby;
+    b.y = (f.x * by - f.y * bx) * per_pixel;
+    b.z = (ax * f.y - ay * f.x) * per_pixel;
+    b.x = 1.0 - b.y - b.z;
+    dbx = vec3(0.0, by * per_pixel, -ay * per_pixel);
+    dby = vec3(0.0, -bx * per_pixel, ax * per_pixel);
+    dbx.x = -dbx.y - dbx.z;
+    dby.x = -dby.y - dby.z;
+#ifndef SENCA_SCREEN
+    vec3 w = vec3(inv_w[0], inv_w[1], inv_w[2]);
+    vec3 q = b * w, dqx = dbx * w, dqy = dby * w;
+    float sum = q.x + q.y + q.z, dsx = dqx.x + dqx.y + dqx.z, dsy = dqy.x + dqy.y + dqy.z;
+    b = q / sum;
+    dbx = (dqx - b * dsx) / sum;
+    dby = (dqy - b * dsy) / sum;
+#endif
+    p.uv = T[0] * b.x + T[1] * b.y + T[2] * b.z;
+    p.duv_dx = T[0] * dbx.x + T[1] * dbx.y + T[2] * dbx.z;
+    p.duv_dy = T[0] * dby.x + T[1] * dby.y + T[2] * dby.z;
+    p.object_footprint = max(length(P[0] * dbx.x + P[1] * dbx.y + P[2] * dbx.z),
+                             length(P[0] * dby.x + P[1] * dby.y + P[2] * dby.z));
+    return p;
+}
+#endif
+
 #ifdef SENCA_SCREEN
 // Screen-linear interpolation as the rasterizer defines it (raster/rasterizer.cpp,
 // screen_linear_weights): linear in the screen positions of the mesh triangle's own vertices, so
 // that the pieces a clipper cuts a triangle into interpolate as the whole would (a GL clipper
-// gives new vertices clip-space weights). The triangle's vertices come from the mesh's buffers by
-// gl_PrimitiveID; defined where all three lie in front of the eye (w > 0), else the varyings'
-// own noperspective interpolation stands.
-layout(std430, binding = 4) readonly buffer SencaIndices { uint senca_indices[]; };
-layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positions[]; };
-layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
-uniform int u_first_triangle;  // this draw's first triangle in the index buffer
-uniform vec2 u_viewport;
-uniform mat4 u_view_projection;
-
-vec3 senca_vertex(int i, bool normal) {
-    uint v = senca_indices[3 * (u_first_triangle + gl_PrimitiveID) + i];
-    return normal ? vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2])
-                  : vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]);
-}
+// gives new vertices clip-space weights); defined where all three lie in front of the eye
+// (w > 0), else the varyings' own noperspective interpolation stands.
 
 // The weights of the three vertices at this fragment; false where a vertex is behind the eye.
 bool senca_screen_weights(out vec3 b) {
@@ -227,9 +341,12 @@ void main() {
         position = vec3(0.0);
         color = vec3(0.0);
         ambient = diffuse = specular = emission = vec3(0.0);
-        SencaMaterial m = senca_materials[u_material];
         for (int i = 0; i < 3; ++i) {
             vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
+            SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+            senca_material_at(m, senca_point_sample(senca_texcoord_of(senca_vertex_of(i)), p));
+#endif
             SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
             position += p * b[i];
             color += senca_finish(t) * b[i];
@@ -243,6 +360,11 @@ void main() {
 #else
     position = v_position;
     vec3 normal = v_normal;
+#ifdef SENCA_TEXTURED
+    // Quad differences, taken here in uniform control flow, for where the triangle's own are not.
+    vec2 duv_dx = dFdx(v_texcoord), duv_dy = dFdy(v_texcoord);
+    float footprint = max(length(dFdx(v_position)), length(dFdy(v_position)));
+#endif
 #ifdef SENCA_SCREEN
     if (exact) {
         position = senca_vertex(0, false) * b.x + senca_vertex(1, false) * b.y + senca_vertex(2, false) * b.z;
@@ -251,7 +373,11 @@ void main() {
 #endif
     vec3 n = normalize(normal);
     if (side == 1) n = -n;
-    SencaTerms t = senca_evaluate(position, n, senca_materials[u_material]);
+    SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    senca_material_at(m, senca_fragment_point(position, v_texcoord, duv_dx, duv_dy, footprint));
+#endif
+    SencaTerms t = senca_evaluate(position, n, m);
     color = senca_finish(t);
     ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission;
 #endif
@@ -415,7 +541,8 @@ unsigned ProgramCache::get(const ProgramVariant& variant) {
                                                                     : "Phong";
     const unsigned program = compile_program(program_sources(variant), std::string(method) + " shading (bsdf " +
                                              std::to_string(variant.bsdf) + ", reflection " +
-                                             std::to_string(variant.reflection) + ")");
+                                             std::to_string(variant.reflection) + ")" +
+                                             (variant.textures_source ? " for material '" + variant.material_name + "'" : ""));
     programs_.emplace(variant, program);
     return program;
 }

@@ -31,9 +31,14 @@ struct ProgramVariant {
     bool fresnel = false;
     bool environment_map = false;
     bool shadows = false;
+    // A textured material's node functions and senca_material_at (gl/gl_textures.h): its key, and
+    // the source, which is not part of the key (equal keys, equal source).
+    std::string textures_key;
+    const std::string* textures_source = nullptr;
+    std::string material_name;  // for messages; not part of the key
     auto key() const {
         return std::tie(method, screen_interpolation, provoking_vertex, passes, bsdf, reflection, fresnel, environment_map,
-                        shadows);
+                        shadows, textures_key);
     }
     bool operator<(const ProgramVariant& o) const { return key() < o.key(); }
     bool operator==(const ProgramVariant& o) const { return key() == o.key(); }

@@ -10,6 +10,7 @@
 #include "gl/gl_programs.h"
 #include "gl/glsl_library.h"
 #include "gl/gl_shadows.h"
+#include "gl/gl_textures.h"
 #include "gl/gpu_scene.h"
 #include "raster/sample_pattern.h"
 #include "render/scene_overrides.h"
@@ -98,7 +99,11 @@ int fog_mode_code(FogMode mode) {
 }  // namespace
 
 struct GlRenderer::Resources {
-    GLuint vao = 0, positions = 0, normals = 0, indices = 0;
+    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0;
+    // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
+    // were made of, to make them again when an edit replaces a node.
+    std::vector<std::unique_ptr<MaterialTextures>> material_textures;
+    std::vector<std::vector<const TextureNode*>> material_nodes;
     GLuint lights = 0, materials = 0;
     GLuint timer = 0, shadow_timer = 0;
     GlShadowMaps shadows;
@@ -122,8 +127,9 @@ struct GlRenderer::Resources {
             for (GLuint p : pair)
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
-        GLuint buffers[] = {positions, normals, indices, lights, materials};
-        glDeleteBuffers(5, buffers);
+        material_textures.clear();
+        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, lights, materials};
+        glDeleteBuffers(7, buffers);
         glDeleteVertexArrays(1, &vao);
         if (timer) glDeleteQueries(1, &timer);
         if (shadow_timer) glDeleteQueries(1, &shadow_timer);
@@ -143,12 +149,12 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
 
     bool textured = false, reflective = false, masked = false;
     for (const Material& m : scene_.materials) {
-        textured |= !m.textures.empty() || m.textures.perturbs_normal();
+        textured |= m.textures.perturbs_normal();
         reflective |= m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0 || m.textures.reflectivity ||
                       m.bsdf == ScatteringModel::Mirror;
         masked |= m.alpha_cutoff >= 0.0f;
     }
-    if (textured) unsupported_.push_back("texture nodes (their materials' constant parameters are drawn)");
+    if (textured) unsupported_.push_back("normal and bump maps (their surfaces keep the interpolated normal)");
     bool own_environments = false;
     for (const Material& m : scene_.materials) own_environments |= bool(m.reflection_environment);
     if (own_environments && reflective)
@@ -181,6 +187,14 @@ void GlRenderer::upload_mesh() {
         normals = zero_normals.data();
     }
     glNamedBufferStorage(r.normals, GLsizeiptr(vertices * sizeof(Vec3)), normals, 0);
+    glCreateBuffers(1, &r.texcoords);
+    std::vector<Vec2> zero_texcoords;
+    const Vec2* texcoords = mesh.texcoords.data();
+    if (!mesh.has_texcoords()) {
+        zero_texcoords.assign(vertices, Vec2{});
+        texcoords = zero_texcoords.data();
+    }
+    glNamedBufferStorage(r.texcoords, GLsizeiptr(vertices * sizeof(Vec2)), texcoords, 0);
 
     // The triangles sorted by material (stable: each material's in submission order).
     const size_t materials = scene_.materials.size();
@@ -190,17 +204,23 @@ void GlRenderer::upload_mesh() {
     for (size_t m = 1; m < materials; ++m) r.material_first[m] = r.material_first[m - 1] + r.material_count[m - 1];
     std::vector<uint32_t> sorted(std::max<size_t>(3, mesh.indices.size()));
     std::vector<size_t> next = r.material_first;
+    // Per sorted triangle: 1 where it has texture coordinates (Mesh::triangle_has_texcoords).
+    std::vector<uint32_t> has_texcoords(std::max<size_t>(1, mesh.triangle_count()), 0);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
         const size_t at = next[mesh.material_ids[t]]++;
         std::memcpy(&sorted[3 * at], &mesh.indices[3 * t], 3 * sizeof(uint32_t));
+        has_texcoords[at] = mesh.triangle_has_texcoords(t) ? 1 : 0;
     }
     glNamedBufferStorage(r.indices, GLsizeiptr(sorted.size() * sizeof(uint32_t)), sorted.data(), 0);
+    glCreateBuffers(1, &r.triangle_texcoords);
+    glNamedBufferStorage(r.triangle_texcoords, GLsizeiptr(has_texcoords.size() * sizeof(uint32_t)), has_texcoords.data(), 0);
 
     glVertexArrayVertexBuffer(r.vao, 0, r.positions, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 1, r.normals, 0, sizeof(Vec3));
-    for (GLuint a = 0; a < 2; ++a) {
+    glVertexArrayVertexBuffer(r.vao, 2, r.texcoords, 0, sizeof(Vec2));
+    for (GLuint a = 0; a < 3; ++a) {
         glEnableVertexArrayAttrib(r.vao, a);
-        glVertexArrayAttribFormat(r.vao, a, 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribFormat(r.vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, 0);
         glVertexArrayAttribBinding(r.vao, a, a);
     }
     glVertexArrayElementBuffer(r.vao, r.indices);
@@ -247,6 +267,8 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, r.indices);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
 
     // One program per material variant (its bsdf family and reflection, the scene's features).
     const ShadingSettings& shading = scene_.shading;
@@ -260,9 +282,28 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     for (size_t i = 0; i < scene_.lights.size(); ++i) base.shadows |= r.shadows.first_layer(i) >= 0;
     std::vector<GLuint> material_program(scene_.materials.size(), 0);
     std::vector<GLuint> programs;  // the distinct ones
+    r.material_textures.resize(scene_.materials.size());
+    r.material_nodes.resize(scene_.materials.size());
     for (size_t m = 0; m < scene_.materials.size(); ++m) {
         if (!r.material_count[m]) continue;
-        material_program[m] = r.programs.get(material_variant(base, scene_.materials[m]));
+        const Material& material = scene_.materials[m];
+        ProgramVariant variant = material_variant(base, material);
+        if (has_parameter_textures(material)) {
+            const senca::MaterialTextures& t = material.textures;
+            const std::vector<const TextureNode*> nodes = {t.ambient.get(),   t.diffuse.get(),   t.specular.get(),
+                                                           t.emission.get(),  t.shininess.get(), t.roughness.get(),
+                                                           t.metallic.get(),  t.reflectivity.get()};
+            if (!r.material_textures[m] || r.material_nodes[m] != nodes) {
+                r.material_textures[m] = make_material_textures(material);
+                r.material_nodes[m] = nodes;
+            }
+            variant.textures_key = r.material_textures[m]->key;
+            variant.textures_source = &r.material_textures[m]->source;
+            variant.material_name = material.name;
+        } else {
+            r.material_textures[m].reset();
+        }
+        material_program[m] = r.programs.get(variant);
         if (std::find(programs.begin(), programs.end(), material_program[m]) == programs.end())
             programs.push_back(material_program[m]);
     }
@@ -372,6 +413,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
             if (!r.material_count[m]) continue;
             const GLuint program = material_program[m];
             glUseProgram(program);
+            if (r.material_textures[m]) bind_material_textures(*r.material_textures[m]);
             set_int(program, "u_material", int(m));
             set_int(program, "u_first_triangle", int(r.material_first[m]));
             glDrawElements(GL_TRIANGLES, GLsizei(3 * r.material_count[m]), GL_UNSIGNED_INT,

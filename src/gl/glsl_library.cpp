@@ -112,6 +112,27 @@ float senca_phong_lobe(float cos_alpha, float exponent) {
     return (n + 2.0) * (0.5 / SENCA_PI) * senca_power(max(cos_alpha, 0.0), n);
 }
 
+// What gpu_scene.cpp computes once per material from roughness, metallic, p_d and p_s
+// (shading/reflectance.h roughness_to_alpha, oren_nayar_coefficients, microfacet_parameters),
+// for a material whose parameters vary over the surface (texture nodes).
+void senca_derive_parameters(inout SencaMaterial m, float roughness, float metallic) {
+    m.specular.w = clamp(roughness * roughness, 1e-3, 1.0);
+    float s2 = roughness * roughness;
+    m.coat_f0.w = 1.0 - 0.5 * s2 / (s2 + 0.33);
+    m.base.w = 0.45 * s2 / (s2 + 0.09);
+    int kind = int(m.reflection.z);
+    if (kind == 0) {
+        m.coat_f0.rgb = m.specular.rgb;
+        m.base.rgb = vec3(0.0);
+    } else if (kind == 1) {
+        m.coat_f0.rgb = vec3(0.04) * (1.0 - metallic) + m.diffuse.rgb * metallic;
+        m.base.rgb = m.diffuse.rgb * (1.0 - metallic);
+    } else {
+        m.coat_f0.rgb = m.specular.rgb;
+        m.base.rgb = m.diffuse.rgb;
+    }
+}
+
 // shading/lighting.h LightingTerms.
 struct SencaTerms {
     vec3 emission;

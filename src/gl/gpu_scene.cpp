@@ -47,17 +47,20 @@ GpuMaterial gpu_material(const Material& m) {
     g.ambient = vec4_of(m.ambient, m.shininess);
     g.diffuse = vec4_of(m.diffuse, float(bsdf_code(m.bsdf)));
     g.specular = vec4_of(m.specular, mf.alpha);
-    g.emission = vec4_of(m.emission, 0);
+    g.emission = vec4_of(m.emission, m.roughness);
     g.coat_f0 = vec4_of(mf.coat_f0, on.a);
     g.base = vec4_of(mf.base, on.b);
     const Color rho = reflectivity_of(m);
-    const bool reflects = rho.x > 0 || rho.y > 0 || rho.z > 0;
+    const bool reflects = rho.x > 0 || rho.y > 0 || rho.z > 0 || m.textures.reflectivity;
     g.reflectivity = vec4_of(rho, m.reflection_roughness);
     const float mode = !reflects                                     ? 0.0f
                        : m.reflection_mode == ReflectionMode::Mix    ? 1.0f
                        : m.reflection_mode == ReflectionMode::Add    ? 2.0f
                                                                      : 3.0f;
-    g.reflection = {mode, m.fresnel ? 1.0f : 0.0f, 0, 0};
+    const float kind = m.bsdf == ScatteringModel::Conductor           ? 0.0f
+                       : m.bsdf == ScatteringModel::MetallicRoughness ? 1.0f
+                                                                      : 2.0f;
+    g.reflection = {mode, m.fresnel ? 1.0f : 0.0f, kind, m.metallic};
     return g;
 }
 

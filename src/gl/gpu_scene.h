@@ -26,11 +26,12 @@ struct GpuMaterial {
     GpuVec4 ambient;   // p_a, w: shininess
     GpuVec4 diffuse;   // p_d, w: the bsdf code (gl/glsl_library.h GlslBsdf)
     GpuVec4 specular;  // p_s, w: GGX alpha
-    GpuVec4 emission;  // p_e
+    GpuVec4 emission;  // p_e, w: roughness
     GpuVec4 coat_f0;   // the microfacet coat's F0, w: Oren-Nayar's A
     GpuVec4 base;      // the microfacet base, w: Oren-Nayar's B
     GpuVec4 reflectivity;  // rho (shading/lighting.h reflectivity_of), w: the reflection roughness
-    GpuVec4 reflection;    // x: 0 none, 1 mix, 2 add, 3 multiply; y: 1 with Fresnel
+    GpuVec4 reflection;    // x: 0 none, 1 mix, 2 add, 3 multiply; y: 1 with Fresnel; z: the
+                           // microfacet kind (0 conductor, 1 metallic-roughness, 2 plastic); w: metallic
 };
 
 static_assert(sizeof(GpuLight) == 7 * 16 && sizeof(GpuMaterial) == 8 * 16, "std430 layout of the GLSL structs");
