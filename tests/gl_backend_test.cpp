@@ -487,7 +487,6 @@ Agreement compare_images(const Image& cpu, const Image& gpu, const Scene& scene,
 // Why a scene is not compared yet (empty: it is).
 std::string not_drawn_yet(const Scene& scene) {
     for (const Material& m : scene.materials) {
-        if (m.textures.perturbs_normal()) return "normal and bump maps";
         if (m.alpha_cutoff >= 0) return "alpha masks";
         if (m.reflection_environment) return "materials' own reflection maps";
     }
@@ -506,8 +505,13 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
     apply_overrides(scene, size);
     if (const std::string why = not_drawn_yet(scene); !why.empty()) GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
     scene.output.background = {0, 1, 0};
+    const Scene loaded = scene;
     for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        scene = loaded;
         scene.shading.method = method;
+        // Gouraud's vertex frames for normal and bump maps are not drawn by the GL backend yet.
+        if (method == ShadingMethod::Gouraud)
+            for (Material& m : scene.materials) m.textures.normal = m.textures.bump = nullptr;
         RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
         gl::GlRenderer renderer(scene, context);
         RenderOutput gpu = renderer.render(RenderOptions{});
@@ -527,52 +531,6 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
         EXPECT_EQ(r.beyond_edges, 0) << method_name(method);
         EXPECT_GT(r.covered, 0.01) << method_name(method);
     }
-}
-
-// The scenes with texture nodes, their normal, bump and opacity maps left out (not drawn by the GL
-// backend yet), in each method: the parameter nodes (image textures with their mip levels,
-// procedural and solid textures, mixes and ramps) against the rasterizer's.
-TEST(GlScenesTextured, ParameterNodesAgreeWithTheRasterizer) {
-    REQUIRE_GL_CONTEXT(context);
-    int drawn = 0;
-    for (const char* name : {"textures.toml", "gallery.toml", "displacement.toml"}) {
-        Scene scene = load_scene(test::source_dir() + "/scenes/" + name);
-        SceneOverrides size;
-        size.width = 240;
-        size.height = int(std::lround(240.0 * scene.output.height / scene.output.width));
-        size.samples = 1;
-        apply_overrides(scene, size);
-        bool textured = false;
-        for (Material& m : scene.materials) {
-            m.textures.normal = m.textures.bump = m.textures.opacity = nullptr;
-            m.alpha_cutoff = -1.0f;
-            textured |= !m.textures.empty();
-        }
-        ASSERT_TRUE(textured) << name;
-        scene.output.background = {0, 1, 0};
-        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
-            scene.shading.method = method;
-            RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
-            gl::GlRenderer renderer(scene, context);
-            RenderOutput gpu = renderer.render(RenderOptions{});
-            Scene without_shadows = scene;
-            without_shadows.shadows.enabled = false;
-            const RenderOutput unshadowed = Rasterizer(without_shadows).render(RenderOptions{});
-            const Agreement r = compare_images(cpu.color, gpu.color, scene, &unshadowed.color);
-            std::printf("gl textured: %s %s psnr=%.1f dB within2=%.3f%% max=%d beyond-edges=%d\n", name, method_name(method),
-                        r.psnr, 100 * r.within, r.max_difference, r.beyond_edges);
-            if (const char* keep = std::getenv("SENCA_GL_TEST_KEEP")) {
-                const std::string stem = std::string(keep) + "/textured-" + std::string(name).substr(0, std::string(name).size() - 5) +
-                                         "-" + method_name(method);
-                write_image(stem + "-raster.png", cpu.color, scene.output.encoding);
-                write_image(stem + "-gl.png", gpu.color, scene.output.encoding);
-            }
-            EXPECT_GE(r.within, 0.99) << name << " " << method_name(method);
-            EXPECT_EQ(r.beyond_edges, 0) << name << " " << method_name(method);
-            ++drawn;
-        }
-    }
-    EXPECT_EQ(drawn, 9);
 }
 
 std::vector<std::string> scene_files() {

@@ -43,6 +43,39 @@ SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
 }
 )glsl";
 
+// The frame a normal or bump map tilts the normal in (raster/rasterizer.cpp mapped_normal, the
+// path tracer's too): dP/du and dP/dv of the mesh triangle (shading/surface.h
+// position_derivatives), the tangent the mesh's interpolated one (or dP/du) made orthogonal to n;
+// the normal unchanged where that leaves no tangent. lambda: the weights of the triangle's vertices.
+constexpr const char* kMappedNormal = R"glsl(
+layout(std430, binding = 13) readonly buffer SencaTangents { vec4 senca_tangents[]; };
+uniform bool u_has_tangents;
+
+vec3 senca_mapped_normal(SencaShadingPoint p, vec3 n, vec3 lambda, int triangle) {
+    uint v0 = senca_vertex_index(triangle, 0), v1 = senca_vertex_index(triangle, 1), v2 = senca_vertex_index(triangle, 2);
+    vec3 p0 = senca_position_of(v0), e1 = senca_position_of(v1) - p0, e2 = senca_position_of(v2) - p0;
+    vec2 t0 = senca_texcoord_of(v0), t1 = senca_texcoord_of(v1), t2 = senca_texcoord_of(v2);
+    float du1 = t1.x - t0.x, dv1 = t1.y - t0.y, du2 = t2.x - t0.x, dv2 = t2.y - t0.y;
+    float det = du1 * dv2 - du2 * dv1;
+    vec3 dp_du = vec3(0.0), dp_dv = vec3(0.0);
+    if (abs(det) > 1e-20 && !isinf(det)) {
+        float inv = 1.0 / det;
+        dp_du = (e1 * dv2 - e2 * dv1) * inv;
+        dp_dv = (e2 * du1 - e1 * du2) * inv;
+    }
+    vec3 tangent = dp_du;
+    float handedness = 1.0;
+    if (u_has_tangents) {
+        vec4 a = senca_tangents[v0], b = senca_tangents[v1], c = senca_tangents[v2];
+        tangent = a.xyz * lambda.x + b.xyz * lambda.y + c.xyz * lambda.z;
+        handedness = a.w < 0.0 ? -1.0 : 1.0;
+    }
+    tangent = tangent - n * dot(tangent, n);
+    if (!(length(tangent) > 0.0)) return n;
+    return senca_perturbed_normal(p, n, normalize(tangent), handedness, dp_du, dp_dv);
+}
+)glsl";
+
 }  // namespace
 
 std::string program_header(const ProgramVariant& v) {
@@ -64,6 +97,7 @@ std::string program_header(const ProgramVariant& v) {
     s += kGlslShadows;
     if (v.screen_interpolation || v.textures_source) s += kMeshBuffers;
     if (v.textures_source) s += "#define SENCA_TEXTURED 1\n" + *v.textures_source + kShadingPoints;
+    if (v.textures_source && v.perturbs_normal) s += std::string("#define SENCA_PERTURBS_NORMAL 1\n") + kMappedNormal;
     return s;
 }
 
@@ -153,8 +187,17 @@ void main() {
 #else
     vec2 uv = (v_texcoord[0] + v_texcoord[1] + v_texcoord[2]) * (1.0 / 3.0);
 #endif
-    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveIDIn] == 0u) uv = vec2(0.0);
+    bool has_texcoords = senca_triangle_textured[u_first_triangle + gl_PrimitiveIDIn] != 0u;
+    if (!has_texcoords) uv = vec2(0.0);
     senca_material_at(m, senca_point_sample(uv, p));
+#ifdef SENCA_PERTURBS_NORMAL
+#ifdef SENCA_PROVOKING_VERTEX
+    vec3 lambda = vec3(0.0, 0.0, 1.0);
+#else
+    vec3 lambda = vec3(1.0) * (1.0 / 3.0);
+#endif
+    if (has_texcoords) n = senca_mapped_normal(senca_point_sample(uv, p), n, lambda, u_first_triangle + gl_PrimitiveIDIn);
+#endif
 #endif
     vec3 color[2];
     vec3 terms[8];
@@ -232,8 +275,10 @@ vec3 senca_vertex(int i, bool normal) {
 // vertices, made perspective-correct by 1/w (unless interpolation = "screen"), then the uv, its
 // derivatives and the position's. Where a vertex is behind the eye, the interpolated uv and its
 // quad differences stand instead.
-SencaShadingPoint senca_fragment_point(vec3 position, vec2 uv, vec2 duv_dx, vec2 duv_dy, float footprint) {
+SencaShadingPoint senca_fragment_point(vec3 position, vec2 uv, vec2 duv_dx, vec2 duv_dy, float footprint,
+                                       out vec3 lambda) {
     SencaShadingPoint p = senca_point_sample(vec2(0.0), position);
+    lambda = vec3(1.0) * (1.0 / 3.0);
     if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] == 0u) return p;  // uv (0, 0) everywhere
     p.uv = uv;
     p.duv_dx = duv_dx;
@@ -273,6 +318,7 @@ SencaShadingPoint senca_fragment_point(vec3 position, vec2 uv, vec2 duv_dx, vec2
     dbx = (dqx - b * dsx) / sum;
     dby = (dqy - b * dsy) / sum;
 #endif
+    lambda = b;
     p.uv = T[0] * b.x + T[1] * b.y + T[2] * b.z;
     p.duv_dx = T[0] * dbx.x + T[1] * dbx.y + T[2] * dbx.z;
     p.duv_dy = T[0] * dby.x + T[1] * dby.y + T[2] * dby.z;
@@ -372,11 +418,17 @@ void main() {
     }
 #endif
     vec3 n = normalize(normal);
-    if (side == 1) n = -n;
     SencaMaterial m = senca_materials[u_material];
 #ifdef SENCA_TEXTURED
-    senca_material_at(m, senca_fragment_point(position, v_texcoord, duv_dx, duv_dy, footprint));
+    vec3 lambda;
+    SencaShadingPoint point = senca_fragment_point(position, v_texcoord, duv_dx, duv_dy, footprint, lambda);
+    senca_material_at(m, point);
+#ifdef SENCA_PERTURBS_NORMAL
+    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] != 0u)
+        n = senca_mapped_normal(point, n, lambda, u_first_triangle + gl_PrimitiveID);
 #endif
+#endif
+    if (side == 1) n = -n;
     SencaTerms t = senca_evaluate(position, n, m);
     color = senca_finish(t);
     ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission;

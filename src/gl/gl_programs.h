@@ -34,11 +34,12 @@ struct ProgramVariant {
     // A textured material's node functions and senca_material_at (gl/gl_textures.h): its key, and
     // the source, which is not part of the key (equal keys, equal source).
     std::string textures_key;
+    bool perturbs_normal = false;  // the material has a normal or a bump map
     const std::string* textures_source = nullptr;
     std::string material_name;  // for messages; not part of the key
     auto key() const {
         return std::tie(method, screen_interpolation, provoking_vertex, passes, bsdf, reflection, fresnel, environment_map,
-                        shadows, textures_key);
+                        shadows, textures_key, perturbs_normal);
     }
     bool operator<(const ProgramVariant& o) const { return key() < o.key(); }
     bool operator==(const ProgramVariant& o) const { return key() == o.key(); }

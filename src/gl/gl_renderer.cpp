@@ -99,7 +99,7 @@ int fog_mode_code(FogMode mode) {
 }  // namespace
 
 struct GlRenderer::Resources {
-    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0;
+    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0;
     // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
     // were made of, to make them again when an edit replaces a node.
     std::vector<std::unique_ptr<MaterialTextures>> material_textures;
@@ -128,8 +128,8 @@ struct GlRenderer::Resources {
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
         material_textures.clear();
-        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, lights, materials};
-        glDeleteBuffers(7, buffers);
+        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, lights, materials};
+        glDeleteBuffers(8, buffers);
         glDeleteVertexArrays(1, &vao);
         if (timer) glDeleteQueries(1, &timer);
         if (shadow_timer) glDeleteQueries(1, &shadow_timer);
@@ -154,7 +154,8 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
                       m.bsdf == ScatteringModel::Mirror;
         masked |= m.alpha_cutoff >= 0.0f;
     }
-    if (textured) unsupported_.push_back("normal and bump maps (their surfaces keep the interpolated normal)");
+    if (textured && scene_.shading.method == ShadingMethod::Gouraud)
+        unsupported_.push_back("normal and bump maps in Gouraud shading (the vertices keep their normals)");
     bool own_environments = false;
     for (const Material& m : scene_.materials) own_environments |= bool(m.reflection_environment);
     if (own_environments && reflective)
@@ -195,6 +196,10 @@ void GlRenderer::upload_mesh() {
         texcoords = zero_texcoords.data();
     }
     glNamedBufferStorage(r.texcoords, GLsizeiptr(vertices * sizeof(Vec2)), texcoords, 0);
+    glCreateBuffers(1, &r.tangents);
+    const std::vector<Vec4> no_tangents(1);
+    glNamedBufferStorage(r.tangents, GLsizeiptr(mesh.has_tangents() ? vertices * sizeof(Vec4) : sizeof(Vec4)),
+                         mesh.has_tangents() ? mesh.tangents.data() : no_tangents.data(), 0);
 
     // The triangles sorted by material (stable: each material's in submission order).
     const size_t materials = scene_.materials.size();
@@ -269,6 +274,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
 
     // One program per material variant (its bsdf family and reflection, the scene's features).
     const ShadingSettings& shading = scene_.shading;
@@ -290,14 +296,17 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         ProgramVariant variant = material_variant(base, material);
         if (has_parameter_textures(material)) {
             const senca::MaterialTextures& t = material.textures;
-            const std::vector<const TextureNode*> nodes = {t.ambient.get(),   t.diffuse.get(),   t.specular.get(),
-                                                           t.emission.get(),  t.shininess.get(), t.roughness.get(),
-                                                           t.metallic.get(),  t.reflectivity.get()};
+            const std::vector<const TextureNode*> nodes = {
+                t.ambient.get(),  t.diffuse.get(),      t.specular.get(), t.emission.get(), t.shininess.get(),
+                t.roughness.get(), t.metallic.get(), t.reflectivity.get(), t.normal.get(),  t.bump.get()};
             if (!r.material_textures[m] || r.material_nodes[m] != nodes) {
                 r.material_textures[m] = make_material_textures(material);
                 r.material_nodes[m] = nodes;
             }
             variant.textures_key = r.material_textures[m]->key;
+            // Gouraud lights vertices in their own frames (the mean dP/du, dP/dv of a vertex's
+            // triangles), which the GL backend does not make yet: its maps tilt flat and Phong.
+            variant.perturbs_normal = r.material_textures[m]->perturbs_normal && shading.method != ShadingMethod::Gouraud;
             variant.textures_source = &r.material_textures[m]->source;
             variant.material_name = material.name;
         } else {
@@ -331,6 +340,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_int(program, "u_blinn", shading.specular == SpecularModel::Blinn);
         set_int(program, "u_clamp", shading.clamp);
         set_int(program, "u_two_sided", shading.two_sided);
+        set_int(program, "u_has_tangents", scene_.mesh.has_tangents());
         glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
         set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
         set_environment(program);

@@ -49,7 +49,8 @@ MaterialTextures::~MaterialTextures() {
 
 bool has_parameter_textures(const Material& m) {
     const senca::MaterialTextures& t = m.textures;
-    return t.ambient || t.diffuse || t.specular || t.shininess || t.emission || t.roughness || t.metallic || t.reflectivity;
+    return t.ambient || t.diffuse || t.specular || t.shininess || t.emission || t.roughness || t.metallic || t.reflectivity ||
+           t.normal || t.bump;
 }
 
 std::unique_ptr<MaterialTextures> make_material_textures(const Material& material) {
@@ -66,6 +67,8 @@ std::unique_ptr<MaterialTextures> make_material_textures(const Material& materia
     root("roughness", t.roughness);
     root("metallic", t.metallic);
     root("reflectivity", t.reflectivity);
+    root("normal", t.normal);
+    root("bump", t.bump);
     GlslEmitOptions options;
     options.first_image_unit = kFirstMaterialImageUnit;
     // The CPU's level of detail, computed in the shader: the same mip level wherever it runs.
@@ -98,7 +101,42 @@ std::unique_ptr<MaterialTextures> make_material_textures(const Material& materia
         s += "    m.reflectivity.rgb = m.specular.rgb;\n";
     if (t.roughness || t.metallic || t.diffuse || t.specular) s += "    senca_derive_parameters(m, roughness, metallic);\n";
     s += "}\n";
+
+    // shading/surface.h perturbed_normal in a frame: the normal map, then the bump map's central
+    // differences (a step of the lookup's footprint, at least 1e-4).
+    s += "\nvec3 senca_perturbed_normal(SencaShadingPoint p, vec3 n, vec3 tangent, float handedness, vec3 dp_du, vec3 dp_dv) {\n";
+    if (t.normal) {
+        s += "    vec3 c = senca_texture_normal(p);\n";
+        s += "    float scale = " + glsl_float(t.normal_scale) + ";\n";
+        s += R"(    vec3 m = vec3((2.0 * c.x - 1.0) * scale, (2.0 * c.y - 1.0) * scale, 2.0 * c.z - 1.0);
+    vec3 bitangent = cross(n, tangent) * handedness;
+    vec3 mapped = tangent * m.x + bitangent * m.y + n * m.z;
+    float mapped_length = length(mapped);
+    if (mapped_length > 0.0 && !isinf(mapped_length)) n = normalize(mapped);
+)";
+    }
+    if (t.bump) {
+        s += "    float bump_scale = " + glsl_float(t.bump_scale) + ";\n";
+        s += R"(    vec3 area = cross(dp_du, dp_dv);
+    float area_length = length(area);
+    if (area_length > 0.0 && !isinf(area_length)) {
+        float footprint = max(max(abs(p.duv_dx.x), abs(p.duv_dx.y)), max(abs(p.duv_dy.x), abs(p.duv_dy.y)));
+        float step = max(1e-4, footprint);
+        float h_u = (bump_scale * senca_texture_bump_scalar(senca_shifted(p, vec2(step, 0.0), dp_du, dp_dv)) -
+                     bump_scale * senca_texture_bump_scalar(senca_shifted(p, vec2(-step, 0.0), dp_du, dp_dv))) / (2.0 * step);
+        float h_v = (bump_scale * senca_texture_bump_scalar(senca_shifted(p, vec2(0.0, step), dp_du, dp_dv)) -
+                     bump_scale * senca_texture_bump_scalar(senca_shifted(p, vec2(0.0, -step), dp_du, dp_dv))) / (2.0 * step);
+        float side = dot(area, n) < 0.0 ? -1.0 : 1.0;
+        vec3 d = (cross(n, dp_dv) * h_u + cross(dp_du, n) * h_v) * (side / area_length);
+        vec3 bumped = n + d;
+        float bumped_length = length(bumped);
+        if (bumped_length > 0.0 && !isinf(bumped_length)) n = normalize(bumped);
+    }
+)";
+    }
+    s += "    return n;\n}\n";
     result->source = s;
+    result->perturbs_normal = t.normal || t.bump;
     result->key = program.key;
     return result;
 }

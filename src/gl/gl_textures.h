@@ -19,14 +19,18 @@ inline constexpr int kFirstMaterialImageUnit = 16;
 
 struct MaterialTextures {
     std::string key;     // the program's part of the cache key: equal keys, equal source
-    std::string source;  // the node functions and `void senca_material_at(inout SencaMaterial, SencaShadingPoint)`
+    // The node functions, `void senca_material_at(inout SencaMaterial, SencaShadingPoint)` and
+    // `vec3 senca_perturbed_normal(SencaShadingPoint, vec3 n, vec3 tangent, float handedness,
+    // vec3 dp_du, vec3 dp_dv)`.
+    std::string source;
     std::vector<GlslImageBinding> images;
     std::vector<unsigned> textures;  // one GL texture per image, in unit order
+    bool perturbs_normal = false;    // a normal or bump map: senca_perturbed_normal tilts the normal
     ~MaterialTextures();
 };
 
-// Whether the GL backend draws this material's textures (its parameter nodes; normal, bump and
-// opacity maps are not drawn yet).
+// Whether the material has texture nodes the GL backend draws (its parameter nodes and its
+// normal and bump maps; opacity masks are not drawn yet).
 bool has_parameter_textures(const Material& material);
 
 // The GLSL and the uploaded images of a textured material (the context must be current).
