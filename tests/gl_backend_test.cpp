@@ -43,6 +43,7 @@
 #include "gl/gl_context.h"
 #include "gl/gl_programs.h"
 #include "gl/gl_renderer.h"
+#include "gl/gl_textures.h"
 #include "gl/glsl_library.h"
 #include "gl/gpu_scene.h"
 #include "raster/rasterizer.h"
@@ -83,6 +84,8 @@ std::shared_ptr<gl::GlContext> shared_context(std::string& why) {
         if (std::getenv("CI")) FAIL() << "no OpenGL 4.5 context in CI: " << why_no_context; \
         GTEST_SKIP() << why_no_context;                                                    \
     }
+
+std::vector<std::string> scene_files();  // scenes/*.toml, sorted
 
 // ---- Function level --------------------------------------------------------------------------
 
@@ -487,7 +490,6 @@ Agreement compare_images(const Image& cpu, const Image& gpu, const Scene& scene,
 // Why a scene is not compared yet (empty: it is).
 std::string not_drawn_yet(const Scene& scene) {
     for (const Material& m : scene.materials) {
-        if (m.alpha_cutoff >= 0) return "alpha masks";
         if (m.reflection_environment) return "materials' own reflection maps";
     }
     return "";
@@ -597,6 +599,37 @@ TEST(GlShaders, EveryVariantValidates) {
         add(stem + ".frag", sources.fragment);
         if (!sources.geometry.empty()) add(stem + ".geom", sources.geometry);
     }
+    // Every material of every scene in scenes/ with its texture nodes, in each method, as the
+    // renderer would compile it (and a cut-out's shadow-map program).
+    int scene_programs = 0;
+    for (const std::string& name : scene_files()) {
+        const Scene scene = load_scene(test::source_dir() + "/scenes/" + name);
+        for (const Material& material : scene.materials) {
+            if (!gl::has_parameter_textures(material)) continue;
+            const std::unique_ptr<gl::GlMaterialTextures> textures = gl::material_glsl(material);
+            for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+                gl::ProgramVariant v;
+                v.method = method;
+                v = gl::material_variant(v, material);
+                v.textures_key = textures->key;
+                v.textures_source = &textures->source;
+                v.perturbs_normal = textures->perturbs_normal && method != ShadingMethod::Gouraud;
+                v.masked = textures->masked;
+                v.shadows = true;
+                v.environment_map = bool(scene.environment);
+                const gl::ProgramSources sources = gl::program_sources(v);
+                const std::string stem = "scene-" + std::to_string(scene_programs++);
+                add(stem + ".vert", sources.vertex);
+                add(stem + ".frag", sources.fragment);
+                if (!sources.geometry.empty()) add(stem + ".geom", sources.geometry);
+            }
+            if (textures->masked) {
+                const gl::ProgramSources depth = gl::shadow_depth_sources(&textures->source);
+                add("scene-" + std::to_string(scene_programs++) + "-depth.frag", depth.fragment);
+            }
+        }
+    }
+    EXPECT_GE(scene_programs, 20);
     for (int images : {1, 5}) {
         const gl::ProgramSources sum = gl::accumulate_sources(images);
         add("sum-" + std::to_string(images) + ".vert", sum.vertex);
@@ -604,8 +637,9 @@ TEST(GlShaders, EveryVariantValidates) {
     }
     for (int flags = 0; flags < 4; ++flags)
         add("background-" + std::to_string(flags) + ".frag", gl::background_sources(flags & 1, flags & 2).fragment);
-    add("shadow-depth.vert", std::string(gl::kGlslShadowDepthVertex));
-    add("shadow-depth.frag", std::string(gl::kGlslShadowDepthFragment));
+    const gl::ProgramSources depth = gl::shadow_depth_sources();
+    add("shadow-depth.vert", depth.vertex);
+    add("shadow-depth.frag", depth.fragment);
     // glslangValidator compiles each file of one invocation on its own (no -l: no linking).
     std::string command = "glslangValidator";
     for (const std::string& path : paths) command += " '" + path + "'";

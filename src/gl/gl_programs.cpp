@@ -98,6 +98,7 @@ std::string program_header(const ProgramVariant& v) {
     if (v.screen_interpolation || v.textures_source) s += kMeshBuffers;
     if (v.textures_source) s += "#define SENCA_TEXTURED 1\n" + *v.textures_source + kShadingPoints;
     if (v.textures_source && v.perturbs_normal) s += std::string("#define SENCA_PERTURBS_NORMAL 1\n") + kMappedNormal;
+    if (v.textures_source && v.masked) s += "#define SENCA_MASKED 1\n";
     return s;
 }
 
@@ -164,6 +165,7 @@ in vec3 v_position[];
 in vec3 v_normal[];
 in vec2 v_texcoord[];
 out SENCA_INTERP vec3 f_position;
+out SENCA_INTERP vec2 f_texcoord;
 flat out vec3 f_color[2];
 #ifdef SENCA_PASSES
 flat out vec3 f_terms[8];
@@ -218,6 +220,7 @@ void main() {
         gl_Position = gl_in[k].gl_Position;
         gl_PrimitiveID = gl_PrimitiveIDIn;
         f_position = v_position[k];
+        f_texcoord = v_texcoord[k];
         f_color[0] = color[0];
         f_color[1] = color[1];
 #ifdef SENCA_PASSES
@@ -240,6 +243,7 @@ layout(location = 4) out vec4 o_emission;
 
 #ifdef SENCA_FLAT
 in SENCA_INTERP vec3 f_position;
+in SENCA_INTERP vec2 f_texcoord;
 flat in vec3 f_color[2];
 #ifdef SENCA_PASSES
 flat in vec3 f_terms[8];
@@ -354,6 +358,21 @@ bool senca_screen_weights(out vec3 b) {
 #endif
 
 void main() {
+#ifdef SENCA_MASKED
+    // A cut-out (raster/rasterizer.cpp sample_present): the sample exists where the opacity,
+    // point-sampled at its interpolated texture coordinate and position, reaches the cutoff.
+    {
+#ifdef SENCA_FLAT
+        vec2 uv = f_texcoord;
+        vec3 at = f_position;
+#else
+        vec2 uv = v_texcoord;
+        vec3 at = v_position;
+#endif
+        if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] == 0u) uv = vec2(0.0);
+        if (!senca_present(senca_point_sample(uv, at))) discard;
+    }
+#endif
     // The side drawn: the back where two-sided lighting sees a back face (counter-clockwise
     // on screen is the front, as in the rasterizer).
     int side = (u_two_sided && !gl_FrontFacing) ? 1 : 0;
@@ -518,6 +537,17 @@ void main() {
 #endif
 }
 )glsl";
+    return s;
+}
+
+ProgramSources shadow_depth_sources(const std::string* masked_textures_source) {
+    ProgramSources s;
+    s.vertex = std::string("#version 450 core\n") + std::string(kGlslShadowDepthVertex);
+    s.fragment = "#version 450 core\n";
+    if (masked_textures_source)
+        s.fragment += std::string("#define SENCA_MASKED 1\n") + std::string(kGlslDeclarations) + kMeshBuffers +
+                      *masked_textures_source + kShadingPoints;
+    s.fragment += kGlslShadowDepthFragment;
     return s;
 }
 

@@ -35,11 +35,12 @@ struct ProgramVariant {
     // the source, which is not part of the key (equal keys, equal source).
     std::string textures_key;
     bool perturbs_normal = false;  // the material has a normal or a bump map
+    bool masked = false;           // the material has an alpha mask: fragments off its surface are discarded
     const std::string* textures_source = nullptr;
     std::string material_name;  // for messages; not part of the key
     auto key() const {
         return std::tie(method, screen_interpolation, provoking_vertex, passes, bsdf, reflection, fresnel, environment_map,
-                        shadows, textures_key, perturbs_normal);
+                        shadows, textures_key, perturbs_normal, masked);
     }
     bool operator<(const ProgramVariant& o) const { return key() < o.key(); }
     bool operator==(const ProgramVariant& o) const { return key() == o.key(); }
@@ -57,6 +58,10 @@ ProgramSources program_sources(const ProgramVariant& variant);
 // The fullscreen pass that draws the environment where nothing else will be: the sky along each
 // sample's camera ray (shading/environment_map.h CameraRays), zero in the passes.
 ProgramSources background_sources(bool passes, bool environment_map);
+
+// The depth pass of a shadow map view; with a masked material's texture source, only where its
+// surface exists.
+ProgramSources shadow_depth_sources(const std::string* masked_textures_source = nullptr);
 
 // The fullscreen pass that adds one sample's images into the running sums.
 ProgramSources accumulate_sources(int images);

@@ -15,6 +15,7 @@
 #include "raster/sample_pattern.h"
 #include "render/scene_overrides.h"
 #include "shading/environment_map.h"
+#include "shading/surface.h"
 
 namespace senca::gl {
 
@@ -102,8 +103,9 @@ struct GlRenderer::Resources {
     GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0;
     // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
     // were made of, to make them again when an edit replaces a node.
-    std::vector<std::unique_ptr<MaterialTextures>> material_textures;
+    std::vector<std::unique_ptr<GlMaterialTextures>> material_textures;
     std::vector<std::vector<const TextureNode*>> material_nodes;
+    std::vector<bool> material_masked;
     GLuint lights = 0, materials = 0;
     GLuint timer = 0, shadow_timer = 0;
     GlShadowMaps shadows;
@@ -147,12 +149,11 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
     glFinish();
     upload_ms_ = ms_since(start);
 
-    bool textured = false, reflective = false, masked = false;
+    bool textured = false, reflective = false;
     for (const Material& m : scene_.materials) {
         textured |= m.textures.perturbs_normal();
         reflective |= m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0 || m.textures.reflectivity ||
                       m.bsdf == ScatteringModel::Mirror;
-        masked |= m.alpha_cutoff >= 0.0f;
     }
     if (textured && scene_.shading.method == ShadingMethod::Gouraud)
         unsupported_.push_back("normal and bump maps in Gouraud shading (the vertices keep their normals)");
@@ -161,7 +162,6 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
     if (own_environments && reflective)
         unsupported_.push_back("materials' own reflection maps (MTL refl: they mirror the scene's environment)");
     (void)reflective;
-    if (masked) unsupported_.push_back("alpha masks (masked surfaces are drawn whole)");
 }
 
 GlRenderer::~GlRenderer() {
@@ -249,9 +249,48 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     const int images = passes ? 5 : 1;
     const SamplePattern pattern = sample_pattern(scene_.output.samples);
 
+    // Textured and masked materials' GLSL and images, made again where an edit replaced a node.
+    r.material_textures.resize(scene_.materials.size());
+    r.material_nodes.resize(scene_.materials.size());
+    r.material_masked.resize(scene_.materials.size());
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+        const Material& material = scene_.materials[m];
+        if (!r.material_count[m] || !has_parameter_textures(material)) {
+            r.material_textures[m].reset();
+            continue;
+        }
+        const senca::MaterialTextures& t = material.textures;
+        const std::vector<const TextureNode*> nodes = {
+            t.ambient.get(),   t.diffuse.get(),  t.specular.get(),     t.emission.get(), t.shininess.get(), t.roughness.get(),
+            t.metallic.get(),  t.reflectivity.get(), t.normal.get(),   t.bump.get(),     t.opacity.get()};
+        if (!r.material_textures[m] || r.material_nodes[m] != nodes || r.material_masked[m] != alpha_masked(material)) {
+            r.material_textures[m] = make_material_textures(material);
+            r.material_nodes[m] = nodes;
+            r.material_masked[m] = alpha_masked(material);
+        }
+    }
+    // The mesh as storage buffers too: screen-linear weights, footprints and masks read a
+    // triangle's vertices.
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, r.indices);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
+
     // The shadow maps of this frame's lights, then the lights with their maps' layers.
+    std::vector<GlShadowMaps::MaterialRange> ranges(scene_.materials.size());
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+        ranges[m].first = r.material_first[m];
+        ranges[m].count = r.material_count[m];
+        if (r.material_textures[m] && r.material_textures[m]->masked) {
+            ranges[m].masked_source = &r.material_textures[m]->source;
+            ranges[m].masked_key = r.material_textures[m]->key;
+            ranges[m].textures = r.material_textures[m].get();
+        }
+    }
     glBeginQuery(GL_TIME_ELAPSED, r.shadow_timer);
-    r.shadows.draw(scene_, r.vao, scene_.mesh.triangle_count());
+    r.shadows.draw(scene_, r.vao, ranges);
     glEndQuery(GL_TIME_ELAPSED);
     r.shadows.bind();
 
@@ -268,13 +307,6 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glNamedBufferData(r.materials, GLsizeiptr(materials.size() * sizeof(GpuMaterial)), materials.data(), GL_DYNAMIC_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLightBufferBinding, r.lights);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMaterialBufferBinding, r.materials);
-    // The mesh as storage buffers too: screen-linear interpolation reads a triangle's vertices.
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, r.indices);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
 
     // One program per material variant (its bsdf family and reflection, the scene's features).
     const ShadingSettings& shading = scene_.shading;
@@ -288,29 +320,18 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     for (size_t i = 0; i < scene_.lights.size(); ++i) base.shadows |= r.shadows.first_layer(i) >= 0;
     std::vector<GLuint> material_program(scene_.materials.size(), 0);
     std::vector<GLuint> programs;  // the distinct ones
-    r.material_textures.resize(scene_.materials.size());
-    r.material_nodes.resize(scene_.materials.size());
     for (size_t m = 0; m < scene_.materials.size(); ++m) {
         if (!r.material_count[m]) continue;
         const Material& material = scene_.materials[m];
         ProgramVariant variant = material_variant(base, material);
-        if (has_parameter_textures(material)) {
-            const senca::MaterialTextures& t = material.textures;
-            const std::vector<const TextureNode*> nodes = {
-                t.ambient.get(),  t.diffuse.get(),      t.specular.get(), t.emission.get(), t.shininess.get(),
-                t.roughness.get(), t.metallic.get(), t.reflectivity.get(), t.normal.get(),  t.bump.get()};
-            if (!r.material_textures[m] || r.material_nodes[m] != nodes) {
-                r.material_textures[m] = make_material_textures(material);
-                r.material_nodes[m] = nodes;
-            }
+        if (r.material_textures[m]) {
             variant.textures_key = r.material_textures[m]->key;
             // Gouraud lights vertices in their own frames (the mean dP/du, dP/dv of a vertex's
             // triangles), which the GL backend does not make yet: its maps tilt flat and Phong.
             variant.perturbs_normal = r.material_textures[m]->perturbs_normal && shading.method != ShadingMethod::Gouraud;
+            variant.masked = r.material_textures[m]->masked;
             variant.textures_source = &r.material_textures[m]->source;
             variant.material_name = material.name;
-        } else {
-            r.material_textures[m].reset();
         }
         material_program[m] = r.programs.get(variant);
         if (std::find(programs.begin(), programs.end(), material_program[m]) == programs.end())

@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include "core/error.h"
+#include "shading/surface.h"
 
 namespace senca::gl {
 
@@ -43,17 +44,23 @@ unsigned upload(const ImageTexture& texture) {
 
 }  // namespace
 
-MaterialTextures::~MaterialTextures() {
+GlMaterialTextures::~GlMaterialTextures() {
     if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
 }
 
 bool has_parameter_textures(const Material& m) {
     const senca::MaterialTextures& t = m.textures;
     return t.ambient || t.diffuse || t.specular || t.shininess || t.emission || t.roughness || t.metallic || t.reflectivity ||
-           t.normal || t.bump;
+           t.normal || t.bump || alpha_masked(m);
 }
 
-std::unique_ptr<MaterialTextures> make_material_textures(const Material& material) {
+std::unique_ptr<GlMaterialTextures> make_material_textures(const Material& material) {
+    std::unique_ptr<GlMaterialTextures> result = material_glsl(material);
+    for (const GlslImageBinding& image : result->images) result->textures.push_back(upload(image.texture));
+    return result;
+}
+
+std::unique_ptr<GlMaterialTextures> material_glsl(const Material& material) {
     const senca::MaterialTextures& t = material.textures;
     std::vector<GlslTextureRoot> roots;
     auto root = [&](const char* name, const std::shared_ptr<const TextureNode>& node) {
@@ -69,6 +76,7 @@ std::unique_ptr<MaterialTextures> make_material_textures(const Material& materia
     root("reflectivity", t.reflectivity);
     root("normal", t.normal);
     root("bump", t.bump);
+    if (alpha_masked(material)) root("opacity", t.opacity);
     GlslEmitOptions options;
     options.first_image_unit = kFirstMaterialImageUnit;
     // The CPU's level of detail, computed in the shader: the same mip level wherever it runs.
@@ -79,9 +87,8 @@ std::unique_ptr<MaterialTextures> make_material_textures(const Material& materia
     } catch (const GlslEmitError& e) {
         throw RenderError("--backend gl: the textures of material '" + material.name + "' cannot be drawn: " + e.what());
     }
-    auto result = std::make_unique<MaterialTextures>();
+    auto result = std::make_unique<GlMaterialTextures>();
     result->images = program.images;
-    for (const GlslImageBinding& image : program.images) result->textures.push_back(upload(image.texture));
 
     // shading/surface.h material_at, parameter by parameter, then what gpu_scene.cpp derives from
     // the parameters once per material (shading/reflectance.h), again where they vary.
@@ -135,13 +142,25 @@ std::unique_ptr<MaterialTextures> make_material_textures(const Material& materia
 )";
     }
     s += "    return n;\n}\n";
+
+    // shading/surface.h surface_present: alpha (the opacity node's scalar, else the constant) at
+    // least the cutoff; always for a material without a mask.
+    s += "\nbool senca_present(SencaShadingPoint p) {\n";
+    if (alpha_masked(material)) {
+        const std::string alpha = t.opacity ? "senca_texture_opacity_scalar(p)" : glsl_float(material.opacity);
+        s += "    return " + alpha + " >= " + glsl_float(material.alpha_cutoff) + ";\n";
+    } else {
+        s += "    return true;\n";
+    }
+    s += "}\n";
     result->source = s;
+    result->masked = alpha_masked(material);
     result->perturbs_normal = t.normal || t.bump;
     result->key = program.key;
     return result;
 }
 
-void bind_material_textures(const MaterialTextures& textures) {
+void bind_material_textures(const GlMaterialTextures& textures) {
     for (size_t i = 0; i < textures.images.size(); ++i)
         glBindTextureUnit(GLuint(textures.images[i].unit), textures.textures[i]);
 }

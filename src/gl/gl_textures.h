@@ -17,7 +17,7 @@ namespace senca::gl {
 // The first texture unit of a material's images (below: the shadow maps, the environment).
 inline constexpr int kFirstMaterialImageUnit = 16;
 
-struct MaterialTextures {
+struct GlMaterialTextures {
     std::string key;     // the program's part of the cache key: equal keys, equal source
     // The node functions, `void senca_material_at(inout SencaMaterial, SencaShadingPoint)` and
     // `vec3 senca_perturbed_normal(SencaShadingPoint, vec3 n, vec3 tangent, float handedness,
@@ -26,18 +26,22 @@ struct MaterialTextures {
     std::vector<GlslImageBinding> images;
     std::vector<unsigned> textures;  // one GL texture per image, in unit order
     bool perturbs_normal = false;    // a normal or bump map: senca_perturbed_normal tilts the normal
-    ~MaterialTextures();
+    bool masked = false;             // an alpha mask: `bool senca_present(SencaShadingPoint)` says where the surface is
+    ~GlMaterialTextures();
 };
 
-// Whether the material has texture nodes the GL backend draws (its parameter nodes and its
-// normal and bump maps; opacity masks are not drawn yet).
+// Whether the material needs a program of its own: texture nodes (its parameters, normal and bump
+// maps) or an alpha mask.
 bool has_parameter_textures(const Material& material);
 
 // The GLSL and the uploaded images of a textured material (the context must be current).
 // Throws RenderError naming the material when its graph cannot be written as GLSL.
-std::unique_ptr<MaterialTextures> make_material_textures(const Material& material);
+std::unique_ptr<GlMaterialTextures> make_material_textures(const Material& material);
+
+// The same without a context: the GLSL and the image bindings, nothing uploaded (textures empty).
+std::unique_ptr<GlMaterialTextures> material_glsl(const Material& material);
 
 // Binds a material's images to their units.
-void bind_material_textures(const MaterialTextures& textures);
+void bind_material_textures(const GlMaterialTextures& textures);
 
 }  // namespace senca::gl

@@ -490,8 +490,9 @@ float senca_visibility(int light, vec3 p, vec3 n) {
 }
 )glsl";
 
-const std::string_view kGlslShadowDepthVertex = R"glsl(#version 450 core
+const std::string_view kGlslShadowDepthVertex = R"glsl(
 layout(location = 0) in vec3 a_position;
+layout(location = 2) in vec2 a_texcoord;
 uniform vec3 u_origin, u_right, u_up, u_forward;
 uniform bool u_perspective;
 uniform float u_half_extent, u_near;
@@ -499,9 +500,15 @@ uniform float u_half_extent, u_near;
 // clipping; a perspective map's 1/d is gl_FragCoord.w in the fragment shader (w = d), which a
 // varying could not be at the new vertices a near-plane clip makes.
 noperspective out float v_value;
+// A cut-out's texture coordinate and point at the texel centre: perspective-correct in the
+// light's view, so the point of the triangle the texel sees (raster/shadow_maps.cpp CutOut).
+out vec2 v_texcoord;
+out vec3 v_world;
 void main() {
     vec3 q = a_position - u_origin;
     vec3 local = vec3(dot(q, u_right), dot(q, u_up), dot(q, u_forward));
+    v_texcoord = a_texcoord;
+    v_world = a_position;
     // Window x = s and y = t of raster/shadow_maps.cpp to_map: y_ndc = -y / e (t grows downward).
     if (u_perspective) {
         // w = d; clip z = d - 2 near: z_ndc >= -1 exactly where d >= near (the near plane).
@@ -514,11 +521,20 @@ void main() {
 }
 )glsl";
 
-const std::string_view kGlslShadowDepthFragment = R"glsl(#version 450 core
+const std::string_view kGlslShadowDepthFragment = R"glsl(
 uniform bool u_perspective;
 noperspective in float v_value;
+in vec2 v_texcoord;
+in vec3 v_world;
 layout(location = 0) out float o_key;  // the nearer key stays: MIN blending
-void main() { o_key = u_perspective ? -gl_FragCoord.w : v_value; }
+void main() {
+#ifdef SENCA_MASKED
+    // A cut-out casts a shadow only where its surface exists, point-sampled at the texel's point.
+    vec2 uv = senca_triangle_textured[u_first_triangle + gl_PrimitiveID] != 0u ? v_texcoord : vec2(0.0);
+    if (!senca_present(senca_point_sample(uv, v_world))) discard;
+#endif
+    o_key = u_perspective ? -gl_FragCoord.w : v_value;
+}
 )glsl";
 
 }  // namespace senca::gl
