@@ -408,18 +408,22 @@ inline std::vector<Case> make_cases() {
         s.shadows = "enabled = true\n";
         add(name, s).reference = false;
     }
-    // What the GL backend does not draw yet: a texture node and an alpha mask (a constant
-    // opacity above its cutoff: all of the surface exists); the comparison skips them, naming why.
+    // Texture nodes and alpha masks: a checker in the diffuse colour, and a sphere cut out by a
+    // grid (its inside, lit two-sided, shows through the holes).
     add("texture_checker", body(directional_light("[-1, -1, -1]") +
                                 "\n[[material]]\nname = \"checker\"\nambient = [0.2, 0.1, 0.1]\n"
                                 "diffuse = { texture = \"checker\", scale = 6, a = [0.8, 0.6, 0.4], b = [0.3, 0.2, 0.5] }\n" +
                                 sphere(4)))
         .reference = false;
-    add("alpha_mask", body(directional_light("[-1, -1, -1]") +
+    {
+        SceneText s = body(directional_light("[-1, -1, -1]") +
                            "\n[[material]]\nname = \"cut\"\nambient = [0.2, 0.1, 0.1]\ndiffuse = [0.6, 0.5, 0.4]\n"
-                           "opacity = 0.8\nalpha_cutoff = 0.5\n" +
-                           sphere(4)))
-        .reference = false;
+                           "opacity = { texture = \"grid\", scale = 6, width = 0.18, a = [0, 0, 0], b = [1, 1, 1] }\n"
+                           "alpha_cutoff = 0.5\n" +
+                           sphere(4));
+        s.shading = "two_sided = true\n";
+        add("alpha_mask", s).reference = false;
+    }
     return cases;
 }
 

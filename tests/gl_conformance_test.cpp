@@ -14,11 +14,11 @@
 // only the GL-only shadow cases have shadows: OpenGL's fixed function has none); and both images
 // cover more than 1 % (two empty images would agree). Besides the matrix against Mesa, the GL
 // comparison renders the cases marked reference = false there: the reflectance models, shadows,
-// and a texture node and an alpha mask (skipped).
+// a texture node and an alpha mask.
 //
 // Each case prints `gl conformance: CASE psnr=XX.X dB within2=99.98% max=3 ...` (PSNR over all
 // channels, peak 255; 99 where equal). A case with what the GL backend does not draw yet
-// (texture nodes, alpha masks) is skipped with that reason printed. SENCA_CONFORMANCE_KEEP=DIR
+// (test::gl_not_drawn_yet) is skipped with that reason printed. SENCA_CONFORMANCE_KEEP=DIR
 // keeps every case's scene and both images there.
 // Without an OpenGL 4.5 context the cases skip, except in CI (CI set), where they fail.
 #include <gtest/gtest.h>

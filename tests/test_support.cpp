@@ -113,8 +113,6 @@ std::shared_ptr<gl::GlContext> shared_gl_context(std::string& why) {
 
 std::string gl_not_drawn_yet(const Scene& scene) {
     for (const Material& m : scene.materials) {
-        if (!m.textures.empty() || m.textures.perturbs_normal() || m.textures.opacity) return "texture nodes";
-        if (m.alpha_cutoff >= 0) return "alpha masks";
         if (m.reflection_environment) return "materials' own reflection maps";
     }
     return "";

@@ -8,6 +8,76 @@
 
 namespace senca::gl {
 
+namespace {
+
+// The mesh as storage buffers (gl_renderer.cpp binds them): what screen-linear weights and the
+// texture footprint read of a fragment's triangle, found by gl_PrimitiveID.
+constexpr const char* kMeshBuffers = R"glsl(
+layout(std430, binding = 4) readonly buffer SencaIndices { uint senca_indices[]; };
+layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positions[]; };
+layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
+layout(std430, binding = 11) readonly buffer SencaTexcoords { float senca_texcoords[]; };
+layout(std430, binding = 12) readonly buffer SencaTriangleTexcoords { uint senca_triangle_textured[]; };
+uniform int u_first_triangle;  // this draw's first triangle in the index buffer
+
+uint senca_vertex_index(int triangle, int i) { return senca_indices[3 * triangle + i]; }
+vec3 senca_position_of(uint v) { return vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]); }
+vec3 senca_normal_of(uint v) { return vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2]); }
+vec2 senca_texcoord_of(uint v) { return vec2(senca_texcoords[2 * v], senca_texcoords[2 * v + 1]); }
+)glsl";
+
+// Shading points of textured materials (texture/lookup.h ShadingPoint), as the rasterizer makes
+// them: at a vertex (Gouraud) or one point of a triangle (flat), a point sample with no footprint;
+// at a fragment (Phong), the uv and its derivatives per pixel from the triangle's own screen
+// positions and 1/w (raster/rasterizer.cpp textured_point), the object footprint the longer of the
+// position's two derivatives.
+constexpr const char* kShadingPoints = R"glsl(
+SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
+    SencaShadingPoint p;
+    p.uv = uv;
+    p.duv_dx = vec2(0.0);
+    p.duv_dy = vec2(0.0);
+    p.object_position = position;
+    p.object_footprint = 0.0;
+    return p;
+}
+)glsl";
+
+// The frame a normal or bump map tilts the normal in (raster/rasterizer.cpp mapped_normal, the
+// path tracer's too): dP/du and dP/dv of the mesh triangle (shading/surface.h
+// position_derivatives), the tangent the mesh's interpolated one (or dP/du) made orthogonal to n;
+// the normal unchanged where that leaves no tangent. lambda: the weights of the triangle's vertices.
+constexpr const char* kMappedNormal = R"glsl(
+layout(std430, binding = 13) readonly buffer SencaTangents { vec4 senca_tangents[]; };
+uniform bool u_has_tangents;
+
+vec3 senca_mapped_normal(SencaShadingPoint p, vec3 n, vec3 lambda, int triangle) {
+    uint v0 = senca_vertex_index(triangle, 0), v1 = senca_vertex_index(triangle, 1), v2 = senca_vertex_index(triangle, 2);
+    vec3 p0 = senca_position_of(v0), e1 = senca_position_of(v1) - p0, e2 = senca_position_of(v2) - p0;
+    vec2 t0 = senca_texcoord_of(v0), t1 = senca_texcoord_of(v1), t2 = senca_texcoord_of(v2);
+    float du1 = t1.x - t0.x, dv1 = t1.y - t0.y, du2 = t2.x - t0.x, dv2 = t2.y - t0.y;
+    float det = du1 * dv2 - du2 * dv1;
+    vec3 dp_du = vec3(0.0), dp_dv = vec3(0.0);
+    if (abs(det) > 1e-20 && !isinf(det)) {
+        float inv = 1.0 / det;
+        dp_du = (e1 * dv2 - e2 * dv1) * inv;
+        dp_dv = (e2 * du1 - e1 * du2) * inv;
+    }
+    vec3 tangent = dp_du;
+    float handedness = 1.0;
+    if (u_has_tangents) {
+        vec4 a = senca_tangents[v0], b = senca_tangents[v1], c = senca_tangents[v2];
+        tangent = a.xyz * lambda.x + b.xyz * lambda.y + c.xyz * lambda.z;
+        handedness = a.w < 0.0 ? -1.0 : 1.0;
+    }
+    tangent = tangent - n * dot(tangent, n);
+    if (!(length(tangent) > 0.0)) return n;
+    return senca_perturbed_normal(p, n, normalize(tangent), handedness, dp_du, dp_dv);
+}
+)glsl";
+
+}  // namespace
+
 std::string program_header(const ProgramVariant& v) {
     std::string s = "#version 450 core\n";
     s += v.method == ShadingMethod::Flat      ? "#define SENCA_FLAT 1\n"
@@ -25,6 +95,10 @@ std::string program_header(const ProgramVariant& v) {
     s += kGlslDeclarations;
     s += kGlslLighting;
     s += kGlslShadows;
+    if (v.screen_interpolation || v.textures_source) s += kMeshBuffers;
+    if (v.textures_source) s += "#define SENCA_TEXTURED 1\n" + *v.textures_source + kShadingPoints;
+    if (v.textures_source && v.perturbs_normal) s += std::string("#define SENCA_PERTURBS_NORMAL 1\n") + kMappedNormal;
+    if (v.textures_source && v.masked) s += "#define SENCA_MASKED 1\n";
     return s;
 }
 
@@ -41,10 +115,12 @@ constexpr const char* kLitBlock = R"glsl(
 constexpr const char* kVertex = R"glsl(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec2 a_texcoord;
 uniform mat4 u_view_projection;
 
 out SENCA_INTERP vec3 v_position;
 out SENCA_INTERP vec3 v_normal;
+out SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 out SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -56,8 +132,12 @@ void main() {
     gl_Position = u_view_projection * vec4(a_position, 1.0);
     v_position = a_position;
     v_normal = a_normal;
+    v_texcoord = a_texcoord;
 #ifdef SENCA_GOURAUD
     SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    senca_material_at(m, senca_point_sample(a_texcoord, a_position));
+#endif
     for (int side = 0; side < (u_two_sided ? 2 : 1); ++side) {
         SencaTerms t = senca_evaluate(a_position, side == 0 ? a_normal : -a_normal, m);
         v_color[side] = senca_finish(t);
@@ -83,7 +163,9 @@ layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
 in vec3 v_position[];
 in vec3 v_normal[];
+in vec2 v_texcoord[];
 out SENCA_INTERP vec3 f_position;
+out SENCA_INTERP vec2 f_texcoord;
 flat out vec3 f_color[2];
 #ifdef SENCA_PASSES
 flat out vec3 f_terms[8];
@@ -99,6 +181,26 @@ void main() {
     vec3 n = normalize(cross(b - a, d - a));
 #endif
     SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    // One colour per triangle: its textures point-sampled where it is lit (uv (0, 0) where the
+    // triangle has no texture coordinates).
+#ifdef SENCA_PROVOKING_VERTEX
+    vec2 uv = v_texcoord[2];
+#else
+    vec2 uv = (v_texcoord[0] + v_texcoord[1] + v_texcoord[2]) * (1.0 / 3.0);
+#endif
+    bool has_texcoords = senca_triangle_textured[u_first_triangle + gl_PrimitiveIDIn] != 0u;
+    if (!has_texcoords) uv = vec2(0.0);
+    senca_material_at(m, senca_point_sample(uv, p));
+#ifdef SENCA_PERTURBS_NORMAL
+#ifdef SENCA_PROVOKING_VERTEX
+    vec3 lambda = vec3(0.0, 0.0, 1.0);
+#else
+    vec3 lambda = vec3(1.0) * (1.0 / 3.0);
+#endif
+    if (has_texcoords) n = senca_mapped_normal(senca_point_sample(uv, p), n, lambda, u_first_triangle + gl_PrimitiveIDIn);
+#endif
+#endif
     vec3 color[2];
     vec3 terms[8];
     for (int side = 0; side < 2; ++side) {
@@ -118,6 +220,7 @@ void main() {
         gl_Position = gl_in[k].gl_Position;
         gl_PrimitiveID = gl_PrimitiveIDIn;
         f_position = v_position[k];
+        f_texcoord = v_texcoord[k];
         f_color[0] = color[0];
         f_color[1] = color[1];
 #ifdef SENCA_PASSES
@@ -140,6 +243,7 @@ layout(location = 4) out vec4 o_emission;
 
 #ifdef SENCA_FLAT
 in SENCA_INTERP vec3 f_position;
+in SENCA_INTERP vec2 f_texcoord;
 flat in vec3 f_color[2];
 #ifdef SENCA_PASSES
 flat in vec3 f_terms[8];
@@ -147,6 +251,7 @@ flat in vec3 f_terms[8];
 #else
 in SENCA_INTERP vec3 v_position;
 in SENCA_INTERP vec3 v_normal;
+in SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 in SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -155,25 +260,84 @@ in SENCA_INTERP vec3 v_terms[8];
 #endif
 #endif
 
+
+#if defined(SENCA_SCREEN) || defined(SENCA_TEXTURED)
+uniform vec2 u_viewport;
+uniform mat4 u_view_projection;
+
+// Vertex i of this fragment's triangle, from the mesh's buffers by gl_PrimitiveID.
+uint senca_vertex_of(int i) { return senca_vertex_index(u_first_triangle + gl_PrimitiveID, i); }
+vec3 senca_vertex(int i, bool normal) {
+    uint v = senca_vertex_of(i);
+    return normal ? senca_normal_of(v) : senca_position_of(v);
+}
+#endif
+
+#if defined(SENCA_TEXTURED) && defined(SENCA_PHONG)
+// The fragment's shading point (raster/rasterizer.cpp textured_point): the screen-space
+// barycentrics of the sample and their derivatives per pixel from the triangle's screen
+// vertices, made perspective-correct by 1/w (unless interpolation = "screen"), then the uv, its
+// derivatives and the position's. Where a vertex is behind the eye, the interpolated uv and its
+// quad differences stand instead.
+SencaShadingPoint senca_fragment_point(vec3 position, vec2 uv, vec2 duv_dx, vec2 duv_dy, float footprint,
+                                       out vec3 lambda) {
+    SencaShadingPoint p = senca_point_sample(vec2(0.0), position);
+    lambda = vec3(1.0) * (1.0 / 3.0);
+    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] == 0u) return p;  // uv (0, 0) everywhere
+    p.uv = uv;
+    p.duv_dx = duv_dx;
+    p.duv_dy = duv_dy;
+    p.object_footprint = footprint;
+    vec2 s[3];
+    float inv_w[3];
+    vec3 P[3];
+    vec2 T[3];
+    for (int i = 0; i < 3; ++i) {
+        uint v = senca_vertex_of(i);
+        P[i] = senca_position_of(v);
+        T[i] = senca_texcoord_of(v);
+        vec4 c = u_view_projection * vec4(P[i], 1.0);
+        if (!(c.w > 0.0)) return p;
+        s[i] = (c.xy / c.w * 0.5 + 0.5) * u_viewport;  // window = senca's screen (drawn upside down)
+        inv_w[i] = 1.0 / c.w;
+    }
+    float ax = s[1].x - s[0].x, ay = s[1].y - s[0].y, bx = s[2].x - s[0].x, by = s[2].y - s[0].y;
+    float area = ax * by - ay * bx;
+    if (area == 0.0) return p;
+    float per_pixel = 1.0 / area;
+    vec2 f = gl_FragCoord.xy - s[0];
+    vec3 b, dbx, dby;
+    b.y = (f.x * by - f.y * bx) * per_pixel;
+    b.z = (ax * f.y - ay * f.x) * per_pixel;
+    b.x = 1.0 - b.y - b.z;
+    dbx = vec3(0.0, by * per_pixel, -ay * per_pixel);
+    dby = vec3(0.0, -bx * per_pixel, ax * per_pixel);
+    dbx.x = -dbx.y - dbx.z;
+    dby.x = -dby.y - dby.z;
+#ifndef SENCA_SCREEN
+    vec3 w = vec3(inv_w[0], inv_w[1], inv_w[2]);
+    vec3 q = b * w, dqx = dbx * w, dqy = dby * w;
+    float sum = q.x + q.y + q.z, dsx = dqx.x + dqx.y + dqx.z, dsy = dqy.x + dqy.y + dqy.z;
+    b = q / sum;
+    dbx = (dqx - b * dsx) / sum;
+    dby = (dqy - b * dsy) / sum;
+#endif
+    lambda = b;
+    p.uv = T[0] * b.x + T[1] * b.y + T[2] * b.z;
+    p.duv_dx = T[0] * dbx.x + T[1] * dbx.y + T[2] * dbx.z;
+    p.duv_dy = T[0] * dby.x + T[1] * dby.y + T[2] * dby.z;
+    p.object_footprint = max(length(P[0] * dbx.x + P[1] * dbx.y + P[2] * dbx.z),
+                             length(P[0] * dby.x + P[1] * dby.y + P[2] * dby.z));
+    return p;
+}
+#endif
+
 #ifdef SENCA_SCREEN
 // Screen-linear interpolation as the rasterizer defines it (raster/rasterizer.cpp,
 // screen_linear_weights): linear in the screen positions of the mesh triangle's own vertices, so
 // that the pieces a clipper cuts a triangle into interpolate as the whole would (a GL clipper
-// gives new vertices clip-space weights). The triangle's vertices come from the mesh's buffers by
-// gl_PrimitiveID; defined where all three lie in front of the eye (w > 0), else the varyings'
-// own noperspective interpolation stands.
-layout(std430, binding = 4) readonly buffer SencaIndices { uint senca_indices[]; };
-layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positions[]; };
-layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
-uniform int u_first_triangle;  // this draw's first triangle in the index buffer
-uniform vec2 u_viewport;
-uniform mat4 u_view_projection;
-
-vec3 senca_vertex(int i, bool normal) {
-    uint v = senca_indices[3 * (u_first_triangle + gl_PrimitiveID) + i];
-    return normal ? vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2])
-                  : vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]);
-}
+// gives new vertices clip-space weights); defined where all three lie in front of the eye
+// (w > 0), else the varyings' own noperspective interpolation stands.
 
 // The weights of the three vertices at this fragment; false where a vertex is behind the eye.
 bool senca_screen_weights(out vec3 b) {
@@ -194,6 +358,21 @@ bool senca_screen_weights(out vec3 b) {
 #endif
 
 void main() {
+#ifdef SENCA_MASKED
+    // A cut-out (raster/rasterizer.cpp sample_present): the sample exists where the opacity,
+    // point-sampled at its interpolated texture coordinate and position, reaches the cutoff.
+    {
+#ifdef SENCA_FLAT
+        vec2 uv = f_texcoord;
+        vec3 at = f_position;
+#else
+        vec2 uv = v_texcoord;
+        vec3 at = v_position;
+#endif
+        if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] == 0u) uv = vec2(0.0);
+        if (!senca_present(senca_point_sample(uv, at))) discard;
+    }
+#endif
     // The side drawn: the back where two-sided lighting sees a back face (counter-clockwise
     // on screen is the front, as in the rasterizer).
     int side = (u_two_sided && !gl_FrontFacing) ? 1 : 0;
@@ -227,9 +406,12 @@ void main() {
         position = vec3(0.0);
         color = vec3(0.0);
         ambient = diffuse = specular = emission = vec3(0.0);
-        SencaMaterial m = senca_materials[u_material];
         for (int i = 0; i < 3; ++i) {
             vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
+            SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+            senca_material_at(m, senca_point_sample(senca_texcoord_of(senca_vertex_of(i)), p));
+#endif
             SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
             position += p * b[i];
             color += senca_finish(t) * b[i];
@@ -243,6 +425,11 @@ void main() {
 #else
     position = v_position;
     vec3 normal = v_normal;
+#ifdef SENCA_TEXTURED
+    // Quad differences, taken here in uniform control flow, for where the triangle's own are not.
+    vec2 duv_dx = dFdx(v_texcoord), duv_dy = dFdy(v_texcoord);
+    float footprint = max(length(dFdx(v_position)), length(dFdy(v_position)));
+#endif
 #ifdef SENCA_SCREEN
     if (exact) {
         position = senca_vertex(0, false) * b.x + senca_vertex(1, false) * b.y + senca_vertex(2, false) * b.z;
@@ -250,8 +437,18 @@ void main() {
     }
 #endif
     vec3 n = normalize(normal);
+    SencaMaterial m = senca_materials[u_material];
+#ifdef SENCA_TEXTURED
+    vec3 lambda;
+    SencaShadingPoint point = senca_fragment_point(position, v_texcoord, duv_dx, duv_dy, footprint, lambda);
+    senca_material_at(m, point);
+#ifdef SENCA_PERTURBS_NORMAL
+    if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] != 0u)
+        n = senca_mapped_normal(point, n, lambda, u_first_triangle + gl_PrimitiveID);
+#endif
+#endif
     if (side == 1) n = -n;
-    SencaTerms t = senca_evaluate(position, n, senca_materials[u_material]);
+    SencaTerms t = senca_evaluate(position, n, m);
     color = senca_finish(t);
     ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission;
 #endif
@@ -343,6 +540,17 @@ void main() {
     return s;
 }
 
+ProgramSources shadow_depth_sources(const std::string* masked_textures_source) {
+    ProgramSources s;
+    s.vertex = std::string("#version 450 core\n") + std::string(kGlslShadowDepthVertex);
+    s.fragment = "#version 450 core\n";
+    if (masked_textures_source)
+        s.fragment += std::string("#define SENCA_MASKED 1\n") + std::string(kGlslDeclarations) + kMeshBuffers +
+                      *masked_textures_source + kShadingPoints;
+    s.fragment += kGlslShadowDepthFragment;
+    return s;
+}
+
 ProgramSources accumulate_sources(int images) {
     ProgramSources s;
     s.vertex = kFullscreenVertex;
@@ -415,7 +623,8 @@ unsigned ProgramCache::get(const ProgramVariant& variant) {
                                                                     : "Phong";
     const unsigned program = compile_program(program_sources(variant), std::string(method) + " shading (bsdf " +
                                              std::to_string(variant.bsdf) + ", reflection " +
-                                             std::to_string(variant.reflection) + ")");
+                                             std::to_string(variant.reflection) + ")" +
+                                             (variant.textures_source ? " for material '" + variant.material_name + "'" : ""));
     programs_.emplace(variant, program);
     return program;
 }

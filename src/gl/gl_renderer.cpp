@@ -10,10 +10,12 @@
 #include "gl/gl_programs.h"
 #include "gl/glsl_library.h"
 #include "gl/gl_shadows.h"
+#include "gl/gl_textures.h"
 #include "gl/gpu_scene.h"
 #include "raster/sample_pattern.h"
 #include "render/scene_overrides.h"
 #include "shading/environment_map.h"
+#include "shading/surface.h"
 
 namespace senca::gl {
 
@@ -98,7 +100,12 @@ int fog_mode_code(FogMode mode) {
 }  // namespace
 
 struct GlRenderer::Resources {
-    GLuint vao = 0, positions = 0, normals = 0, indices = 0;
+    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0;
+    // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
+    // were made of, to make them again when an edit replaces a node.
+    std::vector<std::unique_ptr<GlMaterialTextures>> material_textures;
+    std::vector<std::vector<const TextureNode*>> material_nodes;
+    std::vector<bool> material_masked;
     GLuint lights = 0, materials = 0;
     GLuint timer = 0, shadow_timer = 0;
     GlShadowMaps shadows;
@@ -122,8 +129,9 @@ struct GlRenderer::Resources {
             for (GLuint p : pair)
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
-        GLuint buffers[] = {positions, normals, indices, lights, materials};
-        glDeleteBuffers(5, buffers);
+        material_textures.clear();
+        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, lights, materials};
+        glDeleteBuffers(8, buffers);
         glDeleteVertexArrays(1, &vao);
         if (timer) glDeleteQueries(1, &timer);
         if (shadow_timer) glDeleteQueries(1, &shadow_timer);
@@ -141,20 +149,19 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
     glFinish();
     upload_ms_ = ms_since(start);
 
-    bool textured = false, reflective = false, masked = false;
+    bool textured = false, reflective = false;
     for (const Material& m : scene_.materials) {
-        textured |= !m.textures.empty() || m.textures.perturbs_normal();
+        textured |= m.textures.perturbs_normal();
         reflective |= m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0 || m.textures.reflectivity ||
                       m.bsdf == ScatteringModel::Mirror;
-        masked |= m.alpha_cutoff >= 0.0f;
     }
-    if (textured) unsupported_.push_back("texture nodes (their materials' constant parameters are drawn)");
+    if (textured && scene_.shading.method == ShadingMethod::Gouraud)
+        unsupported_.push_back("normal and bump maps in Gouraud shading (the vertices keep their normals)");
     bool own_environments = false;
     for (const Material& m : scene_.materials) own_environments |= bool(m.reflection_environment);
     if (own_environments && reflective)
         unsupported_.push_back("materials' own reflection maps (MTL refl: they mirror the scene's environment)");
     (void)reflective;
-    if (masked) unsupported_.push_back("alpha masks (masked surfaces are drawn whole)");
 }
 
 GlRenderer::~GlRenderer() {
@@ -181,6 +188,18 @@ void GlRenderer::upload_mesh() {
         normals = zero_normals.data();
     }
     glNamedBufferStorage(r.normals, GLsizeiptr(vertices * sizeof(Vec3)), normals, 0);
+    glCreateBuffers(1, &r.texcoords);
+    std::vector<Vec2> zero_texcoords;
+    const Vec2* texcoords = mesh.texcoords.data();
+    if (!mesh.has_texcoords()) {
+        zero_texcoords.assign(vertices, Vec2{});
+        texcoords = zero_texcoords.data();
+    }
+    glNamedBufferStorage(r.texcoords, GLsizeiptr(vertices * sizeof(Vec2)), texcoords, 0);
+    glCreateBuffers(1, &r.tangents);
+    const std::vector<Vec4> no_tangents(1);
+    glNamedBufferStorage(r.tangents, GLsizeiptr(mesh.has_tangents() ? vertices * sizeof(Vec4) : sizeof(Vec4)),
+                         mesh.has_tangents() ? mesh.tangents.data() : no_tangents.data(), 0);
 
     // The triangles sorted by material (stable: each material's in submission order).
     const size_t materials = scene_.materials.size();
@@ -190,17 +209,23 @@ void GlRenderer::upload_mesh() {
     for (size_t m = 1; m < materials; ++m) r.material_first[m] = r.material_first[m - 1] + r.material_count[m - 1];
     std::vector<uint32_t> sorted(std::max<size_t>(3, mesh.indices.size()));
     std::vector<size_t> next = r.material_first;
+    // Per sorted triangle: 1 where it has texture coordinates (Mesh::triangle_has_texcoords).
+    std::vector<uint32_t> has_texcoords(std::max<size_t>(1, mesh.triangle_count()), 0);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
         const size_t at = next[mesh.material_ids[t]]++;
         std::memcpy(&sorted[3 * at], &mesh.indices[3 * t], 3 * sizeof(uint32_t));
+        has_texcoords[at] = mesh.triangle_has_texcoords(t) ? 1 : 0;
     }
     glNamedBufferStorage(r.indices, GLsizeiptr(sorted.size() * sizeof(uint32_t)), sorted.data(), 0);
+    glCreateBuffers(1, &r.triangle_texcoords);
+    glNamedBufferStorage(r.triangle_texcoords, GLsizeiptr(has_texcoords.size() * sizeof(uint32_t)), has_texcoords.data(), 0);
 
     glVertexArrayVertexBuffer(r.vao, 0, r.positions, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 1, r.normals, 0, sizeof(Vec3));
-    for (GLuint a = 0; a < 2; ++a) {
+    glVertexArrayVertexBuffer(r.vao, 2, r.texcoords, 0, sizeof(Vec2));
+    for (GLuint a = 0; a < 3; ++a) {
         glEnableVertexArrayAttrib(r.vao, a);
-        glVertexArrayAttribFormat(r.vao, a, 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribFormat(r.vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, 0);
         glVertexArrayAttribBinding(r.vao, a, a);
     }
     glVertexArrayElementBuffer(r.vao, r.indices);
@@ -224,9 +249,48 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     const int images = passes ? 5 : 1;
     const SamplePattern pattern = sample_pattern(scene_.output.samples);
 
+    // Textured and masked materials' GLSL and images, made again where an edit replaced a node.
+    r.material_textures.resize(scene_.materials.size());
+    r.material_nodes.resize(scene_.materials.size());
+    r.material_masked.resize(scene_.materials.size());
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+        const Material& material = scene_.materials[m];
+        if (!r.material_count[m] || !has_parameter_textures(material)) {
+            r.material_textures[m].reset();
+            continue;
+        }
+        const senca::MaterialTextures& t = material.textures;
+        const std::vector<const TextureNode*> nodes = {
+            t.ambient.get(),   t.diffuse.get(),  t.specular.get(),     t.emission.get(), t.shininess.get(), t.roughness.get(),
+            t.metallic.get(),  t.reflectivity.get(), t.normal.get(),   t.bump.get(),     t.opacity.get()};
+        if (!r.material_textures[m] || r.material_nodes[m] != nodes || r.material_masked[m] != alpha_masked(material)) {
+            r.material_textures[m] = make_material_textures(material);
+            r.material_nodes[m] = nodes;
+            r.material_masked[m] = alpha_masked(material);
+        }
+    }
+    // The mesh as storage buffers too: screen-linear weights, footprints and masks read a
+    // triangle's vertices.
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, r.indices);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
+
     // The shadow maps of this frame's lights, then the lights with their maps' layers.
+    std::vector<GlShadowMaps::MaterialRange> ranges(scene_.materials.size());
+    for (size_t m = 0; m < scene_.materials.size(); ++m) {
+        ranges[m].first = r.material_first[m];
+        ranges[m].count = r.material_count[m];
+        if (r.material_textures[m] && r.material_textures[m]->masked) {
+            ranges[m].masked_source = &r.material_textures[m]->source;
+            ranges[m].masked_key = r.material_textures[m]->key;
+            ranges[m].textures = r.material_textures[m].get();
+        }
+    }
     glBeginQuery(GL_TIME_ELAPSED, r.shadow_timer);
-    r.shadows.draw(scene_, r.vao, scene_.mesh.triangle_count());
+    r.shadows.draw(scene_, r.vao, ranges);
     glEndQuery(GL_TIME_ELAPSED);
     r.shadows.bind();
 
@@ -243,10 +307,6 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glNamedBufferData(r.materials, GLsizeiptr(materials.size() * sizeof(GpuMaterial)), materials.data(), GL_DYNAMIC_DRAW);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kLightBufferBinding, r.lights);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, kMaterialBufferBinding, r.materials);
-    // The mesh as storage buffers too: screen-linear interpolation reads a triangle's vertices.
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, r.indices);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, r.positions);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, r.normals);
 
     // One program per material variant (its bsdf family and reflection, the scene's features).
     const ShadingSettings& shading = scene_.shading;
@@ -262,7 +322,18 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     std::vector<GLuint> programs;  // the distinct ones
     for (size_t m = 0; m < scene_.materials.size(); ++m) {
         if (!r.material_count[m]) continue;
-        material_program[m] = r.programs.get(material_variant(base, scene_.materials[m]));
+        const Material& material = scene_.materials[m];
+        ProgramVariant variant = material_variant(base, material);
+        if (r.material_textures[m]) {
+            variant.textures_key = r.material_textures[m]->key;
+            // Gouraud lights vertices in their own frames (the mean dP/du, dP/dv of a vertex's
+            // triangles), which the GL backend does not make yet: its maps tilt flat and Phong.
+            variant.perturbs_normal = r.material_textures[m]->perturbs_normal && shading.method != ShadingMethod::Gouraud;
+            variant.masked = r.material_textures[m]->masked;
+            variant.textures_source = &r.material_textures[m]->source;
+            variant.material_name = material.name;
+        }
+        material_program[m] = r.programs.get(variant);
         if (std::find(programs.begin(), programs.end(), material_program[m]) == programs.end())
             programs.push_back(material_program[m]);
     }
@@ -290,6 +361,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_int(program, "u_blinn", shading.specular == SpecularModel::Blinn);
         set_int(program, "u_clamp", shading.clamp);
         set_int(program, "u_two_sided", shading.two_sided);
+        set_int(program, "u_has_tangents", scene_.mesh.has_tangents());
         glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
         set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
         set_environment(program);
@@ -372,6 +444,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
             if (!r.material_count[m]) continue;
             const GLuint program = material_program[m];
             glUseProgram(program);
+            if (r.material_textures[m]) bind_material_textures(*r.material_textures[m]);
             set_int(program, "u_material", int(m));
             set_int(program, "u_first_triangle", int(r.material_first[m]));
             glDrawElements(GL_TRIANGLES, GLsizei(3 * r.material_count[m]), GL_UNSIGNED_INT,

@@ -112,6 +112,27 @@ float senca_phong_lobe(float cos_alpha, float exponent) {
     return (n + 2.0) * (0.5 / SENCA_PI) * senca_power(max(cos_alpha, 0.0), n);
 }
 
+// What gpu_scene.cpp computes once per material from roughness, metallic, p_d and p_s
+// (shading/reflectance.h roughness_to_alpha, oren_nayar_coefficients, microfacet_parameters),
+// for a material whose parameters vary over the surface (texture nodes).
+void senca_derive_parameters(inout SencaMaterial m, float roughness, float metallic) {
+    m.specular.w = clamp(roughness * roughness, 1e-3, 1.0);
+    float s2 = roughness * roughness;
+    m.coat_f0.w = 1.0 - 0.5 * s2 / (s2 + 0.33);
+    m.base.w = 0.45 * s2 / (s2 + 0.09);
+    int kind = int(m.reflection.z);
+    if (kind == 0) {
+        m.coat_f0.rgb = m.specular.rgb;
+        m.base.rgb = vec3(0.0);
+    } else if (kind == 1) {
+        m.coat_f0.rgb = vec3(0.04) * (1.0 - metallic) + m.diffuse.rgb * metallic;
+        m.base.rgb = m.diffuse.rgb * (1.0 - metallic);
+    } else {
+        m.coat_f0.rgb = m.specular.rgb;
+        m.base.rgb = m.diffuse.rgb;
+    }
+}
+
 // shading/lighting.h LightingTerms.
 struct SencaTerms {
     vec3 emission;
@@ -469,8 +490,9 @@ float senca_visibility(int light, vec3 p, vec3 n) {
 }
 )glsl";
 
-const std::string_view kGlslShadowDepthVertex = R"glsl(#version 450 core
+const std::string_view kGlslShadowDepthVertex = R"glsl(
 layout(location = 0) in vec3 a_position;
+layout(location = 2) in vec2 a_texcoord;
 uniform vec3 u_origin, u_right, u_up, u_forward;
 uniform bool u_perspective;
 uniform float u_half_extent, u_near;
@@ -478,9 +500,15 @@ uniform float u_half_extent, u_near;
 // clipping; a perspective map's 1/d is gl_FragCoord.w in the fragment shader (w = d), which a
 // varying could not be at the new vertices a near-plane clip makes.
 noperspective out float v_value;
+// A cut-out's texture coordinate and point at the texel centre: perspective-correct in the
+// light's view, so the point of the triangle the texel sees (raster/shadow_maps.cpp CutOut).
+out vec2 v_texcoord;
+out vec3 v_world;
 void main() {
     vec3 q = a_position - u_origin;
     vec3 local = vec3(dot(q, u_right), dot(q, u_up), dot(q, u_forward));
+    v_texcoord = a_texcoord;
+    v_world = a_position;
     // Window x = s and y = t of raster/shadow_maps.cpp to_map: y_ndc = -y / e (t grows downward).
     if (u_perspective) {
         // w = d; clip z = d - 2 near: z_ndc >= -1 exactly where d >= near (the near plane).
@@ -493,11 +521,20 @@ void main() {
 }
 )glsl";
 
-const std::string_view kGlslShadowDepthFragment = R"glsl(#version 450 core
+const std::string_view kGlslShadowDepthFragment = R"glsl(
 uniform bool u_perspective;
 noperspective in float v_value;
+in vec2 v_texcoord;
+in vec3 v_world;
 layout(location = 0) out float o_key;  // the nearer key stays: MIN blending
-void main() { o_key = u_perspective ? -gl_FragCoord.w : v_value; }
+void main() {
+#ifdef SENCA_MASKED
+    // A cut-out casts a shadow only where its surface exists, point-sampled at the texel's point.
+    vec2 uv = senca_triangle_textured[u_first_triangle + gl_PrimitiveID] != 0u ? v_texcoord : vec2(0.0);
+    if (!senca_present(senca_point_sample(uv, v_world))) discard;
+#endif
+    o_key = u_perspective ? -gl_FragCoord.w : v_value;
+}
 )glsl";
 
 }  // namespace senca::gl
