@@ -420,7 +420,8 @@ TEST(GltfLoader, AsAnObjectInASceneFile) {
 }
 
 TEST(GltfLoaderErrors, MalformedFilesFailWithTheirReason) {
-    EXPECT_TRUE(gltf_fails(kSamples + "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "NaN or infinity"));
+    EXPECT_TRUE(gltf_fails(kSamples + "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb",
+                           "accessor 2 (POSITION of mesh 0): value 0 is infinite"));
     EXPECT_TRUE(gltf_fails(kSamples + "IndexOutOfRange/IndexOutOfRange.gltf", "is past the last vertex"));
     EXPECT_TRUE(gltf_fails(kSamples + "MissingBin/BoxTextured.gltf", "BoxTextured0.bin"));
     EXPECT_TRUE(gltf_fails(kSamples + "RecursiveNodes/RecursiveNodes.gltf", "a cycle?"));
@@ -438,6 +439,108 @@ TEST(GltfLoaderErrors, MalformedFilesFailWithTheirReason) {
                  R"("count": 40, "type": "VEC3")");
     text += R"("meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}], "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}]})";
     EXPECT_TRUE(gltf_fails(write_gltf("overrun.gltf", text), "reads past the end of its buffer"));
+}
+
+// A .glb file (glTF 2.0 section 4.4): the 12-byte header, the JSON chunk (padded with spaces to
+// 4 bytes), the binary chunk (padded with zeros).
+std::string write_glb(const std::string& name, std::string json, std::vector<unsigned char> bin) {
+    while (json.size() % 4) json += ' ';
+    while (bin.size() % 4) bin.push_back(0);
+    std::vector<unsigned char> out;
+    auto u32 = [&](uint32_t v) { append(out, std::vector<uint32_t>{v}); };
+    u32(0x46546C67u), u32(2), u32(uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+    u32(uint32_t(json.size())), u32(0x4E4F534Au);
+    out.insert(out.end(), json.begin(), json.end());
+    u32(uint32_t(bin.size())), u32(0x004E4942u);
+    out.insert(out.end(), bin.begin(), bin.end());
+    return test::write_file(dir(), name, std::string(out.begin(), out.end()));
+}
+
+// The square of SquareFile in a .glb, its node with `node` (e.g. a translation) and one triangle.
+std::string square_glb(const std::string& name, const std::vector<float>& positions, const std::string& node) {
+    std::vector<unsigned char> bin;
+    append(bin, positions);
+    const std::string json = R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": )" + std::to_string(bin.size()) +
+                             R"(}], "bufferViews": [{"buffer": 0, "byteLength": )" + std::to_string(bin.size()) +
+                             R"(}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" +
+                             std::to_string(positions.size() / 3) + R"(, "type": "VEC3"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "nodes": [{"mesh": 0)" + node + R"(}], "scenes": [{"nodes": [0]}]})";
+    return write_glb(name, json, bin);
+}
+
+TEST(GltfLoaderErrors, NonFiniteAccessorValuesNameTheAccessorAndTheValue) {
+    const float nan = std::nanf("");
+    const std::string path = square_glb("nan.glb", {0, 0, 0, 1, 0, 0, 0, 1, nan}, "");
+    EXPECT_TRUE(gltf_fails(path, "accessor 0 (POSITION of mesh 0): value 8 is NaN"));
+    EXPECT_EQ(test::refusal_by_both_backends(path, path + ": accessor 0 (POSITION of mesh 0): value 8 is NaN"), "");
+}
+
+TEST(GltfLoaderErrors, NodeTransformsOutOfTheSupportedRange) {
+    // A translation of 1e30: finite, but outside the range every world-space coordinate must be in.
+    const std::string far = square_glb("far.glb", {0, 0, 0, 1, 0, 0, 0, 1, 0}, R"(, "translation": [1e30, 0, 0])");
+    const std::string message = "node 0 (mesh 0): its world transform takes vertex 0 of a primitive out of range: it is "
+                                "at (1e+30, 0, 0), outside the supported range (every coordinate within +-1e18)";
+    EXPECT_TRUE(gltf_fails(far, message));
+    EXPECT_EQ(test::refusal_by_both_backends(far, far + ": " + message), "");
+    // Vertices of 3.4e38 (finite floats) under a scale of 10: beyond float range.
+    const std::string big = square_glb("big.glb", {0, 0, 0, 3.4e38f, 0, 0, 0, 1, 0}, R"(, "scale": [10, 10, 10])");
+    EXPECT_TRUE(gltf_fails(big, "node 0 (mesh 0): its world transform takes vertex 1 of a primitive out of range: it "
+                                "(inf, 0, 0) is infinite"));
+    // 1e300 in the JSON is a double beyond float range.
+    const std::string huge = square_glb("huge.glb", {0, 0, 0, 1, 0, 0, 0, 1, 0}, R"(, "scale": [1, 1e300, 1])");
+    EXPECT_TRUE(gltf_fails(huge, "nodes[0].scale[1] is beyond float range"));
+    // Within the range the model loads where its node puts it.
+    const GltfModel m = load_gltf(square_glb("near.glb", {0, 0, 0, 1, 0, 0, 0, 1, 0}, R"(, "translation": [1e17, 0, 0])"));
+    EXPECT_EQ(m.mesh.positions[0].x, 1e17f);
+}
+
+TEST(GltfLoaderErrors, CamerasAndLightsOutOfRange) {
+    SquareFile f = square();
+    const std::string text = f.json_head() + R"(
+  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 2}]}],
+  "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1}}],
+  "nodes": [{"mesh": 0}, {"camera": 0, "translation": [0, 0, 5e18]}],
+  "scenes": [{"nodes": [0, 1]}]})";
+    EXPECT_TRUE(gltf_fails(write_gltf("far-camera.gltf", text),
+                           "camera 0: its node places it out of range: its position is at (0, 0, 5e+18), outside the "
+                           "supported range"));
+}
+
+// Debian's assimp-testmodels has one file per wrong JSON type: tinygltf reads each as if the
+// property were absent, senca refuses what it would use and warns about what it can do without.
+TEST(GltfLoaderErrors, PropertiesOfTheWrongTypeNameTheirJsonPath) {
+    const std::string wrong = kSamples + "wrongTypes/";
+    EXPECT_TRUE(gltf_fails(wrong + "badArray.gltf", "meshes[0].primitives: expected an array, not an object"));
+    EXPECT_TRUE(gltf_fails(wrong + "badObject.gltf", "materials[0].pbrMetallicRoughness: expected an object, not an array"));
+    EXPECT_TRUE(gltf_fails(wrong + "badUint.gltf", "materials[0].pbrMetallicRoughness.baseColorTexture.index: expected an "
+                                                   "integer >= 0, not the integer -1"));
+    EXPECT_TRUE(gltf_fails(wrong + "badNumber.gltf", "materials[0].normalTexture.index: missing (the specification requires it)"));
+    EXPECT_TRUE(gltf_fails(wrong + "badExtension.gltf", "materials[0].pbrMetallicRoughness.baseColorTexture.extensions."
+                                                        "KHR_texture_transform: expected an object, not a string"));
+    EXPECT_TRUE(gltf_fails(kSamples + "SchemaFailures/sceneWrongType.gltf", "scene: expected an integer >= 0, not a string"));
+    // A scene's name is only a name: a warning, and the model is drawn.
+    const GltfModel named = load_gltf(wrong + "badString.gltf");
+    ASSERT_EQ(named.warnings.size(), 1u);
+    EXPECT_EQ(named.warnings[0], "scenes[0].name: expected a string, not the integer 42 (ignored)");
+    EXPECT_EQ(named.mesh.triangle_count(), 12u);
+    // The command: exit 2, the path, no image.
+    EXPECT_EQ(test::refusal_by_both_backends(wrong + "badObject.gltf",
+                                             wrong + "badObject.gltf: materials[0].pbrMetallicRoughness: expected an "
+                                                     "object, not an array"),
+              "");
+}
+
+TEST(GltfLoader, TruncatedTriangleListsAreDrawnWithAWarning) {
+    // TruncatedCube: 35 positions in triangle mode (not a multiple of 3), TruncatedIndexedCube 35 indices.
+    const GltfModel m = load_gltf(kSamples + "IncorrectVertexArrays/Cube.gltf");
+    auto has = [&](const std::string& w) { return std::find(m.warnings.begin(), m.warnings.end(), w) != m.warnings.end(); };
+    EXPECT_TRUE(has("meshes[1].primitives[0] ('TruncatedCube'): 35 vertices in triangle mode are not a multiple of 3 (the "
+                    "specification requires it); the last 2 are not drawn"));
+    EXPECT_TRUE(has("meshes[5].primitives[0] ('TruncatedIndexedCube'): 35 indices in triangle mode are not a multiple of "
+                    "3 (the specification requires it); the last 2 are not drawn"));
+    // Cube and IndexedCube (12 triangles each) and the two truncated ones (11 each).
+    EXPECT_EQ(m.mesh.triangle_count(), 46u);
 }
 
 TEST(GltfLoader, RendersFromTheCommandLine) {

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -472,6 +474,86 @@ TEST(ReadImage, AlphaIsLinearAndOneWhereAbsent) {
     }
 }
 
+// A 1 x 1 PNG whose header (IHDR width and height, big-endian at bytes 16 and 20) is rewritten to
+// claim w x h pixels: a decompression bomb's header, which stb_image does not check against its
+// data (nor the chunk's CRC) until it decodes.
+std::string png_claiming(const std::string& dir, const std::string& name, uint32_t w, uint32_t h) {
+    const std::string path = dir + "/" + name;
+    write_image(path, Image(1, 1, Color(0.5f)), OutputEncoding::Srgb);
+    std::string bytes = test::read_bytes(path);
+    for (int i = 0; i < 4; ++i) {
+        bytes[size_t(16 + i)] = char((w >> (24 - 8 * i)) & 0xff);
+        bytes[size_t(20 + i)] = char((h >> (24 - 8 * i)) & 0xff);
+    }
+    return test::write_file(dir, name, bytes);
+}
+
+TEST(ReadImage, DecompressionBombsAreRefusedFromTheirHeader) {
+    const std::string dir = test::scratch_dir();
+    const std::string bomb = png_claiming(dir, "bomb.png", 65535, 65535);
+    ASSERT_LT(test::read_bytes(bomb).size(), 100u);
+    try {
+        read_image(bomb, OutputEncoding::Srgb);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()),
+                  bomb + ": cannot read image: its header says 65535 x 65535 pixels, which would take 224 GiB of memory "
+                         "decoded (at most 65536 on a side and 134217728 pixels); use a smaller image");
+    }
+    // Within the size limits but over the memory budget: 2000 x 2000 x 56 bytes = 214 MiB.
+    const std::string big = png_claiming(dir, "big.png", 2000, 2000);
+    setenv("SENCA_MEMORY_BUDGET_MIB", "100", 1);
+    for (auto read : {+[](const std::string& p) { read_image(p, OutputEncoding::Srgb); },
+                      +[](const std::string& p) {
+                          const std::string b = test::read_bytes(p);
+                          read_image_with_alpha_from_memory(std::span(reinterpret_cast<const unsigned char*>(b.data()), b.size()),
+                                                            p, OutputEncoding::Srgb);
+                      }}) {
+        try {
+            read(big);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()),
+                      big + ": cannot read image: its 2000 x 2000 pixels decoded would take 214 MiB of memory, over the "
+                            "budget of 100 MiB (SENCA_MEMORY_BUDGET_MIB); use a smaller image");
+        }
+    }
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
+    // The command: a texture naming the bomb.
+    const std::string scene = test::write_file(dir, "bomb.toml",
+                                               "[[material]]\nname = \"m\"\n\ndiffuse = { texture = \"image\", file = "
+                                               "\"bomb.png\" }\n[[object]]\nmesh = \"cube\"\n");
+    EXPECT_EQ(test::refusal_by_both_backends(scene, scene + ":4: cannot read texture image: " + bomb +
+                                                        ": cannot read image: its header says 65535 x 65535 pixels, which "
+                                                        "would take 224 GiB of memory decoded (at most 65536 on a side "
+                                                        "and 134217728 pixels); use a smaller image"),
+              "");
+}
+
+TEST(ReadImage, NonFiniteTexelsNameTheirPixel) {
+    const std::string dir = test::scratch_dir();
+    Image image(3, 2, Color(0.25f));
+    image.at(2, 1) = {std::numeric_limits<float>::infinity(), 0, 0};
+    write_image(dir + "/inf.exr", image, OutputEncoding::Linear);
+    image.at(2, 1) = {0, 0, 0};
+    image.at(0, 1) = {0, 0, std::nanf("")};
+    write_image(dir + "/nan.exr", image, OutputEncoding::Linear);
+    auto message_of = [](const std::string& path, bool alpha) {
+        try {
+            if (alpha) read_image_with_alpha(path, OutputEncoding::Linear);
+            else read_image(path, OutputEncoding::Linear);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    for (bool alpha : {false, true}) {
+        EXPECT_EQ(message_of(dir + "/inf.exr", alpha),
+                  dir + "/inf.exr: pixel (2, 1) channel R is infinite (every value must be finite)");
+        EXPECT_EQ(message_of(dir + "/nan.exr", alpha), dir + "/nan.exr: pixel (0, 1) channel B is NaN (every value must be finite)");
+    }
+}
+
 TEST(ReadImage, AbsurdSizesAndUnknownFormatsAreRejected) {
     std::string dir = test::scratch_dir();
     // Headers that promise 70000 x 70000 pixels (almost 5e9): rejected before any allocation.
@@ -484,7 +566,7 @@ TEST(ReadImage, AbsurdSizesAndUnknownFormatsAreRejected) {
             ADD_FAILURE() << name << ": no error";
         } catch (const InputError& e) {
             EXPECT_EQ(e.file(), path);
-            EXPECT_NE(std::string(e.what()).find("70000x70000 is out of range"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("its header says 70000 x 70000 pixels, which would take 256 GiB of memory decoded"), std::string::npos) << e.what();
         }
     }
     test::write_file(dir, "image.tga", "not read");

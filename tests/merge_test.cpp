@@ -229,4 +229,17 @@ TEST(MergeTracer, TheWholeRangeIsTheRenderAsBefore) {
     EXPECT_FLOAT_EQ(trace::PathTracer(scene, settings).render_pixel(2, 3).y, 0.5f);
 }
 
+TEST_F(Merge, APartWithANonFiniteValueIsRefusedNamingItsPixel) {
+    // A part as senca writes it, with one NaN: refused, no output written.
+    ImageMetadata meta;
+    Image part = read_image(path("3:8"), OutputEncoding::Linear, &meta);
+    part.at(5, 3).y = std::nanf("");
+    const std::string bad = *dir_ + "/nan-part.exr", out = *dir_ + "/nan-merged.exr";
+    write_image(bad, part, OutputEncoding::Linear, meta);
+    const test::CommandResult r = merge({path("0:3"), bad}, out);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: " + bad + ": pixel (5, 3) channel G is NaN (every value must be finite)\n");
+    EXPECT_FALSE(test::file_exists(out));
+}
+
 }  // namespace

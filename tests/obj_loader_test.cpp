@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <set>
 #include <utility>
@@ -301,6 +302,50 @@ TEST(ObjLoaderErrors, InfiniteVertex) {
 
 TEST(ObjLoaderErrors, VertexBeyondFloatRange) {
     EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n"), 3, "non-finite vertex coordinate '1e39'"));
+}
+
+// The supported range is every coordinate within +-1e18 (scene/scene_check.h): Embree's ray
+// origins end at 1.8e18, and squared distances of points within 1e18 stay in float range.
+TEST(ObjLoaderErrors, VertexOutsideTheSupportedRange) {
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 -1e30\nf 1 2 3\n"), 3,
+                           "vertex coordinate '-1e30' is outside the supported range (every coordinate within +-1e18)"));
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 3.4e38 0 0\nv 0 1 0\nf 1 2 3\n"), 2,
+                           "vertex coordinate '3.4e38' is outside the supported range"));
+    EXPECT_TRUE(fails_with(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 2e18 0\nf 1/1 2/2 3/1\n"), 5,
+                           "texture coordinate '2e18' is outside the supported range"));
+    // The bound itself is inside.
+    EXPECT_EQ(load_obj(write_obj("v 0 0 0\nv 1e18 0 0\nv 0 -1e18 0\nf 1 2 3\n")).mesh.positions[1].x, 1e18f);
+}
+
+TEST(ObjLoader, LongNormalsAreNormalisedWithoutOverflow) {
+    // |(1e30, 0, 0)|^2 overflows a float: the normal is scaled down before it is normalised.
+    const ObjModel m = load_obj(write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1e30\nf 1//1 2//1 3//1\n"));
+    ASSERT_TRUE(m.normals_from_file);
+    for (const Vec3& n : m.mesh.normals) expect_vec3_near(n, {0, 0, 1});
+}
+
+TEST(ObjLoaderErrors, TrianglesOverTheMemoryBudget) {
+    // 3000 quads are 6000 triangles, 6000 x 192 bytes = 1.1 MiB, over a 1 MiB budget: refused
+    // before tinyobjloader reads the faces.
+    std::string text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    for (int i = 0; i < 3000; ++i) text += "f 1 2 3 4\n";
+    const std::string path = write_obj(text, "many.obj");
+    setenv("SENCA_MEMORY_BUDGET_MIB", "1", 1);
+    EXPECT_TRUE(fails_with(path, 0,
+                           "the mesh of 6000 triangles would take 1.1 MiB of memory, over the budget of 1.0 MiB "
+                           "(SENCA_MEMORY_BUDGET_MIB); use a coarser mesh"));
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
+    EXPECT_EQ(load_obj(path).mesh.triangle_count(), 6000u);
+}
+
+TEST(ObjLoaderErrors, TheCommandRefusesOutOfRangeVerticesInBothBackends) {
+    // This file made Embree abort on an assertion (ray.valid()) before the range was checked.
+    const std::string huge = write_obj("v 0 0 0\nv 1 0 0\nv 0 1 -1e30\nf 1 2 3\n", "huge.obj");
+    EXPECT_EQ(test::refusal_by_both_backends(
+                  huge, huge + ":3: vertex coordinate '-1e30' is outside the supported range (every coordinate within +-1e18)"),
+              "");
+    const std::string nan = write_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt nan 1\nf 1/1 2/2 3/1\n", "nan-uv.obj");
+    EXPECT_EQ(test::refusal_by_both_backends(nan, nan + ":5: non-finite texture coordinate 'nan'"), "");
 }
 
 TEST(ObjLoaderErrors, NanNormal) {

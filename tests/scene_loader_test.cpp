@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -936,8 +938,71 @@ TEST(SceneLoaderErrors, CreaseOutOfRange) {
     EXPECT_TRUE(scene_fails("[[object]]\nmesh = \"cube\"\ncrease = 200\n", 3, "'crease' in [[object]] must be in [0, 180] (got 200)"));
 }
 
-TEST(SceneLoaderErrors, TransformBeyondFloatRange) {
-    EXPECT_TRUE(scene_fails("\n[[object]]\nmesh = \"cube\"\nscale = 3e38\ntranslate = [3e38, 0, 0]\n", 2, "beyond float range"));
+TEST(SceneLoaderErrors, TransformOutOfTheSupportedRange) {
+    // A scale that takes the cube's corners (+-1) to 3e38: finite floats, outside +-1e18.
+    EXPECT_TRUE(scene_fails("\n[[object]]\nmesh = \"cube\"\nscale = 3e38\n", 2,
+                            "the transform of this [[object]] (translate, rotate, scale) takes its vertex 0 out of range: "
+                            "it is at (3e+38, -3e+38, 3e+38), outside the supported range (every coordinate "
+                            "within +-1e18)"));
+    // Beyond float range: infinite.
+    EXPECT_TRUE(scene_fails("[[object]]\nmesh = \"cube\"\nscale = 3e38\nrotate = [0, 45, 0]\n", 1, "is infinite"));
+    EXPECT_TRUE(scene_fails("\n[[object]]\nmesh = \"cube\"\ntranslate = [1e30, 0, 0]\n", 4,
+                            "'translate' in [[object]] components must be in [-1e+18, 1e+18] (got 1e+30)"));
+    EXPECT_TRUE(scene_fails("[camera]\nposition = [0, 0, -1e19]\n", 2,
+                            "'position' in [camera] components must be in [-1e+18, 1e+18] (got -1e+19)"));
+    EXPECT_TRUE(scene_fails("[camera]\nlook_at = [0, 2e18, 0]\n", 2, "'look_at' in [camera] components must be in"));
+    EXPECT_TRUE(scene_fails("[[light]]\ntype = \"point\"\nposition = [0, 0, 1e20]\n", 3,
+                            "'position' in [[light]] components must be in [-1e+18, 1e+18] (got 1e+20)"));
+}
+
+TEST(SceneLoaderErrors, TheCommandRefusesOutOfRangeTransformsInBothBackends) {
+    const std::string path = write_scene("[[object]]\nmesh = \"sphere\"\n\ntranslate = [0, 0, 1e30]\n", "far.toml");
+    EXPECT_EQ(test::refusal_by_both_backends(
+                  path, path + ":4: 'translate' in [[object]] components must be in [-1e+18, 1e+18] (got 1e+30)"),
+              "");
+    const std::string scaled = write_scene("[[object]]\nmesh = \"plane\"\nscale = [1e20, 1, 1]\n", "scaled.toml");
+    EXPECT_EQ(test::refusal_by_both_backends(
+                  scaled, scaled + ":1: the transform of this [[object]] (translate, rotate, scale) takes its vertex 0 out "
+                                   "of range: it is at (-1e+20, 0, -1), outside the supported range (every coordinate "
+                                   "within +-1e18)"),
+              "");
+}
+
+TEST(SceneLoaderErrors, TextureImagesWithNonFiniteTexels) {
+    Image image(2, 2, Color(0.5f));
+    image.at(1, 0) = {0.5f, std::nanf(""), 0.5f};
+    write_image(dir() + "/nan-texels.exr", image, OutputEncoding::Linear);
+    const std::string path =
+        write_scene("[[material]]\nname = \"m\"\ndiffuse = { texture = \"image\", file = \"nan-texels.exr\" }\n"
+                    "[[object]]\nmesh = \"cube\"\n",
+                    "nan-texture.toml");
+    EXPECT_TRUE(fails_at(path, 3, "cannot read texture image: " + dir() + "/nan-texels.exr: pixel (1, 0) channel G is NaN"));
+    EXPECT_EQ(test::refusal_by_both_backends(path, path + ":3: cannot read texture image: " + dir() +
+                                                       "/nan-texels.exr: pixel (1, 0) channel G is NaN (every value must "
+                                                       "be finite)"),
+              "");
+    // An environment image with an infinite texel.
+    image.at(1, 0) = {0.5f, 0.5f, std::numeric_limits<float>::infinity()};
+    write_image(dir() + "/inf-sky.exr", image, OutputEncoding::Linear);
+    EXPECT_TRUE(scene_fails("[environment]\nimage = \"inf-sky.exr\"\n", 2,
+                            "cannot read environment image 'inf-sky.exr': pixel (1, 0) channel B is infinite"));
+}
+
+TEST(SceneLoaderErrors, OutputOverTheMemoryBudget) {
+    // 4000 x 3000 pixels at 48 bytes each are 549 MiB, over a 256 MiB budget.
+    setenv("SENCA_MEMORY_BUDGET_MIB", "256", 1);
+    EXPECT_TRUE(scene_fails("[output]\nwidth = 4000\nheight = 3000\n", 3,
+                            "an image of 4000 x 3000 pixels would take 550 MiB of memory, over the budget of 256 MiB "
+                            "(SENCA_MEMORY_BUDGET_MIB); lower [output] width and height (or --size)"));
+    const std::string small = write_scene("[[object]]\nmesh = \"cube\"\n", "small.toml");
+    const test::CommandResult r =
+        test::run_senca("render '" + small + "' -o '" + dir() + "/big.png' --size 4000x3000 --passes --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: " + small + ": an image of 4000 x 3000 pixels with its four passes would take 2.7 GiB of "
+                        "memory, over the budget of 256 MiB (SENCA_MEMORY_BUDGET_MIB); lower [output] width and height "
+                        "(or --size), or leave out --passes\n");
+    EXPECT_FALSE(test::file_exists(dir() + "/big.png"));
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
 }
 
 TEST(SceneLoaderErrors, BadObjReportsTheObjFileAndLine) {

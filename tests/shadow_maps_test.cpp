@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "core/error.h"
@@ -248,13 +249,16 @@ TEST(ShadowMaps, BadSettingsAreOneLineErrors) {
     EXPECT_NE(message_of("[shadows]\nfilter = -1\n").find("bad.toml:2:"), std::string::npos);
     EXPECT_NE(message_of("[shadows]\nsoft = true\n").find("unknown key"), std::string::npos);
     EXPECT_NE(message_of("[shadows]\nbias = nan\n").find("bad.toml:2:"), std::string::npos);
-    // Eight point lights at 8192 texels: 8 x 6 x 4096^2 floats = 3 GiB, over the 1 GiB cap.
+    // Eight point lights at 8192 texels: 8 x 6 x 4096^2 floats = 3 GiB, over a 1 GiB memory budget.
     std::string many = "[shadows]\nresolution = 8192\n";
     for (int i = 0; i < 8; ++i) many += "[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n";
+    setenv("SENCA_MEMORY_BUDGET_MIB", "1024", 1);
     const std::string message = message_of(many);
-    EXPECT_NE(message.find("bad.toml:2:"), std::string::npos) << message;
-    EXPECT_NE(message.find("MiB"), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos);
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
+    EXPECT_TRUE(message.ends_with("/bad.toml:2: the shadow maps of 8 lights at resolution 8192 would take 3.0 GiB of "
+                                  "memory, over the budget of 1.0 GiB (SENCA_MEMORY_BUDGET_MIB); lower [shadows] "
+                                  "resolution or set shadows = false on some lights"))
+        << message;
 }
 
 TEST(ShadowMaps, DirectLightTraceEqualsTheShadowedRasterImageOverPi) {

@@ -61,6 +61,19 @@ CommandResult run_command(const std::string& command) {
 
 CommandResult run_senca(const std::string& args) { return run_command(std::string("'") + SENCA_EXECUTABLE + "' " + args); }
 
+std::string refusal_by_both_backends(const std::string& input, const std::string& line) {
+    const std::string out = scratch_dir() + "/refused.png";
+    std::string problems;
+    for (const std::string backend : {"raster", "trace --spp 2"}) {
+        const CommandResult r = run_senca("render '" + input + "' -o '" + out + "' --size 32x24 --quiet --backend " + backend);
+        const std::string expected = "senca: " + line + "\n";
+        if (r.exit_code != 2) problems += backend + ": exit status " + std::to_string(r.exit_code) + "; ";
+        if (r.output != expected) problems += backend + ": printed \"" + r.output + "\", expected \"" + expected + "\"; ";
+        if (file_exists(out)) problems += backend + ": wrote " + out + "; ";
+    }
+    return problems;  // empty when both refused it as they should
+}
+
 std::vector<std::string> files_in(const std::string& dir) {
     std::vector<std::string> names;
     for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());

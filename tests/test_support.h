@@ -26,6 +26,10 @@ struct CommandResult {
 CommandResult run_command(const std::string& command);
 // Runs the built `senca` with the given arguments (a shell-quoted string).
 CommandResult run_senca(const std::string& args);
+// `senca render INPUT` by both backends (raster, and trace at 2 samples per pixel), each of which
+// must refuse it as bad input: exit status 2, the one line "senca: " + `line` (the file, the line
+// number and the message), and no output file left.
+std::string refusal_by_both_backends(const std::string& input, const std::string& line);
 
 // The names of the files in a folder, sorted.
 std::vector<std::string> files_in(const std::string& dir);

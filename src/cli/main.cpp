@@ -24,6 +24,7 @@
 #include "core/tone_map.h"
 #include "raster/rasterizer.h"
 #include "scene/key_suggestion.h"
+#include "scene/scene_check.h"
 #include "scene/scene_loader.h"
 #include "trace/accelerator.h"
 #include "trace/path_tracer.h"
@@ -165,6 +166,7 @@ void apply_flags(Scene& scene, const RenderFlags& flags) {
         scene.output.height = h;
         if (scene.camera_framed) frame_camera(scene);  // fit the new aspect ratio
     }
+    check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
     if (flags.shading == "flat") scene.shading.method = ShadingMethod::Flat;
     if (flags.shading == "gouraud") scene.shading.method = ShadingMethod::Gouraud;
     if (flags.shading == "phong") scene.shading.method = ShadingMethod::Phong;

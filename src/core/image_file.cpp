@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +25,7 @@
 #include <stb/stb_image_write.h>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 
 namespace senca {
 
@@ -75,12 +78,36 @@ void write_exr(const std::string& path, const Image& image, const ImageMetadata&
     }
 }
 
-// Rejects sizes no real image has before anything is allocated for them.
+// Rejects sizes no real image has, and images over the memory budget, from the size in the
+// header, before anything is allocated for them (a small file may claim 65535 x 65535 pixels).
 void check_read_size(const std::string& path, long long w, long long h) {
+    const std::string size = std::to_string(w) + " x " + std::to_string(h);
+    const int64_t bytes = w > 0 && h > 0 ? int64_t(w) * int64_t(h) * kBytesPerTexel : 0;
     if (w <= 0 || h <= 0 || w > kMaxReadSide || h > kMaxReadSide || w * h > kMaxReadPixels)
-        throw InputError(path, 0, "cannot read image: its size " + std::to_string(w) + "x" + std::to_string(h) +
-                                      " is out of range (at most " + std::to_string(kMaxReadSide) + " on a side and " +
-                                      std::to_string(kMaxReadPixels) + " pixels)");
+        throw InputError(path, 0, "cannot read image: its header says " + size + " pixels" +
+                                      (bytes > 0 ? ", which would take " + bytes_text(bytes) + " of memory decoded" : "") +
+                                      " (at most " + std::to_string(kMaxReadSide) + " on a side and " +
+                                      std::to_string(kMaxReadPixels) + " pixels); use a smaller image");
+    if (auto over = over_memory_budget(bytes, "its " + size + " pixels decoded", "use a smaller image"))
+        throw InputError(path, 0, "cannot read image: " + *over);
+}
+
+// Float formats (EXR, Radiance HDR) can store NaN and infinity, which no renderer can use: the
+// first such value is an error naming its pixel (x right, y down from the top-left).
+void check_finite_pixels(const std::string& path, const Image& image, const std::vector<float>* alpha) {
+    static const char* channels = "RGB";
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const Color& c = image.pixels[i];
+        for (int k = 0; k < 4; ++k) {
+            if (k == 3 && (!alpha || i >= alpha->size())) break;
+            const float v = k < 3 ? c[k] : (*alpha)[i];
+            if (std::isfinite(v)) continue;
+            throw InputError(path, 0, "pixel (" + std::to_string(i % size_t(image.width)) + ", " +
+                                          std::to_string(i / size_t(image.width)) + ") channel " +
+                                          (k < 3 ? std::string(1, channels[k]) : std::string("A")) + " is " +
+                                          (std::isnan(v) ? "NaN" : "infinite") + " (every value must be finite)");
+        }
+    }
 }
 
 // An EXR's R, G, B (and with alpha, A; 1 where absent) channels as floats.
@@ -159,6 +186,26 @@ public:
         return path_ ? stbi_load(path_->c_str(), w, h, channels, 4) : stbi_load_from_memory(data(), size(), w, h, channels, 4);
     }
 
+    // The width and height in a PNG's IHDR chunk (PNG spec 11.2.2: big-endian, right after the
+    // 8-byte signature and the chunk's length and type), false when it is not a PNG.
+    bool png_size(uint32_t* w, uint32_t* h) const {
+        unsigned char head[24];
+        if (path_) {
+            std::ifstream in(*path_, std::ios::binary);
+            if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return false;
+        } else {
+            if (bytes_.size() < sizeof head) return false;
+            std::copy(bytes_.begin(), bytes_.begin() + sizeof head, head);
+        }
+        static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+        if (!std::equal(signature, signature + 8, head) || !std::equal(head + 12, head + 16, "IHDR")) return false;
+        auto be32 = [&](int at) {
+            return uint32_t(head[at]) << 24 | uint32_t(head[at + 1]) << 16 | uint32_t(head[at + 2]) << 8 | head[at + 3];
+        };
+        *w = be32(16), *h = be32(20);
+        return true;
+    }
+
 private:
     const stbi_uc* data() const { return bytes_.data(); }
     int size() const { return int(bytes_.size()); }  // bounded by read_image_with_alpha_from_memory
@@ -172,8 +219,13 @@ private:
 Image read_with_stb(const StbSource& source, const std::string& name, std::optional<ReadFormat> format,
                     OutputEncoding encoding, std::vector<float>* alpha) {
     int w = 0, h = 0, channels = 0;
-    if (!source.info(&w, &h, &channels))
+    if (!source.info(&w, &h, &channels)) {
+        // stb refuses a PNG header of over 2^30 bytes of pixels as an "unknown image type": the
+        // header's own size says what it would take.
+        uint32_t png_w = 0, png_h = 0;
+        if (source.png_size(&png_w, &png_h)) check_read_size(name, png_w, png_h);
         throw InputError(name, 0, std::string("cannot read image: ") + stbi_failure_reason());
+    }
     check_read_size(name, w, h);
     const bool hdr = source.is_hdr();
     // stb would convert either way, through a gamma of 2.2: the extension must say what the data is.
@@ -288,9 +340,11 @@ Image read_ppm(const std::string& path, OutputEncoding encoding) {
 Image read_image(const std::string& path, OutputEncoding encoding, ImageMetadata* metadata) {
     if (metadata) *metadata = {};
     const ReadFormat format = read_format_for(path);
-    if (format == ReadFormat::Exr) return read_exr(path, metadata, nullptr);
     if (format == ReadFormat::Ppm) return read_ppm(path, encoding);
-    return read_with_stb(StbSource(path), path, format, encoding, nullptr);
+    Image image = format == ReadFormat::Exr ? read_exr(path, metadata, nullptr)
+                                            : read_with_stb(StbSource(path), path, format, encoding, nullptr);
+    check_finite_pixels(path, image, nullptr);
+    return image;
 }
 
 ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding encoding) {
@@ -304,6 +358,7 @@ ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding enc
     } else {
         result.color = read_with_stb(StbSource(path), path, format, encoding, &result.alpha);
     }
+    check_finite_pixels(path, result.color, &result.alpha);
     return result;
 }
 
@@ -315,6 +370,7 @@ ImageWithAlpha read_image_with_alpha_from_memory(std::span<const unsigned char> 
     if (!has_stb_signature(bytes)) throw InputError(name, 0, "cannot read image: not PNG, JPEG or Radiance HDR data");
     ImageWithAlpha result;
     result.color = read_with_stb(StbSource(bytes), name, std::nullopt, encoding, &result.alpha);
+    check_finite_pixels(name, result.color, &result.alpha);
     return result;
 }
 

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "scene/tangents.h"
 #include "scene/vertex_normals.h"
 #include "texture/node.h"
@@ -359,11 +360,18 @@ bool apply_displacement(Scene& scene, const std::vector<MaterialSource>& sources
     // The levels, within the triangle cap over the whole mesh, in material order.
     std::vector<int> level(scene.materials.size(), 0);
     int64_t total = int64_t(mesh.triangle_count());
+    // The triangle cap, lower still where the memory budget (core/memory_budget.h) is smaller.
+    const int64_t cap = std::min(kMaxDisplacedTriangles, memory_budget() / kBytesPerTriangle);
+    const std::string cap_text = std::to_string(cap) + (cap < kMaxDisplacedTriangles
+                                                            ? " (what the memory budget of " + bytes_text(memory_budget()) +
+                                                                  " holds at " + std::to_string(kBytesPerTriangle) +
+                                                                  " bytes a triangle)"
+                                                            : "");
     for (uint32_t id : displaced) {
         const Material& m = scene.materials[id];
         int l = requested_level(scene, id);
         auto grown = [&](int levels) { return triangles_of[id] * ((int64_t(1) << (2 * levels)) - 1); };
-        if (total + grown(l) > kMaxDisplacedTriangles) {
+        if (total + grown(l) > cap) {
             const MaterialSource where = source_of(id);
             // An MTL map's level is senca's own choice, not the file's: lower it to fit.
             const bool automatic = m.maps.displacement && m.tessellation_level < 0;
@@ -371,13 +379,13 @@ bool apply_displacement(Scene& scene, const std::vector<MaterialSource>& sources
                 throw InputError(where.file, where.line,
                                  "material '" + m.name + "': tessellation level " + std::to_string(l) + " makes " +
                                      std::to_string(total + grown(l)) + " triangles in the whole mesh, over the limit of " +
-                                     std::to_string(kMaxDisplacedTriangles) +
+                                     cap_text +
                                      "; lower 'tessellation_level' or raise 'tessellation_edge_pixels'");
             const int wanted = l;
-            while (l > 0 && total + grown(l) > kMaxDisplacedTriangles) --l;
+            while (l > 0 && total + grown(l) > cap) --l;
             scene.warnings.push_back(where.file + ":" + std::to_string(where.line) + ": disp of material '" + m.name +
                                      "': tessellation lowered from level " + std::to_string(wanted) + " to " +
-                                     std::to_string(l) + " to stay within " + std::to_string(kMaxDisplacedTriangles) +
+                                     std::to_string(l) + " to stay within " + cap_text +
                                      " triangles");
         }
         level[id] = l;

@@ -6,13 +6,18 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "core/color.h"
 #include "core/error.h"
 #include "core/image_file.h"
+#include "core/memory_budget.h"
+#include "scene/gltf_json.h"
+#include "scene/scene_check.h"
 #include "scene/tangents.h"
 #include "texture/node.h"
 
@@ -102,6 +107,14 @@ private:
 
     // The node's local transform: its matrix (column-major) or T R S.
     Mat4 local_transform(const tinygltf::Node& node, int index) const {
+        for (const auto& [name, values] : {std::pair<const char*, const std::vector<double>*>{"matrix", &node.matrix},
+                                           {"translation", &node.translation},
+                                           {"rotation", &node.rotation},
+                                           {"scale", &node.scale}})
+            for (size_t i = 0; i < values->size(); ++i)
+                if (!std::isfinite(float((*values)[i])))
+                    fail("nodes[" + std::to_string(index) + "]." + name + "[" + std::to_string(i) + "] is " +
+                         (std::isnan((*values)[i]) ? "NaN" : "beyond float range"));
         Mat4 m;
         if (node.matrix.size() == 16) {
             for (int c = 0; c < 4; ++c)
@@ -135,7 +148,7 @@ private:
         const Mat4 world = parent * local_transform(node, index);
         if (node.mesh >= 0) {
             if (size_t(node.mesh) >= model_.meshes.size()) fail("node " + std::to_string(index) + ": mesh " + std::to_string(node.mesh) + " does not exist");
-            add_mesh(model_.meshes[size_t(node.mesh)], world);
+            add_mesh(model_.meshes[size_t(node.mesh)], node.mesh, index, world);
         }
         if (node.camera >= 0 && !out_.camera) camera(node, world);
         if (auto it = node.extensions.find("KHR_lights_punctual"); it != node.extensions.end()) light(it->second, world);
@@ -176,7 +189,9 @@ private:
                 }
                 default: fail(std::string(what) + ": accessor " + std::to_string(accessor_index) + " has an unsupported component type");
             }
-            if (!std::isfinite(v)) fail(std::string(what) + ": accessor " + std::to_string(accessor_index) + " holds a NaN or infinity");
+            if (!std::isfinite(v))
+                fail("accessor " + std::to_string(accessor_index) + " (" + what + "): value " + std::to_string(i) +
+                     (std::isnan(v) ? " is NaN" : " is infinite"));
             out[i] = v;
         });
         return out;
@@ -237,8 +252,10 @@ private:
                 f(e * size_t(components) + size_t(c), data.data() + start + e * stride + size_t(c) * size_t(component_size));
     }
 
-    void add_mesh(const tinygltf::Mesh& gltf_mesh, const Mat4& world) {
-        for (const tinygltf::Primitive& prim : gltf_mesh.primitives) {
+    void add_mesh(const tinygltf::Mesh& gltf_mesh, int mesh_index, int node_index, const Mat4& world) {
+        const std::string of_mesh = " of mesh " + std::to_string(mesh_index);
+        for (size_t prim_index = 0; prim_index < gltf_mesh.primitives.size(); ++prim_index) {
+            const tinygltf::Primitive& prim = gltf_mesh.primitives[prim_index];
             const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
             if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
                 warn("points and lines are not drawn (mesh '" + gltf_mesh.name + "')");
@@ -251,11 +268,11 @@ private:
             const int position_accessor = attribute("POSITION");
             if (position_accessor < 0) fail("mesh '" + gltf_mesh.name + "': a primitive has no POSITION");
             Mesh part;
-            const std::vector<float> p = floats(position_accessor, 3, "POSITION");
+            const std::vector<float> p = floats(position_accessor, 3, ("POSITION" + of_mesh).c_str());
             const size_t n = p.size() / 3;
             for (size_t i = 0; i < n; ++i) part.positions.push_back({p[3 * i], p[3 * i + 1], p[3 * i + 2]});
             if (const int a = attribute("NORMAL"); a >= 0) {
-                const std::vector<float> v = floats(a, 3, "NORMAL");
+                const std::vector<float> v = floats(a, 3, ("NORMAL" + of_mesh).c_str());
                 if (v.size() != p.size()) fail("mesh '" + gltf_mesh.name + "': NORMAL and POSITION counts differ");
                 for (size_t i = 0; i < n; ++i) {
                     Vec3 nv{v[3 * i], v[3 * i + 1], v[3 * i + 2]};
@@ -268,7 +285,7 @@ private:
                                 : 0;
             const std::string texcoord_name = "TEXCOORD_" + std::to_string(set);
             if (const int a = attribute(texcoord_name.c_str()); a >= 0) {
-                const std::vector<float> v = floats(a, 2, texcoord_name.c_str());
+                const std::vector<float> v = floats(a, 2, (texcoord_name + of_mesh).c_str());
                 if (v.size() / 2 != n) fail("mesh '" + gltf_mesh.name + "': " + texcoord_name + " and POSITION counts differ");
                 // glTF's (0, 0) is the image's top-left corner, senca's (OBJ's) its bottom-left.
                 for (size_t i = 0; i < n; ++i) part.texcoords.push_back({v[2 * i], 1.0f - v[2 * i + 1]});
@@ -285,6 +302,16 @@ private:
             }
             for (uint32_t i : order)
                 if (i >= n) fail("mesh '" + gltf_mesh.name + "': an index (" + std::to_string(i) + ") is past the last vertex");
+            // glTF 2.0 section 3.7.2.1: a triangle list's count is a multiple of 3, a strip or fan
+            // has at least 3; what is left over draws nothing.
+            const size_t left_over = mode == TINYGLTF_MODE_TRIANGLES ? order.size() % 3 : (order.size() < 3 ? order.size() : 0);
+            if (left_over > 0)
+                warn("meshes[" + std::to_string(mesh_index) + "].primitives[" + std::to_string(prim_index) + "]" +
+                     (gltf_mesh.name.empty() ? "" : " ('" + gltf_mesh.name + "')") + ": " + std::to_string(order.size()) +
+                     (prim.indices >= 0 ? " indices" : " vertices") +
+                     (mode == TINYGLTF_MODE_TRIANGLES ? " in triangle mode are not a multiple of 3"
+                                                      : " are too few for a triangle strip or fan") +
+                     " (the specification requires it); the last " + std::to_string(left_over) + " are not drawn");
             triangles(order, mode, part.indices);
 
             uint32_t material = kDefaultMaterial;
@@ -298,6 +325,16 @@ private:
             if (!part.has_normals()) flat_normals(part);
             if (part.triangle_count() == 0) continue;
             transform_mesh(part, world);
+            for (size_t i = 0; i < part.positions.size(); ++i)
+                if (auto problem = coordinate_problem(part.positions[i]))
+                    fail("node " + std::to_string(node_index) + " (mesh " + std::to_string(mesh_index) +
+                         "): its world transform takes vertex " + std::to_string(i) + " of a primitive out of range: it " +
+                         *problem);
+            triangles_ += part.triangle_count();
+            if (auto over = over_memory_budget(int64_t(triangles_) * kBytesPerTriangle,
+                                               "the meshes of " + std::to_string(triangles_) + " triangles",
+                                               "use a coarser model"))
+                fail(*over);
             append_mesh(out_.mesh, part);
         }
     }
@@ -417,6 +454,8 @@ private:
         const tinygltf::Camera& g = model_.cameras[size_t(node.camera)];
         Camera c;
         c.position = transform_point(world, {0, 0, 0});
+        if (auto problem = coordinate_problem(c.position))
+            fail("camera " + std::to_string(node.camera) + ": its node places it out of range: its position " + *problem);
         const Vec3 forward = transform_direction(world, {0, 0, -1}), up = transform_direction(world, {0, 1, 0});
         if (!(length(forward) > 0) || !(length(up) > 0)) fail("camera " + std::to_string(node.camera) + ": its node's transform is degenerate");
         c.look_at = c.position + normalize(forward);
@@ -455,6 +494,8 @@ private:
             l.type = g.type == "spot" ? LightType::Spot : LightType::Point;
             if (g.type != "spot" && g.type != "point") fail("light " + std::to_string(index) + " has an unknown type '" + g.type + "'");
             l.position = transform_point(world, {0, 0, 0});
+            if (auto problem = coordinate_problem(l.position))
+                fail("light " + std::to_string(index) + ": its node places it out of range: its position " + *problem);
             l.constant_attenuation = 0, l.linear_attenuation = 0, l.quadratic_attenuation = 1;  // 1/d^2
             if (g.range > 0) warn("light ranges are ignored (the falloff is 1/d^2 everywhere)");
         }
@@ -578,6 +619,7 @@ private:
     const tinygltf::Model& model_;
     GltfModel out_;
     bool needs_default_material_ = false;
+    size_t triangles_ = 0;  // drawn so far
     std::map<std::pair<int, TextureColorSpace>, std::shared_ptr<const MipPyramid>> pyramids_;
     std::vector<int> material_texcoord_sets_;  // per material: the texture coordinate set its primitives read
 };
@@ -592,6 +634,16 @@ GltfModel load_gltf(const std::string& path) {
     tinygltf::Model model;
     std::string error, warning;
     const std::string ext = lowercase_extension(path);
+    // tinygltf takes a property of the wrong type as absent; the JSON is checked first.
+    std::vector<std::string> json_warnings;
+    if (ext == ".glb") {
+        json_warnings = check_gltf_json(path, glb_json_chunk(path));
+    } else {
+        std::ifstream in(path, std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        json_warnings = check_gltf_json(path, text.str());
+    }
     bool ok = false;
     try {
         ok = ext == ".glb" ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
@@ -608,6 +660,7 @@ GltfModel load_gltf(const std::string& path) {
             required != "KHR_texture_transform")
             throw InputError(path, 0, "the file requires the extension " + required + ", which senca does not support");
     GltfModel out = GltfReader(path, model).read();
+    out.warnings.insert(out.warnings.begin(), json_warnings.begin(), json_warnings.end());
     return out;
 }
 

@@ -3,6 +3,7 @@
 
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -17,6 +18,8 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
+#include "scene/scene_check.h"
 
 namespace senca {
 
@@ -103,6 +106,10 @@ void check_obj_text(const std::string& path, const std::string& text) {
             if (!value) throw InputError(path, line, std::string(what) + " coordinate '" + std::string(w[i]) + "' is not a number");
             if (!std::isfinite(*value))
                 throw InputError(path, line, std::string("non-finite ") + what + " coordinate '" + std::string(w[i]) + "'");
+            // A normal is a direction: any finite length will do (it is normalised).
+            if (std::string_view(what) == "vertex" && std::abs(*value) > kMaxCoordinate)
+                throw InputError(path, line, std::string(what) + " coordinate '" + std::string(w[i]) +
+                                                 "' is outside the supported range (" + kCoordinateRangeText + ")");
         }
     };
     for_each_line(text, [&](int line, const std::vector<std::string_view>& w) {
@@ -121,13 +128,16 @@ void check_obj_text(const std::string& path, const std::string& text) {
                     throw InputError(path, line, "texture coordinate '" + std::string(w[i]) + "' is not a number");
                 if (!std::isfinite(*value))
                     throw InputError(path, line, "non-finite texture coordinate '" + std::string(w[i]) + "'");
+                if (std::abs(*value) > kMaxCoordinate)
+                    throw InputError(path, line, "texture coordinate '" + std::string(w[i]) +
+                                                     "' is outside the supported range (" + kCoordinateRangeText + ")");
             }
             ++texcoords;
         }
     });
 
     // Second pass: faces may name vertices defined further down, so the totals are known first.
-    long long positions_so_far = 0, normals_so_far = 0, texcoords_so_far = 0;
+    long long positions_so_far = 0, normals_so_far = 0, texcoords_so_far = 0, triangles = 0;
     auto check_index = [&](int line, std::string_view word, long long so_far, long long total, const char* what,
                            const char* plural) {
         auto index = parse_index(word);
@@ -144,6 +154,7 @@ void check_obj_text(const std::string& path, const std::string& text) {
         else if (w[0] == "vt") ++texcoords_so_far;
         else if (w[0] == "f") {
             if (w.size() < 4) throw InputError(path, line, "face has fewer than 3 vertices");
+            triangles += (long long)w.size() - 3;  // a polygon of n corners becomes n - 2 triangles
             for (size_t i = 1; i < w.size(); ++i) {
                 // v, v/vt, v//vn or v/vt/vn
                 std::string_view corner = w[i];
@@ -159,6 +170,10 @@ void check_obj_text(const std::string& path, const std::string& text) {
             }
         }
     });
+    // The triangles are known before tinyobjloader or the renderers allocate anything for them.
+    if (auto over = over_memory_budget(triangles * kBytesPerTriangle, "the mesh of " + std::to_string(triangles) + " triangles",
+                                       "use a coarser mesh"))
+        throw InputError(path, 0, *over);
 }
 
 // tinyobjloader's messages end in newlines and often carry "line N" (or "line: N").
@@ -395,7 +410,11 @@ ObjModel load_obj(const std::string& path) {
     if (use_normals) {
         for (size_t i = 0; i + 2 < attrib.normals.size(); i += 3) {
             Vec3 n{attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2]};
-            if (!(length(n) > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
+            // Scaled to a largest component of 1 first, so a long vn (1e30) does not overflow its length.
+            const float largest = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+            if (largest > 0)
+                for (int c = 0; c < 3; ++c) attrib.normals[i + size_t(c)] /= largest;
+            if (!(largest > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
         }
     }
 

@@ -18,12 +18,14 @@
 
 #include "core/error.h"
 #include "core/image_file.h"
+#include "core/memory_budget.h"
 #include "scene/cube_map.h"
 #include "scene/displacement.h"
 #include "scene/gltf_loader.h"
 #include "scene/key_suggestion.h"
 #include "scene/obj_loader.h"
 #include "scene/primitives.h"
+#include "scene/scene_check.h"
 #include "scene/tangents.h"
 #include "scene/texcoords.h"
 #include "scene/toml_text.h"
@@ -49,8 +51,6 @@ constexpr std::string_view kLightKeys[] = {"type",     "position", "direction", 
                                            "specular", "attenuation", "cutoff", "exponent", "inner_cutoff",
                                            "shadows"};
 constexpr std::string_view kShadowKeys[] = {"enabled", "resolution", "filter", "bias", "normal_offset"};
-// The shadow maps of all lights together may take at most this much memory.
-constexpr int64_t kMaxShadowMapBytes = int64_t(1) << 30;
 constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse",   "specular", "shininess",
                                               "emission", "opacity", "alpha_cutoff", "bsdf", "roughness", "ior", "metallic",
                                               "normal",   "normal_scale", "bump", "bump_scale",
@@ -92,6 +92,9 @@ struct Range {
 const Range kAny{};
 const Range kNonNegative{0.0};
 const Range kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+// World-space points (scene/scene_check.h: the supported coordinate range).
+const Range kCoordinate{-1e18, 1e18};
+static_assert(kMaxCoordinate == float(1e18));
 
 // Reads the keys of one TOML table, with its name for messages ("[output]", "[[light]]").
 // Every accessor checks the type, finiteness and range, and throws InputError at the
@@ -272,6 +275,7 @@ public:
         // Displacement needs the whole mesh and the camera; a framed camera is framed again
         // around the displaced mesh, which may have grown out of its view.
         if (apply_displacement(scene_, displacement_sources()) && !has_camera) frame_camera(scene_);
+        check_world_scene(scene_);
         return std::move(scene_);
     }
 
@@ -360,6 +364,7 @@ private:
             s.fail(s.has("height") ? "height" : "width",
                    "the image in [output] is too large: " + std::to_string(o.width) + " x " + std::to_string(o.height) +
                        " is over 67108864 pixels (8192 x 8192)");
+        if (auto over = output_memory_problem(o, false)) s.fail(s.has("height") ? "height" : "width", *over);
         o.background = s.colour("background", o.background);
         static constexpr std::string_view encodings[] = {"srgb", "linear"};
         static constexpr Encoding encoding_values[] = {Encoding::Srgb, Encoding::Linear};
@@ -384,8 +389,8 @@ private:
         static constexpr std::string_view projections[] = {"perspective", "orthographic"};
         static constexpr Projection projection_values[] = {Projection::Perspective, Projection::Orthographic};
         c.projection = s.choice("projection", c.projection, projections, projection_values);
-        c.position = s.vec3("position", c.position);
-        c.look_at = s.vec3("look_at", c.look_at);
+        c.position = s.vec3("position", c.position, kCoordinate);
+        c.look_at = s.vec3("look_at", c.look_at, kCoordinate);
         c.up = s.vec3("up", c.up);
         c.fov_y_degrees = s.number("fov_y", c.fov_y_degrees, Range{0, 180, true, true});
         c.ortho_height = s.number("height", c.ortho_height, kPositive);
@@ -468,20 +473,20 @@ private:
         sh.normal_offset = s.number("normal_offset", sh.normal_offset, Range{0, 100});
     }
 
-    // The texels of every shadow map the lights will need, against kMaxShadowMapBytes.
+    // The texels of every shadow map the lights will need, against the memory budget.
     void check_shadow_map_memory(const std::optional<Section>& shadows) const {
         const ShadowSettings& sh = scene_.shadows;
         if (!sh.enabled) return;
         int64_t texels = 0;
         for (const Light& light : scene_.lights)
             if (light.casts_shadows) texels += shadow_map_layout(light, sh).texels();
-        const int64_t bytes = texels * int64_t(sizeof(float));
-        if (bytes <= kMaxShadowMapBytes) return;
+        const auto over = over_memory_budget(texels * kBytesPerShadowTexel,
+                                             "the shadow maps of " + std::to_string(scene_.lights.size()) +
+                                                 " lights at resolution " + std::to_string(sh.resolution),
+                                             "lower [shadows] resolution or set shadows = false on some lights");
+        if (!over) return;
         const int line = shadows && shadows->has("resolution") ? shadows->line("resolution") : (shadows ? shadows->line() : 1);
-        fail(line, "the shadow maps of " + std::to_string(scene_.lights.size()) + " lights at resolution " +
-                       std::to_string(sh.resolution) + " would take " + std::to_string(bytes >> 20) + " MiB (at most " +
-                       std::to_string(kMaxShadowMapBytes >> 20) +
-                       "); lower [shadows] resolution or set shadows = false on some lights");
+        fail(line, *over);
     }
 
     // [environment]: a constant sky (color), a latitude-longitude image or a cube map, scaled and turned.
@@ -568,7 +573,7 @@ private:
 
         if (!directional) {
             require("position");
-            light.position = *s.vec3("position");
+            light.position = *s.vec3("position", kCoordinate);
         }
         if (directional || spot) {
             require("direction");
@@ -728,7 +733,7 @@ private:
 
     // T * Rz * Ry * Rx * S from translate, rotate (degrees) and scale.
     Mat4 object_transform(const Section& s) const {
-        Vec3 t = s.vec3("translate", Vec3{0, 0, 0});
+        Vec3 t = s.vec3("translate", Vec3{0, 0, 0}, kCoordinate);
         Vec3 r = s.vec3("rotate", Vec3{0, 0, 0});
         Vec3 k{1, 1, 1};
         if (const toml::node* n = s.node("scale")) {
@@ -819,8 +824,10 @@ private:
         }
 
         transform_mesh(mesh, transform);
-        for (const Vec3& p : mesh.positions)
-            if (!is_finite(p)) s.fail(s.line(), "the transform of this [[object]] takes its vertices beyond float range");
+        for (size_t i = 0; i < mesh.positions.size(); ++i)
+            if (auto problem = coordinate_problem(mesh.positions[i]))
+                s.fail(s.line(), "the transform of this [[object]] (translate, rotate, scale) takes its vertex " +
+                                     std::to_string(i) + " out of range: it " + *problem);
         // Normals are computed in world space, so a non-uniform scale reshapes the averages as it does the mesh.
         if (normals != Normals::Auto || !mesh.has_normals()) {
             NormalWeighting w = normals == Normals::Uniform ? NormalWeighting::Uniform
@@ -947,6 +954,7 @@ Scene load_mesh_as_scene(const std::string& path) {
     // MTL disp maps: real geometry, tessellated for this camera, then framed again around it.
     if (apply_displacement(scene)) frame_camera(scene);
     add_three_point_lights(scene);
+    check_world_scene(scene);
     return scene;
 }
 
@@ -967,6 +975,7 @@ Scene load_gltf_as_scene(const std::string& path) {
     }
     scene.lights = std::move(model.lights);
     if (scene.lights.empty()) add_three_point_lights(scene);
+    check_world_scene(scene);
     return scene;
 }
 
