@@ -44,7 +44,7 @@ TEST(SceneCheck, CoordinateProblems) {
               "is at (0, 1.1e+18, 0), outside the supported range (every coordinate within +-1e18)");
     EXPECT_EQ(*coordinate_problem(Vec3{0, std::nanf(""), 0}), "is NaN");
     EXPECT_EQ(*coordinate_problem(Vec3{-std::numeric_limits<float>::infinity(), 0, 0}), "(-inf, 0, 0) is infinite");
-    EXPECT_EQ(*coordinate_problem(2e18f), "2e+18 is outside the supported range (every coordinate within +-1e18)");
+    EXPECT_EQ(*coordinate_problem(2e18f), "is 2e+18, outside the supported range (every coordinate within +-1e18)");
 }
 
 TEST(SceneCheck, WorldSpaceValuesOutOfRangeAreRefused) {

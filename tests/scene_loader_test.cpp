@@ -735,7 +735,7 @@ TEST(SceneLoaderErrors, NumberBeyondFloatRange) {
 }
 
 TEST(SceneLoaderErrors, NegativeColour) {
-    EXPECT_TRUE(scene_fails("[output]\nbackground = [0, -0.5, 0]\n", 2, "'background' in [output] components must be >= 0 (got -0.5)"));
+    EXPECT_TRUE(scene_fails("[output]\nbackground = [0, -0.5, 0]\n", 2, "'background' in [output] components must be in [0, 1e+06] (got -0.5)"));
 }
 
 TEST(SceneLoaderErrors, LinearFogNeedsDistinctStartAndEnd) {
@@ -743,7 +743,7 @@ TEST(SceneLoaderErrors, LinearFogNeedsDistinctStartAndEnd) {
 }
 
 TEST(SceneLoaderErrors, NegativeFogDensity) {
-    EXPECT_TRUE(scene_fails("[fog]\nmode = \"exp\"\ndensity = -1\n", 3, "'density' in [fog] must be >= 0 (got -1)"));
+    EXPECT_TRUE(scene_fails("[fog]\nmode = \"exp\"\ndensity = -1\n", 3, "'density' in [fog] must be in [0, 1e+06] (got -1)"));
 }
 
 // ---- Errors: lights ----
@@ -819,7 +819,7 @@ TEST(SceneLoaderErrors, HeightFogKeys) {
                             "'falloff' in [fog] applies to mode = \"height\" only"));
     EXPECT_TRUE(scene_fails("[fog]\nmode = \"height\"\nstart = 2\n", 3,
                             "'start' in [fog] does not apply to height fog"));
-    EXPECT_TRUE(scene_fails("[fog]\nmode = \"height\"\nfalloff = -1\n", 3, "'falloff' in [fog] must be >= 0"));
+    EXPECT_TRUE(scene_fails("[fog]\nmode = \"height\"\nfalloff = -1\n", 3, "'falloff' in [fog] must be in [0, 1e+06]"));
     Scene s = load_scene(write_scene("[fog]\nmode = \"height\"\nheight = 2\nfalloff = 0.25\ndensity = 0.1\n"));
     EXPECT_EQ(s.fog.mode, FogMode::Height);
     EXPECT_FLOAT_EQ(s.fog.height, 2);
@@ -948,11 +948,35 @@ TEST(SceneLoaderErrors, TransformOutOfTheSupportedRange) {
     EXPECT_TRUE(scene_fails("[[object]]\nmesh = \"cube\"\nscale = 3e38\nrotate = [0, 45, 0]\n", 1, "is infinite"));
     EXPECT_TRUE(scene_fails("\n[[object]]\nmesh = \"cube\"\ntranslate = [1e30, 0, 0]\n", 4,
                             "'translate' in [[object]] components must be in [-1e+18, 1e+18] (got 1e+30)"));
+    EXPECT_TRUE(scene_fails("[[object]]\nmesh = \"sphere\"\nscale = 1e-30\n", 1,
+                            "the transform of this [[object]] (translate, rotate, scale) leaves the normal of its vertex 0 "
+                            "(0, -0, -0), not a direction (a scale too close to zero?)"));
+    EXPECT_TRUE(scene_fails("[[object]]\nmesh = \"sphere\"\ntexcoords = \"planar\"\nuv_scale = 1e30\n", 4,
+                            "'uv_scale' in [[object]] takes a texture coordinate of vertex 0 out of range: it is 5e+29, "
+                            "outside the supported range (every coordinate within +-1e18)"));
+    EXPECT_TRUE(scene_fails("[[material]]\nname = \"m\"\ndisplacement = 1e30\n[[object]]\nmesh = \"sphere\"\n"
+                            "material = \"m\"\n",
+                            3, "material 'm': the displacement moves vertex 0 out of range: it is at (0, -5.25731e+29, "
+                               "-8.50651e+29), outside the supported range (every coordinate within +-1e18); lower "
+                               "'displacement_scale' or the map's values"));
     EXPECT_TRUE(scene_fails("[camera]\nposition = [0, 0, -1e19]\n", 2,
                             "'position' in [camera] components must be in [-1e+18, 1e+18] (got -1e+19)"));
     EXPECT_TRUE(scene_fails("[camera]\nlook_at = [0, 2e18, 0]\n", 2, "'look_at' in [camera] components must be in"));
     EXPECT_TRUE(scene_fails("[[light]]\ntype = \"point\"\nposition = [0, 0, 1e20]\n", 3,
                             "'position' in [[light]] components must be in [-1e+18, 1e+18] (got 1e+20)"));
+}
+
+TEST(SceneLoaderErrors, ColoursAndHeightFogOutOfTheSupportedRange) {
+    EXPECT_TRUE(scene_fails("[[material]]\nname = \"m\"\ndiffuse = [1, 2e6, 1]\n", 3,
+                            "'diffuse' in [[material]] components must be in [0, 1e+06] (got 2e+06)"));
+    EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nintensity = 3e38\n", 3,
+                            "'intensity' in [environment] must be in [0, 1e+06] (got 3e+38)"));
+    // A unit sphere seen from 5 above it (the camera at (0, 5, 5)): heights within 6 of the eye,
+    // so falloff may be 700 / 6 = 116.7.
+    const std::string fog = "[camera]\nposition = [0, 5, 5]\n[fog]\nmode = \"height\"\ndensity = 1\nfalloff = 200\n"
+                            "[[object]]\nmesh = \"sphere\"\n";
+    EXPECT_TRUE(scene_fails(fog, 6, "'falloff' in [fog] is 200, and the scene spans 6 in height from the eye or the "
+                                    "fog's height: e^(falloff x height) overflows; 'falloff' must be at most 116.666664 here"));
 }
 
 TEST(SceneLoaderErrors, TheCommandRefusesOutOfRangeTransformsInBothBackends) {
@@ -1067,11 +1091,11 @@ TEST(SceneLoaderEnvironment, TheShippedSkyLoads) {
 
 TEST(SceneLoaderErrors, EnvironmentValues) {
     EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nintensity = -1\n", 3,
-                            "'intensity' in [environment] must be >= 0 (got -1)"));
+                            "'intensity' in [environment] must be in [0, 1e+06] (got -1)"));
     EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nintensity = nan\n", 3,
                             "'intensity' in [environment] must be a finite number"));
     EXPECT_TRUE(scene_fails("[environment]\n\ncolor = [1, -0.5, 1]\n", 3,
-                            "'color' in [environment] components must be >= 0 (got -0.5)"));
+                            "'color' in [environment] components must be in [0, 1e+06] (got -0.5)"));
     EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, inf]\n", 2, "'color' in [environment] must be a finite number"));
     EXPECT_TRUE(scene_fails("[environment]\ncolor = [1, 1, 1]\nrotation = \"east\"\n", 3,
                             "'rotation' in [environment] must be a number, not a string"));

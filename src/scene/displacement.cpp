@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/memory_budget.h"
+#include "scene/scene_check.h"
 #include "scene/tangents.h"
 #include "scene/vertex_normals.h"
 #include "texture/node.h"
@@ -399,6 +400,14 @@ bool apply_displacement(Scene& scene, const std::vector<MaterialSource>& sources
         Mesh part = extract_triangles(mesh, [&](size_t t) { return mesh.material_ids[t] == id; });
         subdivide_triangles(part, level[id]);
         displace(part, scene.materials[id], source_of(id));
+        for (size_t i = 0; i < part.positions.size(); ++i)
+            if (auto problem = coordinate_problem(part.positions[i])) {
+                const MaterialSource where = source_of(id);
+                throw InputError(where.file, where.line,
+                                 "material '" + scene.materials[id].name + "': the displacement moves vertex " +
+                                     std::to_string(i) + " out of range: it " + *problem +
+                                     "; lower 'displacement_scale' or the map's values");
+            }
         append_mesh(result, part);
     }
     mesh = std::move(result);

@@ -22,6 +22,8 @@ std::string float_text(float v) {
 
 void check_colour(const Scene& scene, const Color& c, const std::string& what) {
     if (!is_finite(c)) fail(scene, what + " is " + point_text(c) + ", not finite");
+    if (std::max({c.x, c.y, c.z}) > kMaxColour || std::min({c.x, c.y, c.z}) < 0)
+        fail(scene, what + " is " + point_text(c) + ", outside the supported range (components in [0, 1e6])");
 }
 
 // Triangles under this many float steps along their longest edge have visibly lost their shape.
@@ -73,7 +75,7 @@ std::optional<std::string> coordinate_problem(float c) {
     if (std::isnan(c)) return "is NaN";
     if (!std::isfinite(c)) return "is infinite";
     if (std::abs(c) > kMaxCoordinate)
-        return float_text(c) + " is outside the supported range (" + std::string(kCoordinateRangeText) + ")";
+        return "is " + float_text(c) + ", outside the supported range (" + std::string(kCoordinateRangeText) + ")";
     return std::nullopt;
 }
 
@@ -151,7 +153,11 @@ void check_world_scene(Scene& scene) {
     check_colour(scene, scene.shading.global_ambient, "the global ambient colour");
     check_colour(scene, scene.output.background, "the background colour");
     check_colour(scene, scene.fog.color, "the fog colour");
-    if (scene.environment) check_colour(scene, scene.environment->color, "the environment colour");
+    if (scene.environment) {
+        check_colour(scene, scene.environment->color, "the environment colour");
+        check_colour(scene, Color(scene.environment->intensity), "the environment intensity");
+    }
+    check_colour(scene, Color(scene.fog.density, scene.fog.falloff, 0), "the fog density and falloff");
     check_output_memory(scene, false);
     warn_about_precision(scene);
 }

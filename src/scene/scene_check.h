@@ -21,6 +21,12 @@ namespace senca {
 constexpr float kMaxCoordinate = 1e18f;
 inline const char* kCoordinateRangeText = "every coordinate within +-1e18";
 
+// The largest colour component (of a light, a material, the environment, the background, the
+// fog) and the largest environment intensity and fog density: bright lights are 1e6 times a
+// reflectance of 1 and still far from float overflow (3.4e38) when they are multiplied by a
+// few reflectances and summed over many samples.
+constexpr float kMaxColour = 1e6f;
+
 // Why a point cannot be used ("is NaN", "is infinite", "(1e+30, 0, 0) is outside the supported
 // range (every coordinate within +-1e18)"), or nothing when it can.
 std::optional<std::string> coordinate_problem(const Vec3& p);

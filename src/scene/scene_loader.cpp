@@ -92,6 +92,8 @@ struct Range {
 const Range kAny{};
 const Range kNonNegative{0.0};
 const Range kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+// Colours, intensities and fog densities (scene/scene_check.h: kMaxColour).
+const Range kColour{0.0, 1e6};
 // World-space points (scene/scene_check.h: the supported coordinate range).
 const Range kCoordinate{-1e18, 1e18};
 static_assert(kMaxCoordinate == float(1e18));
@@ -204,7 +206,7 @@ public:
     Vec3 vec3(std::string_view key, const Vec3& fallback, const Range& range = kAny) const {
         return vec3(key, range).value_or(fallback);
     }
-    Color colour(std::string_view key, const Color& fallback) const { return vec3(key, fallback, kNonNegative); }
+    Color colour(std::string_view key, const Color& fallback) const { return vec3(key, fallback, kColour); }
 
     // One of a fixed set of strings, mapped to an enum.
     template <typename E, size_t N>
@@ -275,6 +277,7 @@ public:
         // Displacement needs the whole mesh and the camera; a framed camera is framed again
         // around the displaced mesh, which may have grown out of its view.
         if (apply_displacement(scene_, displacement_sources()) && !has_camera) frame_camera(scene_);
+        check_height_fog();
         check_world_scene(scene_);
         return std::move(scene_);
     }
@@ -439,7 +442,7 @@ private:
         f.mode = s.choice("mode", f.mode, modes, mode_values);
         f.start = s.number("start", f.start);
         f.end = s.number("end", f.end);
-        f.density = s.number("density", f.density, kNonNegative);
+        f.density = s.number("density", f.density, kColour);
         f.color = s.colour("color", f.color);
         static constexpr std::string_view distances[] = {"planar", "radial"};
         static constexpr FogDistance distance_values[] = {FogDistance::Planar, FogDistance::Radial};
@@ -454,12 +457,30 @@ private:
                     s.fail(key, in_quotes(key) + " in [fog] does not apply to height fog (it integrates its density "
                                                  "along the whole ray to the eye)");
             f.height = s.number("height", f.height);
-            f.falloff = s.number("falloff", f.falloff, kNonNegative);
+            f.falloff = s.number("falloff", f.falloff, kColour);
         }
         // Linear fog divides by end - start.
         if (f.mode == FogMode::Linear && f.end == f.start)
             s.fail(s.has("end") ? "end" : (s.has("start") ? "start" : "mode"),
                    "'end' and 'start' in [fog] must differ for linear fog (both " + number_text(f.start) + ")");
+    }
+
+    // Height fog integrates e^(-falloff (y - height)) between the eye and each point: the
+    // exponents must stay within double range (e^709) over the heights of the scene.
+    void check_height_fog() const {
+        const Fog& f = scene_.fog;
+        if (f.mode != FogMode::Height || scene_.mesh.positions.empty()) return;
+        const Bounds b = mesh_bounds(scene_.mesh);
+        const float eye = scene_.camera.position.y;
+        const double reach = std::max({std::abs(double(b.lo.y) - eye), std::abs(double(b.hi.y) - eye),
+                                       std::abs(double(eye) - f.height)});
+        constexpr double kMaxExponent = 700.0;
+        if (double(f.falloff) * reach <= kMaxExponent) return;
+        const std::optional<Section> fog = table("fog");
+        fail(fog ? fog->line("falloff") : 0,
+             "'falloff' in [fog] is " + number_text(f.falloff) + ", and the scene spans " + number_text(float(reach)) +
+                 " in height from the eye or the fog's height: e^(falloff x height) overflows; 'falloff' must be at most " +
+                 number_text(float(kMaxExponent / reach)) + " here");
     }
 
     // [shadows]: the rasterizer's shadow maps (raster/shadow_maps.h).
@@ -510,7 +531,7 @@ private:
             e.image_path = path_ + " [environment] cube";
         }
         e.color = s.colour("color", e.color);
-        e.intensity = s.number("intensity", e.intensity, kNonNegative);
+        e.intensity = s.number("intensity", e.intensity, kColour);
         e.rotation_degrees = s.number("rotation", e.rotation_degrees);
         if (has_image) {
             const std::string name = *s.string("image");
@@ -821,6 +842,11 @@ private:
                 s.fail("uv_scale", s.label("uv_scale") + " needs texture coordinates, and mesh \"" + *mesh_name +
                                        "\" has none; give it texcoords = \"planar\", \"spherical\" or \"cylindrical\"");
             scale_texcoords(mesh, uv_scale->x, uv_scale->y);
+            for (size_t i = 0; i < mesh.texcoords.size(); ++i)
+                for (float c : {mesh.texcoords[i].x, mesh.texcoords[i].y})
+                    if (auto problem = coordinate_problem(c))
+                        s.fail("uv_scale", s.label("uv_scale") + " takes a texture coordinate of vertex " +
+                                               std::to_string(i) + " out of range: it " + *problem);
         }
 
         transform_mesh(mesh, transform);
@@ -828,6 +854,13 @@ private:
             if (auto problem = coordinate_problem(mesh.positions[i]))
                 s.fail(s.line(), "the transform of this [[object]] (translate, rotate, scale) takes its vertex " +
                                      std::to_string(i) + " out of range: it " + *problem);
+        // A scale near zero (1e-30) overflows the inverse transpose that turns the normals.
+        if (mesh.has_normals() && normals == Normals::Auto)
+            for (size_t i = 0; i < mesh.normals.size(); ++i)
+                if (!is_finite(mesh.normals[i]) || !(length(mesh.normals[i]) > 0.5f))
+                    s.fail(s.line(), "the transform of this [[object]] (translate, rotate, scale) leaves the normal of "
+                                     "its vertex " + std::to_string(i) + " " + point_text(mesh.normals[i]) +
+                                     ", not a direction (a scale too close to zero?)");
         // Normals are computed in world space, so a non-uniform scale reshapes the averages as it does the mesh.
         if (normals != Normals::Auto || !mesh.has_normals()) {
             NormalWeighting w = normals == Normals::Uniform ? NormalWeighting::Uniform
