@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -463,6 +464,27 @@ divisions = 64
 material = "m"
 )");
     EXPECT_EQ(s.mesh.triangle_count(), 2u * 64u * 64u * 4u);
+}
+
+TEST(DisplacementErrors, TheTriangleCapIsLowerUnderASmallMemoryBudget) {
+    // A 1 MiB budget holds 1048576 / 192 = 5461 triangles; the plane's 2 x 16^2 = 512 at level 2
+    // are 8192.
+    const std::string scene = R"([[material]]
+name = "m"
+displacement = 0.1
+tessellation_level = 2
+[[object]]
+mesh = "plane"
+divisions = 16
+material = "m"
+)";
+    setenv("SENCA_MEMORY_BUDGET_MIB", "1", 1);
+    EXPECT_TRUE(fails_at(scene, 4,
+                         "material 'm': tessellation level 2 makes 8192 triangles in the whole mesh, over the limit of "
+                         "5461 (what the memory budget of 1.0 MiB holds at 192 bytes a triangle); lower "
+                         "'tessellation_level' or raise 'tessellation_edge_pixels'"));
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
+    EXPECT_EQ(load_text(scene).mesh.triangle_count(), 8192u);
 }
 
 TEST(Displacement, AMaterialWithoutTrianglesOrWithoutDisplacementChangesNothing) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -456,14 +457,16 @@ std::string write_glb(const std::string& name, std::string json, std::vector<uns
     return test::write_file(dir(), name, std::string(out.begin(), out.end()));
 }
 
-// The square of SquareFile in a .glb, its node with `node` (e.g. a translation) and one triangle.
-std::string square_glb(const std::string& name, const std::vector<float>& positions, const std::string& node) {
+// A .glb of one triangle list of these positions (its accessor claiming `count` of them when
+// that is given), its node with `node` (e.g. a translation).
+std::string square_glb(const std::string& name, const std::vector<float>& positions, const std::string& node,
+                       size_t count = 0) {
     std::vector<unsigned char> bin;
     append(bin, positions);
     const std::string json = R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": )" + std::to_string(bin.size()) +
                              R"(}], "bufferViews": [{"buffer": 0, "byteLength": )" + std::to_string(bin.size()) +
                              R"(}], "accessors": [{"bufferView": 0, "componentType": 5126, "count": )" +
-                             std::to_string(positions.size() / 3) + R"(, "type": "VEC3"}],
+                             std::to_string(count ? count : positions.size() / 3) + R"(, "type": "VEC3"}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
         "nodes": [{"mesh": 0)" + node + R"(}], "scenes": [{"nodes": [0]}]})";
     return write_glb(name, json, bin);
@@ -493,6 +496,17 @@ TEST(GltfLoaderErrors, NodeTransformsOutOfTheSupportedRange) {
     // Within the range the model loads where its node puts it.
     const GltfModel m = load_gltf(square_glb("near.glb", {0, 0, 0, 1, 0, 0, 0, 1, 0}, R"(, "translation": [1e17, 0, 0])"));
     EXPECT_EQ(m.mesh.positions[0].x, 1e17f);
+}
+
+TEST(GltfLoaderErrors, TrianglesOverTheMemoryBudgetAreRefusedFromTheAccessorCounts) {
+    // An accessor claiming 30000 positions (10000 triangles, 1.9 MiB at 192 bytes each) over a
+    // 1 MiB budget: refused before its data is read (there are only 3 positions in the buffer).
+    const std::string path = square_glb("claims.glb", {0, 0, 0, 1, 0, 0, 0, 1, 0}, "", 30000);
+    setenv("SENCA_MEMORY_BUDGET_MIB", "1", 1);
+    EXPECT_TRUE(gltf_fails(path, "the meshes of 10000 triangles would take 1.9 MiB of memory, over the budget of 1.0 MiB "
+                                 "(SENCA_MEMORY_BUDGET_MIB); use a coarser model"));
+    unsetenv("SENCA_MEMORY_BUDGET_MIB");
+    EXPECT_TRUE(gltf_fails(path, "reads past the end of its buffer"));
 }
 
 TEST(GltfLoaderErrors, CamerasAndLightsOutOfRange) {

@@ -267,6 +267,14 @@ private:
             };
             const int position_accessor = attribute("POSITION");
             if (position_accessor < 0) fail("mesh '" + gltf_mesh.name + "': a primitive has no POSITION");
+            // The triangles, from the accessors' counts, against the memory budget before any is read.
+            const size_t corners = accessor(prim.indices >= 0 ? prim.indices : position_accessor,
+                                            prim.indices >= 0 ? "indices" : "POSITION").count;
+            triangles_ += mode == TINYGLTF_MODE_TRIANGLES ? corners / 3 : (corners > 2 ? corners - 2 : 0);
+            if (auto over = over_memory_budget(int64_t(triangles_) * kBytesPerTriangle,
+                                               "the meshes of " + std::to_string(triangles_) + " triangles",
+                                               "use a coarser model"))
+                fail(*over);
             Mesh part;
             const std::vector<float> p = floats(position_accessor, 3, ("POSITION" + of_mesh).c_str());
             const size_t n = p.size() / 3;
@@ -330,11 +338,6 @@ private:
                     fail("node " + std::to_string(node_index) + " (mesh " + std::to_string(mesh_index) +
                          "): its world transform takes vertex " + std::to_string(i) + " of a primitive out of range: it " +
                          *problem);
-            triangles_ += part.triangle_count();
-            if (auto over = over_memory_budget(int64_t(triangles_) * kBytesPerTriangle,
-                                               "the meshes of " + std::to_string(triangles_) + " triangles",
-                                               "use a coarser model"))
-                fail(*over);
             append_mesh(out_.mesh, part);
         }
     }
