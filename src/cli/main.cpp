@@ -28,6 +28,7 @@
 #include "render/scene_overrides.h"
 #include "render/timed_render.h"
 #include "scene/key_suggestion.h"
+#include "scene/scene_check.h"
 #include "scene/scene_loader.h"
 #include "trace/path_tracer.h"
 
@@ -177,6 +178,7 @@ int run_render(const RenderFlags& flags) {
     auto load_start = Clock::now();
     Scene scene = load_scene(flags.input);
     apply_overrides(scene, overrides_of(flags));
+    check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
     print_warnings(scene, flags);
     if (trace && flags.passes) throw InputError("--passes: the lighting-term images come from --backend raster or gl");
     RendererSettings settings = renderer_settings(flags);
@@ -284,6 +286,7 @@ int run_compare(const RenderFlags& flags) {
         flags.backends_given ? parse_backends(flags.backends) : std::vector<std::string>{};
     Scene scene = load_scene(flags.input);
     apply_overrides(scene, overrides_of(flags));
+    check_output_memory(scene, false);
     print_warnings(scene, flags);
     const int w = scene.output.width, h = scene.output.height;
     const int count = backends.empty() ? 3 : int(backends.size());
