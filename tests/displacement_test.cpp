@@ -495,3 +495,39 @@ TEST(Displacement, AMaterialWithoutTrianglesOrWithoutDisplacementChangesNothing)
     for (size_t v = 0; v < with.mesh.vertex_count(); ++v) EXPECT_EQ(with.mesh.positions[v], without.mesh.positions[v]);
     EXPECT_EQ(with.mesh.indices, without.mesh.indices);
 }
+
+// The image size given beside a scene (--size, the viewer's window, Python's size=) reaches the
+// loader, so tessellation_edge_pixels tessellates for the pixels that are drawn: the same mesh as
+// a scene file of that [output] size, and finer than the file's own size gives.
+TEST(TessellationLevel, TheRequestedImageSizeChoosesTheTessellation) {
+    const std::string scene_path = test::source_dir() + "/scenes/displacement.toml";
+    std::string text = test::read_bytes(scene_path);
+    const size_t width_at = text.find("width = 640"), height_at = text.find("height = 360");
+    ASSERT_NE(width_at, std::string::npos);
+    ASSERT_NE(height_at, std::string::npos);
+    text.replace(height_at, 12, "height = 1440");
+    text.replace(width_at, 11, "width = 2560");
+    // The copy sits beside the original so that its relative asset paths still resolve.
+    const std::string big_path = test::source_dir() + "/scenes/.displacement-2560.toml";
+    {
+        std::FILE* f = std::fopen(big_path.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        std::fwrite(text.data(), 1, text.size(), f);
+        std::fclose(f);
+    }
+    const Scene file_size = load_scene(scene_path);
+    LoadOptions options;
+    options.width = 2560;
+    options.height = 1440;
+    const Scene requested = load_scene(scene_path, options);
+    const Scene big_file = load_scene(big_path);
+    std::remove(big_path.c_str());
+    EXPECT_EQ(requested.output.width, 2560);
+    EXPECT_GT(requested.mesh.triangle_count(), file_size.mesh.triangle_count());
+    EXPECT_EQ(requested.mesh.triangle_count(), big_file.mesh.triangle_count());
+    ASSERT_EQ(requested.mesh.positions.size(), big_file.mesh.positions.size());
+    for (size_t i = 0; i < requested.mesh.positions.size(); ++i) {
+        ASSERT_EQ(requested.mesh.positions[i].x, big_file.mesh.positions[i].x) << i;
+        ASSERT_EQ(requested.mesh.positions[i].y, big_file.mesh.positions[i].y) << i;
+    }
+}

@@ -176,8 +176,9 @@ int run_render(const RenderFlags& flags) {
                              "--sample-range writes a part for senca merge, which must be .exr (linear floats)");
     }
     auto load_start = Clock::now();
-    Scene scene = load_scene(flags.input);
-    apply_overrides(scene, overrides_of(flags));
+    const SceneOverrides overrides = overrides_of(flags);
+    Scene scene = load_scene(flags.input, load_options(overrides));
+    apply_overrides(scene, overrides);
     check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
     print_warnings(scene, flags);
     if (trace && flags.passes) throw InputError("--passes: the lighting-term images come from --backend raster or gl");
@@ -284,8 +285,9 @@ int run_compare(const RenderFlags& flags) {
     const ImageFormat format = check_output_path(flags.output);
     const std::vector<std::string> backends =
         flags.backends_given ? parse_backends(flags.backends) : std::vector<std::string>{};
-    Scene scene = load_scene(flags.input);
-    apply_overrides(scene, overrides_of(flags));
+    const SceneOverrides overrides = overrides_of(flags);
+    Scene scene = load_scene(flags.input, load_options(overrides));
+    apply_overrides(scene, overrides);
     check_output_memory(scene, false);
     print_warnings(scene, flags);
     const int w = scene.output.width, h = scene.output.height;

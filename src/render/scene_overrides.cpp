@@ -52,6 +52,13 @@ const char* method_name(ShadingMethod method) {
     return "?";
 }
 
+LoadOptions load_options(const SceneOverrides& overrides) {
+    LoadOptions options;
+    options.width = overrides.width;
+    options.height = overrides.height;
+    return options;
+}
+
 void apply_overrides(Scene& scene, const SceneOverrides& o) {
     if (o.width || o.height) {
         scene.output.width = o.width.value_or(scene.output.width);

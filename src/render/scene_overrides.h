@@ -7,6 +7,7 @@
 
 #include "core/tone_map.h"
 #include "scene/scene.h"
+#include "scene/scene_loader.h"
 
 namespace senca {
 
@@ -21,6 +22,10 @@ struct SceneOverrides {
 
 // Throws InputError naming the setting for a value out of range.
 void apply_overrides(Scene& scene, const SceneOverrides& overrides);
+
+// What of the overrides the loader must know while it loads (scene/scene_loader.h LoadOptions:
+// the size, for displacement's tessellation and the framed camera).
+LoadOptions load_options(const SceneOverrides& overrides);
 
 // The parsers of the overrides' text forms, each throwing a one-line InputError naming the flag:
 // "WIDTHxHEIGHT" (1..16384 per side, at most 64 Mpixels), a method and a specular model by

@@ -248,15 +248,23 @@ std::string unique_material_name(const std::vector<Material>& materials, const s
         if (std::string candidate = name + "#" + std::to_string(i); !taken(candidate)) return candidate;
 }
 
+// The image size the caller asks for, in place of the file's.
+void apply_size(Scene& scene, const LoadOptions& options) {
+    if (options.width) scene.output.width = *options.width;
+    if (options.height) scene.output.height = *options.height;
+}
+
 class SceneReader {
 public:
-    SceneReader(std::string path, const toml::table& root) : path_(std::move(path)), root_(root) {
+    SceneReader(std::string path, const toml::table& root, const LoadOptions& options)
+        : path_(std::move(path)), root_(root), options_(options) {
         scene_.source = path_;
     }
 
     Scene read() {
         check_top_level();
         if (auto t = table("output")) read_output(*t);
+        apply_size(scene_, options_);
         bool has_camera = false;
         if (auto t = table("camera")) {
             read_camera(*t);
@@ -949,19 +957,20 @@ private:
     std::optional<uint32_t> fallback_material_;
     std::unordered_map<std::string, int> material_lines_;
     TextureCache texture_cache_;  // image textures read once per file, shared by every node naming them
+    LoadOptions options_;
 };
 
 }  // namespace
 
-Scene load_scene(const std::string& path) {
+Scene load_scene(const std::string& path, const LoadOptions& options) {
     std::string ext = lowercase_extension(path);
-    if (ext == ".toml") return load_scene_file(path);
-    if (ext == ".obj") return load_mesh_as_scene(path);
-    if (ext == ".gltf" || ext == ".glb") return load_gltf_as_scene(path);
+    if (ext == ".toml") return load_scene_file(path, options);
+    if (ext == ".obj") return load_mesh_as_scene(path, options);
+    if (ext == ".gltf" || ext == ".glb") return load_gltf_as_scene(path, options);
     throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
 }
 
-Scene load_scene_file(const std::string& path) {
+Scene load_scene_file(const std::string& path, const LoadOptions& options) {
     std::string text = read_text(path);
     toml::table root;
     try {
@@ -969,13 +978,14 @@ Scene load_scene_file(const std::string& path) {
     } catch (const toml::parse_error& e) {
         throw InputError(path, static_cast<int>(e.source().begin.line), "TOML syntax error: " + std::string(e.description()));
     }
-    return SceneReader(path, root).read();
+    return SceneReader(path, root, options).read();
 }
 
-Scene load_mesh_as_scene(const std::string& path) {
+Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
     ObjModel model = load_obj(path);
     Scene scene;
     scene.source = path;
+    apply_size(scene, options);
     for (const std::string& w : model.warnings) scene.warnings.push_back(path + ": " + w);
     scene.mesh = std::move(model.mesh);
     scene.materials = std::move(model.materials);
@@ -991,7 +1001,7 @@ Scene load_mesh_as_scene(const std::string& path) {
     return scene;
 }
 
-Scene load_gltf_as_scene(const std::string& path) {
+Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options) {
     GltfModel model = load_gltf(path);
     Scene scene;
     scene.source = path;
@@ -1001,6 +1011,7 @@ Scene load_gltf_as_scene(const std::string& path) {
     scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
     scene.shading.two_sided = model.double_sided;
     if (model.aspect) scene.output.height = std::max(1, int(std::lround(scene.output.width / *model.aspect)));
+    apply_size(scene, options);
     if (model.camera) {
         scene.camera = *model.camera;
     } else {

@@ -1,6 +1,7 @@
 // Loading a Scene from a file: a TOML scene file, or a bare mesh with sensible defaults.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "scene/scene.h"
@@ -11,11 +12,18 @@ namespace senca {
 // mesh, framed by a default camera and lit by a key/fill/back light set; .gltf and .glb are
 // glTF 2.0 models with their own camera and lights where they have them (else the same defaults).
 // Throws InputError ("FILE:LINE: what is wrong") on any bad input.
-Scene load_scene(const std::string& path);
+//
+// Options that must hold while the scene is loaded, not only after it: the image size (a
+// framed camera fits its aspect ratio, and displacement tessellates for its pixels, both at
+// load; an --size applied afterwards would keep the tessellation chosen for another size).
+struct LoadOptions {
+    std::optional<int> width, height;
+};
+Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
-Scene load_scene_file(const std::string& path);
-Scene load_mesh_as_scene(const std::string& path);
-Scene load_gltf_as_scene(const std::string& path);
+Scene load_scene_file(const std::string& path, const LoadOptions& options = {});
+Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options = {});
+Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options = {});
 
 // The key/fill/back directional lights of a bare mesh, placed relative to the scene's camera.
 void add_three_point_lights(Scene& scene);
