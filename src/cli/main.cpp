@@ -177,7 +177,9 @@ int run_render(const RenderFlags& flags) {
     }
     auto load_start = Clock::now();
     const SceneOverrides overrides = overrides_of(flags);
-    Scene scene = load_scene(flags.input, load_options(overrides));
+    LoadOptions load = load_options(overrides);
+    load.passes = flags.passes;
+    Scene scene = load_scene(flags.input, load);
     apply_overrides(scene, overrides);
     check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
     print_warnings(scene, flags);

@@ -90,7 +90,7 @@ std::optional<std::string> coordinate_problem(const Vec3& p) {
     return std::nullopt;
 }
 
-void check_world_scene(Scene& scene) {
+void check_world_scene(Scene& scene, bool passes) {
     const Mesh& mesh = scene.mesh;
     // Memory first: the renderers' copies of the mesh are still to come.
     if (auto over = over_memory_budget(int64_t(mesh.triangle_count()) * kBytesPerTriangle,
@@ -158,7 +158,7 @@ void check_world_scene(Scene& scene) {
         check_colour(scene, Color(scene.environment->intensity), "the environment intensity");
     }
     check_colour(scene, Color(scene.fog.density, scene.fog.falloff, 0), "the fog density and falloff");
-    check_output_memory(scene, false);
+    check_output_memory(scene, passes);
     warn_about_precision(scene);
 }
 

@@ -39,7 +39,7 @@ std::string point_text(const Vec3& p);
 // normal, texture coordinate or tangent, camera, light, colour or fog value, and for a mesh or
 // an output image over the memory budget. Adds a warning when many triangles are smaller than
 // the float resolution at their distance from the origin (their shape is lost to rounding).
-void check_world_scene(Scene& scene);
+void check_world_scene(Scene& scene, bool passes = false);  // passes: the output with --passes
 
 // Why the output image (width x height pixels, with the four --passes images when `passes`) does
 // not fit the memory budget, or nothing when it does.

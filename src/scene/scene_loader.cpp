@@ -286,7 +286,7 @@ public:
         // around the displaced mesh, which may have grown out of its view.
         if (apply_displacement(scene_, displacement_sources()) && !has_camera) frame_camera(scene_);
         check_height_fog();
-        check_world_scene(scene_);
+        check_world_scene(scene_, options_.passes);
         return std::move(scene_);
     }
 
@@ -997,7 +997,7 @@ Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
     // MTL disp maps: real geometry, tessellated for this camera, then framed again around it.
     if (apply_displacement(scene)) frame_camera(scene);
     add_three_point_lights(scene);
-    check_world_scene(scene);
+    check_world_scene(scene, options.passes);
     return scene;
 }
 
@@ -1019,7 +1019,7 @@ Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options) {
     }
     scene.lights = std::move(model.lights);
     if (scene.lights.empty()) add_three_point_lights(scene);
-    check_world_scene(scene);
+    check_world_scene(scene, options.passes);
     return scene;
 }
 

@@ -18,6 +18,7 @@ namespace senca {
 // load; an --size applied afterwards would keep the tessellation chosen for another size).
 struct LoadOptions {
     std::optional<int> width, height;
+    bool passes = false;  // the render writes the four passes too (the output's memory check)
 };
 Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
