@@ -1,21 +1,25 @@
 // The scan-conversion renderer: flat, Gouraud and Phong shading of a Scene.
 //
-// Stages (llvmpipe's shape, each a narrow interface):
-//   shadows  the depth maps of the shadow-casting lights (raster/shadow_maps.h), looked up
-//            wherever the lighting model is evaluated (vertices, triangles or samples)
-//   vertex   clip-space positions; Gouraud: the lighting model at every vertex (a SIMD
-//            register's worth of vertices at a time)
-//   setup    trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling, the
-//            small triangles' edge functions, dropping tiny triangles that cover no sample
+// Stages (llvmpipe's shape: each a narrow interface and a file of its own, a function over
+// explicit inputs; raster/frame.h holds the records they hand each other):
+//   shadows  (shadow_maps.h) the depth maps of the shadow-casting lights, looked up wherever
+//            the lighting model is evaluated (vertices, triangles or samples)
+//   vertex   (vertex_stage.h) clip-space positions; Gouraud: the lighting model at every
+//            vertex (a SIMD register's worth of vertices at a time)
+//   setup    (setup.h) trivial reject, homogeneous clipping, snapping to 1/256 pixel, culling,
+//            the block path's edge functions, dropping tiny triangles that cover no sample
 //            (a register's worth of triangles at a time where none needs clipping);
 //            flat: the lighting model once per triangle; binning into 128x128 tiles
-//   raster   per tile, in submission order: coverage by edge functions with the top-left
-//            rule, depth test; the tile keeps the nearest triangle of every sample.
-//            Triangles under 64 pixels across are covered 16 samples at a time (a 4x4-pixel
-//            block at one sample per pixel) on SIMD lanes, exactly as the general scan would
-//   shade    per visible sample: interpolate, Phong: the lighting model per sample (textured
-//            materials: their parameters at the sample's texture coordinate and footprint); fog
-//   resolve  average the samples of each pixel
+//   raster   (tile_raster.h) per tile, in submission order: coverage by edge functions with
+//            the top-left rule, depth test; the tile keeps the nearest triangle of every
+//            sample. Triangles under 64 pixels across take the block path: 16 samples at a
+//            time (a 4x4-pixel block at one sample per pixel) on SIMD lanes, exactly as the
+//            general scan would cover them
+//   shade    (shade.h) per visible sample: interpolate, Phong: the lighting model per sample
+//            (textured materials: their parameters at the sample's texture coordinate and
+//            footprint); where the vertex and setup stages call the lighting model too
+//   resolve  (resolve.h) fog, the mean of the samples of each pixel, the background
+// The mesh split by material (material_split.h) is made once, in the constructor.
 // Tiles are the unit of parallel work; the result does not depend on the thread count.
 #pragma once
 
@@ -25,11 +29,15 @@
 #include <vector>
 
 #include "core/image.h"
+#include "raster/material_split.h"
 #include "scene/scene.h"
 
 namespace senca {
 
 class EnvironmentMap;  // shading/environment_map.h
+namespace raster {
+struct FrameBuffers;
+}
 
 struct RenderOptions {
     int threads = 0;      // 0: one per core
@@ -76,21 +84,14 @@ public:
     void render(const RenderOptions& options, RenderOutput& output) const;
 
 private:
-    struct Workspace;
-    class FrameRenderer;
     const Scene& scene_;
-    std::unique_ptr<Workspace> workspace_;
+    std::unique_ptr<raster::FrameBuffers> buffers_;  // raster/frame.h
     // The scene's mesh with vertices split where triangles of different materials meet,
     // so a vertex lit once per frame (Gouraud) has exactly one material.
-    std::vector<Vec3> positions_;
-    std::vector<Vec3> normals_;
-    std::vector<Vec2> texcoords_;  // per vertex; (0, 0) where the mesh has none
-    std::vector<Vec4> tangents_;   // per vertex, or empty when the mesh has none
+    MaterialVertexSplit mesh_;
     // Gouraud with normal or bump maps: per vertex the mean dP/du, dP/dv of its triangles with
-    // texture coordinates (zero where none has them); empty when no material perturbs normals.
-    std::vector<Vec3> vertex_dp_du_, vertex_dp_dv_;
-    std::vector<uint32_t> vertex_material_;
-    std::vector<uint32_t> indices_;
+    // texture coordinates; empty when no material perturbs normals.
+    VertexDerivatives vertex_derivatives_;
     // What reflective materials mirror and, with an [environment], the background: the scene's
     // [environment], else its constant [output] background (the path tracer's sky either way).
     std::unique_ptr<EnvironmentMap> environment_;

@@ -1,0 +1,422 @@
+#include "raster/shade.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace senca::raster {
+
+namespace {
+
+// A texture lookup at one point with no footprint (Gouraud's vertices, flat's one point).
+ShadingPoint point_sample(Vec2 uv, const Vec3& position) {
+    ShadingPoint point;
+    point.lookup.uv = uv;
+    point.object_position = position;
+    return point;
+}
+
+// Phong on a textured material: the sample's texture coordinate, interpolated as every other
+// attribute, with its derivatives per pixel step in x and y taken exactly from the same
+// interpolation, and the world-space width of the pixel there (meshes are in world space).
+//   screen barycentrics are affine in the pixel position: b_1 = cross(p - v_0, v_2 - v_0) / A,
+//   b_2 = cross(v_1 - v_0, p - v_0) / A, A = cross(v_1 - v_0, v_2 - v_0), so db/dx, db/dy are
+//   constants of the triangle;
+//   perspective-correct b'_k = q_k / Q with q_k = b_k / w_k, Q = sum q_k (Heckbert and Moreton,
+//   "Interpolation for polygon texture mapping and shading", 1991), whose quotient rule gives
+//   db'_k = (dq_k - b'_k dQ) / Q; screen-linear b' = b.
+// The mesh triangle's weights, and so uv and the position, are linear in b'.
+ShadingPoint textured_point(const Frame& frame, const VertexBuffers& vertices, const Chunk& chunk, uint32_t local,
+                            const float screen_b[3], uint32_t t, const Vec3& position) {
+    ShadingPoint point;
+    point.object_position = position;
+    if (!frame.scene.mesh.triangle_has_texcoords(t)) return point;  // uv (0, 0), everywhere alike
+    const ShadeTriangle& s = chunk.shade[local];
+    int32_t x[3], y[3];
+    screen_vertices(frame, vertices, chunk, s, x, y);
+    const double ax = double(x[1]) - x[0], ay = double(y[1]) - y[0];
+    const double bx = double(x[2]) - x[0], by = double(y[2]) - y[0];
+    const double per_pixel = double(kSubpixelScale) / (ax * by - ay * bx);  // vertices are in 1/256 pixel
+    // d(b_0, b_1, b_2) per pixel step in x (index 0) and in y (index 1).
+    double db[2][3] = {{0, by * per_pixel, -ay * per_pixel}, {0, -bx * per_pixel, ax * per_pixel}};
+    for (auto& d : db) d[0] = -d[1] - d[2];
+    double b[3] = {screen_b[0], screen_b[1], screen_b[2]};
+    if (frame.perspective_correct) {
+        double q[3], dq[2][3], sum = 0, dsum[2] = {0, 0};
+        for (int k = 0; k < 3; ++k) {
+            q[k] = b[k] * s.inv_w[k];
+            sum += q[k];
+            for (int axis = 0; axis < 2; ++axis) {
+                dq[axis][k] = db[axis][k] * s.inv_w[k];
+                dsum[axis] += dq[axis][k];
+            }
+        }
+        for (int k = 0; k < 3; ++k) b[k] = q[k] / sum;
+        for (int axis = 0; axis < 2; ++axis)
+            for (int k = 0; k < 3; ++k) db[axis][k] = (dq[axis][k] - b[k] * dsum[axis]) / sum;
+    }
+    // From the screen triangle's vertices to the mesh triangle's (as interpolate_samples does).
+    auto source_weights = [&](const double w[3]) -> std::array<double, 3> {
+        if (s.clipped >= 0) {
+            const auto& cb = chunk.clipped[size_t(s.clipped)].bary;
+            return {cb[0].x * w[0] + cb[1].x * w[1] + cb[2].x * w[2], cb[0].y * w[0] + cb[1].y * w[1] + cb[2].y * w[2],
+                    cb[0].z * w[0] + cb[1].z * w[1] + cb[2].z * w[2]};
+        }
+        if (s.swapped()) return {w[0], w[2], w[1]};
+        return {w[0], w[1], w[2]};
+    };
+    const uint32_t* tri = &frame.mesh.indices[3 * t];
+    const auto& texcoords = frame.mesh.texcoords;
+    auto mix_uv = [&](const std::array<double, 3>& w) {
+        double u = 0, v = 0;
+        for (int j = 0; j < 3; ++j) u += w[j] * texcoords[tri[j]].x, v += w[j] * texcoords[tri[j]].y;
+        return Vec2{float(u), float(v)};
+    };
+    // The length of a position difference with weight differences w (which sum to 0).
+    auto span = [&](const std::array<double, 3>& w) {
+        double d[3] = {0, 0, 0};
+        for (int j = 0; j < 3; ++j) {
+            const Vec3& p = frame.mesh.positions[tri[j]];
+            d[0] += w[j] * p.x, d[1] += w[j] * p.y, d[2] += w[j] * p.z;
+        }
+        return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    };
+    const std::array<double, 3> dx = source_weights(db[0]), dy = source_weights(db[1]);
+    point.lookup.uv = mix_uv(source_weights(b));
+    point.lookup.duv_dx = mix_uv(dx);
+    point.lookup.duv_dy = mix_uv(dy);
+    point.object_footprint = float(std::max(span(dx), span(dy)));
+    return point;
+}
+
+// perturbed_normal in `surface` (its normal, dP/du, dP/dv and handedness set) with the tangent
+// made orthogonal to the normal; the normal unchanged where that leaves no tangent.
+Vec3 normal_in_frame(const Material& material, const ShadingPoint& point, SurfaceFrame& surface, Vec3 tangent) {
+    tangent = tangent - surface.normal * dot(tangent, surface.normal);  // Gram-Schmidt against the normal
+    if (!(length(tangent) > 0)) return surface.normal;
+    surface.tangent = normalize(tangent);
+    return perturbed_normal(material, point, surface);
+}
+
+// Phong: the normal and bump maps tilt the interpolated (outward) normal n, in the frame the
+// path tracer builds: dP/du, dP/dv of the mesh triangle, the tangent the mesh's interpolated
+// one (or dP/du) made orthogonal to n.
+Vec3 mapped_normal(const Frame& frame, const Material& material, const ShadingPoint& point, const Vec3& n,
+                   const uint32_t* tri, const Vec3& lambda) {
+    const auto& p = frame.mesh.positions;
+    const auto& tc = frame.mesh.texcoords;
+    const auto& tangents = frame.mesh.tangents;
+    SurfaceFrame surface;
+    surface.normal = n;
+    position_derivatives(p[tri[0]], p[tri[1]], p[tri[2]], tc[tri[0]], tc[tri[1]], tc[tri[2]], surface.dp_du,
+                         surface.dp_dv);
+    Vec3 tangent = surface.dp_du;
+    if (!tangents.empty()) {
+        const Vec4 &t0 = tangents[tri[0]], &t1 = tangents[tri[1]], &t2 = tangents[tri[2]];
+        tangent = Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
+        surface.handedness = t0.w < 0 ? -1.0f : 1.0f;
+    }
+    return normal_in_frame(material, point, surface, tangent);
+}
+
+// Gouraud: the normal and bump maps at vertex v, point-sampled at its texture coordinate, in
+// its own frame: its normal, its tangent (or dP/du) and the mean dP/du, dP/dv of its
+// triangles. A vertex of no triangle with texture coordinates keeps its normal.
+Vec3 vertex_mapped_normal(const Frame& frame, const Material& material, const ShadingPoint& point, size_t v) {
+    SurfaceFrame surface;
+    surface.normal = frame.mesh.normals[v];
+    surface.dp_du = frame.vertex_derivatives.dp_du[v];
+    surface.dp_dv = frame.vertex_derivatives.dp_dv[v];
+    if (!(length(cross(surface.dp_du, surface.dp_dv)) > 0)) return surface.normal;
+    Vec3 tangent = surface.dp_du;
+    if (!frame.mesh.tangents.empty()) {
+        const Vec4& t = frame.mesh.tangents[v];
+        tangent = Vec3{t.x, t.y, t.z};
+        surface.handedness = t.w < 0 ? -1.0f : 1.0f;
+    }
+    return normal_in_frame(material, point, surface, tangent);
+}
+
+// Gouraud's colours alone (no fog, no passes): the loop above, with each triangle's record,
+// weights and vertex colours fetched once per run of its samples (neighbouring samples
+// mostly share a triangle) and the same arithmetic, so the same bits.
+struct GouraudTriangle {
+    const ShadeTriangle* shade;
+    const Vec3* clipped;  // the clipped piece's barycentric table, or null
+    Color c0, c1, c2;     // the vertex colours of the mesh triangle, on the side drawn
+};
+GouraudTriangle gouraud_triangle(const Frame& frame, const std::vector<Chunk>& chunks, const LitColors& lit, uint32_t id) {
+    const Chunk& chunk = chunks[chunk_of(id)];
+    const ShadeTriangle& s = chunk.shade[local_of(id)];
+    const uint32_t* tri = &frame.mesh.indices[3 * s.source_triangle()];
+    const auto& vc = lit.vertex_color[frame.two_sided && !s.front() ? 1 : 0];
+    return {&s, clipped_weights(chunk, s), vc[tri[0]], vc[tri[1]], vc[tri[2]]};
+}
+Color gouraud_color(const Frame& frame, const GouraudTriangle& g, float e1, float e2) {
+    const Vec3 lambda = vertex_weights(frame, *g.shade, g.clipped, e1, e2);
+    return g.c0 * lambda.x + g.c1 * lambda.y + g.c2 * lambda.z;
+}
+void interpolate_vertex_colors(const Frame& frame, const std::vector<Chunk>& chunks, const LitColors& lit,
+                               TileBuffers& buffer) {
+    const uint32_t* const visible = buffer.visible.data();
+    const uint32_t* const triangle = buffer.triangle.data();
+    uint32_t cached = kNoTriangle;
+    GouraudTriangle g{};
+    for (size_t v = 0; v < buffer.visible_count; ++v) {
+        const uint32_t at = visible[v];
+        const uint32_t id = triangle[at];
+        if (id != cached) g = gouraud_triangle(frame, chunks, lit, cached = id);
+        buffer.color[at] = gouraud_color(frame, g, buffer.e1[at], buffer.e2[at]);
+    }
+}
+
+// The commonest Gouraud frame (one sample per pixel, no fog, no passes, no sky) in one pass
+// over the tile: each pixel's colour, or the background, straight into the image, the same
+// values interpolate_samples and resolve_tile would write.
+// Interpolates at every visible sample: the Gouraud or flat colour, or for Phong the point
+// and normal to light next; the point also for fog.
+template <int kSamples>
+void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, const std::vector<Chunk>& chunks,
+                         const LitColors& lit, TileBuffers& buffer) {
+    // The visible samples' indices, written without push_back's capacity checks (prepare
+    // reserved a whole tile).
+    uint32_t* const visible = buffer.visible.data();
+    const uint32_t* const triangle = buffer.triangle.data();
+    size_t visible_count = 0;
+    for (int ly = buffer.touched_y0; ly <= buffer.touched_y1; ++ly) {
+        const uint32_t row_begin = (uint32_t(ly) * kTileSize + uint32_t(buffer.touched_x0)) * kSamples;
+        const uint32_t row_end = (uint32_t(ly) * kTileSize + uint32_t(buffer.touched_x1) + 1) * kSamples;
+        for (uint32_t at = row_begin; at < row_end; ++at) {
+            visible[visible_count] = at;
+            visible_count += triangle[at] != kNoTriangle;
+        }
+    }
+    buffer.visible_count = visible_count;
+    if (frame.method == ShadingMethod::Gouraud && !frame.needs_position && !frame.passes) {
+        interpolate_vertex_colors(frame, chunks, lit, buffer);
+        return;
+    }
+    const auto& positions = frame.mesh.positions;
+    const auto& normals = frame.mesh.normals;
+    for (size_t v = 0; v < visible_count; ++v) {
+        const uint32_t at = visible[v];
+        const uint32_t id = triangle[at];
+        const Chunk& chunk = chunks[chunk_of(id)];
+        const ShadeTriangle& s = chunk.shade[local_of(id)];
+        // The sample's screen-space barycentrics (textured_point's footprint needs them) and
+        // the weights of the mesh triangle's own vertices, from the raster stage's edge values.
+        float screen_b[3];
+        const Vec3 lambda = vertex_weights(frame, s, clipped_weights(chunk, s), buffer.e1[at], buffer.e2[at], screen_b);
+        const uint32_t t = s.source_triangle();
+        const uint32_t* tri = &frame.mesh.indices[3 * t];
+        const bool back = frame.two_sided && !s.front();
+        if (frame.needs_position)
+            buffer.position[at] = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y +
+                                  positions[tri[2]] * lambda.z;
+        if (frame.method == ShadingMethod::Phong) {
+            Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
+            const uint32_t material = frame.scene.mesh.material_ids[t];
+            buffer.material[at] = material;
+            if (frame.any_textured && frame.textured[material]) {
+                const ShadingPoint& point = buffer.point[at] =
+                    textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
+                const Material& constants = frame.scene.materials[material];
+                if (constants.textures.perturbs_normal() && frame.scene.mesh.triangle_has_texcoords(t))
+                    n = mapped_normal(frame, constants, point, n, tri, lambda);
+            }
+            buffer.normal[at] = back ? -n : n;
+        } else if (frame.method == ShadingMethod::Gouraud) {
+            const int side = back ? 1 : 0;
+            const auto& vc = lit.vertex_color[side];
+            buffer.color[at] = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
+            if (frame.passes) {
+                const auto& vt = lit.vertex_terms[side];
+                auto mix = [&](Color LightingTerms::*part) {
+                    return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y + vt[tri[2]].*part * lambda.z;
+                };
+                buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
+                                    mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
+            }
+        } else {
+            buffer.color[at] = lit.flat_color[t];
+            if (frame.passes) buffer.terms[at] = lit.flat_terms[t];
+        }
+    }
+}
+
+}  // namespace
+
+void shade_gouraud_tile(const Frame& frame, const std::vector<Chunk>& chunks, const LitColors& lit, const TileRect& rect,
+                        const TileBuffers& buffer, Image& image) {
+    const Color background = frame.scene.output.background;
+    const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
+    const uint32_t* const triangle = buffer.triangle.data();
+    uint32_t cached = kNoTriangle;
+    GouraudTriangle g{};
+    for (int ly = 0; ly < tile_h; ++ly) {
+        Color* const out = &image.at(rect.x0, rect.y0 + ly);
+        if (ly < buffer.touched_y0 || ly > buffer.touched_y1) {
+            std::fill_n(out, tile_w, background);
+            continue;
+        }
+        std::fill_n(out, buffer.touched_x0, background);
+        std::fill_n(out + buffer.touched_x1 + 1, tile_w - buffer.touched_x1 - 1, background);
+        for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+            const uint32_t at = uint32_t(ly) * kTileSize + uint32_t(lx);
+            const uint32_t id = triangle[at];
+            if (id == kNoTriangle) {
+                out[lx] = background;
+                continue;
+            }
+            if (id != cached) g = gouraud_triangle(frame, chunks, lit, cached = id);
+            out[lx] = gouraud_color(frame, g, buffer.e1[at], buffer.e2[at]);
+        }
+    }
+}
+
+// Phong: the lighting model at kLanes samples of one material at a time (a short run is
+// padded with copies of its last sample, whose results are dropped); a textured material's
+// samples one by one, each with its own parameters.
+namespace {
+
+void light_samples(const Frame& frame, TileBuffers& buffer) {
+    const size_t count = buffer.visible_count;
+    for (size_t first = 0; first < count;) {
+        const uint32_t material_id = buffer.material[buffer.visible[first]];
+        // A constant material's run fills the lanes; a textured one's runs to its end.
+        const size_t longest = frame.textured[material_id] ? count : size_t(kLanes);
+        size_t last = first + 1;
+        while (last < count && last - first < longest && buffer.material[buffer.visible[last]] == material_id) ++last;
+        const Material& material = frame.scene.materials[material_id];
+        if (frame.textured[material_id]) {
+            // Every sample has its own parameters: the lighting model one point at a time, with
+            // one copy of the material per run whose textured parameters each sample overwrites.
+            Material parameters = material;
+            for (size_t v = first; v < last; ++v) {
+                const uint32_t at = buffer.visible[v];
+                material_at(material, buffer.point[at], parameters);
+                LightingTerms terms = frame.lighting.evaluate(buffer.position[at], buffer.normal[at], parameters);
+                buffer.color[at] = frame.lighting.finish(terms);
+                if (frame.passes) buffer.terms[at] = terms;
+            }
+            first = last;
+            continue;
+        }
+        Vec3Of<FloatLanes> p, n;
+        for (int i = 0; i < kLanes; ++i) {
+            uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
+            const Vec3 &pi = buffer.position[at], &ni = buffer.normal[at];
+            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
+            n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
+        }
+        LightingTermsOf<FloatLanes> lanes = frame.lighting.evaluate(p, n, material);
+        for (size_t i = 0; i < last - first; ++i) {
+            uint32_t at = buffer.visible[first + i];
+            LightingTerms terms = lane(lanes, int(i));
+            buffer.color[at] = frame.lighting.finish(terms);
+            if (frame.passes) buffer.terms[at] = terms;
+        }
+        first = last;
+    }
+}
+
+
+}  // namespace
+
+// Gouraud: the lighting model at each vertex, clamped there as OpenGL does; kLanes at a
+// time when the block has one untextured material.
+void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3Of<FloatLanes>& block_positions,
+                    LitColors& lit) {
+    const auto& positions = frame.mesh.positions;
+    const auto& normals = frame.mesh.normals;
+    const auto& vertex_material = frame.mesh.vertex_material;
+    bool one_material = v_end - v_begin == size_t(kLanes);
+    for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
+        one_material = vertex_material[v] == vertex_material[v_begin];
+    one_material = one_material && vertex_material[v_begin] != MaterialVertexSplit::kNoMaterial && !frame.textured[vertex_material[v_begin]];
+    if (one_material) {
+        const Vec3Of<FloatLanes>& p = block_positions;
+        const Vec3Of<FloatLanes> n = load_interleaved3(&normals[v_begin].x);
+        const Material& material = frame.scene.materials[vertex_material[v_begin]];
+        for (int side = 0; side < frame.sides; ++side) {
+            const LightingTermsOf<FloatLanes> lanes = frame.lighting.evaluate(p, side == 0 ? n : -n, material);
+            store_interleaved3(frame.lighting.finish(lanes), &lit.vertex_color[side][v_begin].x);
+            if (frame.passes)
+                for (int i = 0; i < kLanes; ++i) lit.vertex_terms[side][v_begin + i] = lane(lanes, i);
+        }
+        return;
+    }
+    for (size_t v = v_begin; v < v_end; ++v) {
+        if (vertex_material[v] == MaterialVertexSplit::kNoMaterial) continue;  // in no triangle: never drawn, no material
+        const Material& constants = frame.scene.materials[vertex_material[v]];
+        // Gouraud lights vertices, so a texture counts at the vertices alone: looked up at the
+        // vertex's texture coordinate as a point sample, and interpolated with the colour.
+        // Normal and bump maps tilt the vertex's normal there too, in the vertex's own frame.
+        Material textured;
+        Vec3 n = normals[v];
+        if (frame.textured[vertex_material[v]]) {
+            const ShadingPoint point = point_sample(frame.mesh.texcoords[v], positions[v]);
+            textured = material_at(constants, point);
+            if (constants.textures.perturbs_normal() && !frame.vertex_derivatives.dp_du.empty())
+                n = vertex_mapped_normal(frame, constants, point, v);
+        }
+        const Material& material = frame.textured[vertex_material[v]] ? textured : constants;
+        for (int side = 0; side < frame.sides; ++side) {
+            LightingTerms terms = frame.lighting.evaluate(positions[v], side == 0 ? n : -n, material);
+            lit.vertex_color[side][v] = frame.lighting.finish(terms);
+            if (frame.passes) lit.vertex_terms[side][v] = terms;
+        }
+    }
+}
+
+// Flat: the lighting model once per triangle, at the centroid with the face normal, or at
+// OpenGL's provoking vertex (the last one) with its normal.
+void light_flat(const Frame& frame, size_t t, bool front, LitColors& lit) {
+    const Material& material = frame.scene.materials[frame.scene.mesh.material_ids[t]];
+    const uint32_t* tri = &frame.mesh.indices[3 * t];
+    const auto& positions = frame.mesh.positions;
+    Vec3 p, n;
+    if (frame.shading.flat == FlatSource::ProvokingVertex) {
+        p = positions[tri[2]];
+        n = frame.mesh.normals[tri[2]];
+    } else {
+        const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &d = positions[tri[2]];
+        p = (a + b + d) * (1.0f / 3.0f);
+        n = normalize(cross(b - a, d - a));
+    }
+    if (frame.textured[frame.scene.mesh.material_ids[t]]) {
+        // One colour per triangle, so its textures are point-sampled where it is lit, and its
+        // normal and bump maps tilt the normal there (the triangle's frame at that point).
+        Vec2 uv{0, 0};
+        const bool has_texcoords = frame.scene.mesh.triangle_has_texcoords(t);
+        const bool provoking = frame.shading.flat == FlatSource::ProvokingVertex;
+        if (has_texcoords) {
+            const auto& tc = frame.mesh.texcoords;
+            uv = provoking ? tc[tri[2]] : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
+        }
+        const ShadingPoint point = point_sample(uv, p);
+        if (material.textures.perturbs_normal() && has_texcoords)
+            n = mapped_normal(frame, material, point, n, tri, provoking ? Vec3{0, 0, 1} : Vec3{1, 1, 1} * (1.0f / 3.0f));
+        if (frame.two_sided && !front) n = -n;
+        LightingTerms terms = frame.lighting.evaluate(p, n, material_at(material, point));
+        lit.flat_color[t] = frame.lighting.finish(terms);
+        if (frame.passes) lit.flat_terms[t] = terms;
+        return;
+    }
+    if (frame.two_sided && !front) n = -n;
+    LightingTerms terms = frame.lighting.evaluate(p, n, material);
+    lit.flat_color[t] = frame.lighting.finish(terms);
+    if (frame.passes) lit.flat_terms[t] = terms;
+}
+
+void shade_samples(const Frame& frame, const VertexBuffers& vertices, const std::vector<Chunk>& chunks, const LitColors& lit,
+                   TileBuffers& buffer) {
+    // The sample count fixed at compile time, so the per-sample loops unroll.
+    switch (frame.samples) {
+        case 1: interpolate_samples<1>(frame, vertices, chunks, lit, buffer); break;
+        case 4: interpolate_samples<4>(frame, vertices, chunks, lit, buffer); break;
+        default: interpolate_samples<16>(frame, vertices, chunks, lit, buffer); break;
+    }
+    if (frame.method == ShadingMethod::Phong) light_samples(frame, buffer);
+}
+
+}  // namespace senca::raster
