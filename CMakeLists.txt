@@ -52,10 +52,17 @@ target_include_directories(senca_lib PUBLIC src)
 target_link_libraries(senca_lib PUBLIC
   tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
-# The lighting model is evaluated on one float and on SIMD lanes and must give the same bits
-# both ways (the image may not depend on how points were grouped); GCC would otherwise fuse
-# multiplies and adds into FMAs differently in the two instantiations.
-set_source_files_properties(src/shading/lighting.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# Code that computes one value along two paths must give the same bits both ways, and GCC
+# would otherwise fuse multiplies and adds into FMAs differently in each (where the target has
+# FMA): the lighting model on one float and on SIMD lanes (the image may not depend on how
+# points were grouped), and the rasterizer's stages - projection on lanes (vertex stage) and
+# alone (setup's clipped vertices), setup on lanes and one triangle at a time, depth_at on the
+# block path and the general scan (which must pick the same triangle on depth ties), Gouraud's
+# colours in the fast path and the general one.
+set_source_files_properties(src/shading/lighting.cpp
+  src/raster/vertex_stage.cpp src/raster/setup.cpp src/raster/tile_raster.cpp src/raster/shade.cpp
+  src/raster/resolve.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(senca ${SENCA_CLI_SOURCES})

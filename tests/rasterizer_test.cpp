@@ -335,6 +335,46 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
             }
 }
 
+TEST(Rasterizer, DepthTiesPickTheSameTriangleOnBothPaths) {
+    // Two coplanar layers of small triangles on a plane tilted in depth, the second shifted by
+    // a fraction of a triangle and of another colour: nearly every covered sample is a depth tie
+    // or a near-tie between the layers, which the block path and the general scan must break
+    // alike (depth_at's bits, the same on both: no fused multiply-add in one and not the other).
+    Scene scene = empty_scene(96, 64);
+    scene.materials[0].emission = {1, 0, 0};
+    Material green = scene.materials[0];
+    green.emission = {0, 1, 0};
+    scene.materials.push_back(green);
+    const Vec3 n{0, 0, 1};
+    auto on_plane = [](float x, float y) { return Vec3{x, y, -3.0f - 0.4f * x + 0.2f * y}; };
+    const float size = 0.085f;
+    for (uint32_t layer = 0; layer < 2; ++layer) {
+        const float shift = float(layer) * 0.013f;
+        for (int j = 0; j < 24; ++j)
+            for (int i = 0; i < 36; ++i) {
+                const float x0 = -1.5f + float(i) * size + shift, y0 = -1.0f + float(j) * size + shift * 0.7f;
+                const float x1 = x0 + size, y1 = y0 + size;
+                add_triangle(scene.mesh, on_plane(x0, y0), on_plane(x1, y0), on_plane(x1, y1), n, n, n, layer);
+                add_triangle(scene.mesh, on_plane(x0, y0), on_plane(x1, y1), on_plane(x0, y1), n, n, n, layer);
+            }
+    }
+    for (int samples : {1, 4, 16}) {
+        scene.output.samples = samples;
+        RenderOptions options;
+        options.threads = 2;
+        const Image block = Rasterizer(scene).render(options).color;
+        options.block_path = false;
+        const Image general = Rasterizer(scene).render(options).color;
+        SCOPED_TRACE(::testing::Message() << samples << " samples");
+        EXPECT_EQ(differing_pixels(block, general), 0u);
+        // Not vacuous: both layers win somewhere.
+        size_t red = 0, green_pixels = 0;
+        for (const Color& c : block.pixels) red += c.x > 0.5f, green_pixels += c.y > 0.5f;
+        EXPECT_GT(red, 50u);
+        EXPECT_GT(green_pixels, 50u);
+    }
+}
+
 TEST(Rasterizer, SupersamplingAveragesCoverage) {
     // Left half white: with 16 samples a pixel cut by a vertical edge through its middle
     // gets the exact fraction of its samples that lie left of the edge.
