@@ -335,11 +335,14 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
             }
 }
 
-TEST(Rasterizer, DepthTiesPickTheSameTriangleOnBothPaths) {
+TEST(Rasterizer, DepthTiesAndCutOutsPickTheSameTriangleOnEveryPath) {
     // Two coplanar layers of small triangles on a plane tilted in depth, the second shifted by
     // a fraction of a triangle and of another colour: nearly every covered sample is a depth tie
     // or a near-tie between the layers, which the block path and the general scan must break
     // alike (depth_at's bits, the same on both: no fused multiply-add in one and not the other).
+    // A cut-out material that keeps every sample (alpha_cutoff 0, opacity 1) sends the block
+    // path's records through the general scan, which takes their vertices from the shade record
+    // (the raster record of such a triangle holds its edges instead).
     Scene scene = empty_scene(96, 64);
     scene.materials[0].emission = {1, 0, 0};
     Material green = scene.materials[0];
@@ -360,13 +363,18 @@ TEST(Rasterizer, DepthTiesPickTheSameTriangleOnBothPaths) {
     }
     for (int samples : {1, 4, 16}) {
         scene.output.samples = samples;
+        scene.materials[0].alpha_cutoff = scene.materials[1].alpha_cutoff = -1.0f;
         RenderOptions options;
         options.threads = 2;
         const Image block = Rasterizer(scene).render(options).color;
         options.block_path = false;
         const Image general = Rasterizer(scene).render(options).color;
+        scene.materials[0].alpha_cutoff = scene.materials[1].alpha_cutoff = 0.0f;
+        options.block_path = true;
+        const Image cut_out = Rasterizer(scene).render(options).color;
         SCOPED_TRACE(::testing::Message() << samples << " samples");
         EXPECT_EQ(differing_pixels(block, general), 0u);
+        EXPECT_EQ(differing_pixels(block, cut_out), 0u);
         // Not vacuous: both layers win somewhere.
         size_t red = 0, green_pixels = 0;
         for (const Color& c : block.pixels) red += c.x > 0.5f, green_pixels += c.y > 0.5f;

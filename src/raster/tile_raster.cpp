@@ -156,8 +156,13 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
                 });
                 continue;
             }
-            TriangleVertices v = s.vertices;
-            if (s.takes_block_path()) screen_vertices(frame, vertices, chunk, chunk.shade[local], v.x, v.y);
+            // A block-path record holds its edges, not its vertices (the union's other member):
+            // those come from its shade record.
+            TriangleVertices v;
+            if (s.takes_block_path())
+                screen_vertices(frame, vertices, chunk, chunk.shade[local], v.x, v.y);
+            else
+                v = s.vertices;
             const EdgeFunctions edges(v.x, v.y);
             for_each_covered_sample_of<kSamples>(
                 edges, frame.pattern, x0, x1, y0, y1, [&](int px, int py, int i, int64_t, int64_t edge1, int64_t edge2) {
