@@ -383,6 +383,41 @@ TEST(Rasterizer, DepthTiesAndCutOutsPickTheSameTriangleOnEveryPath) {
     }
 }
 
+TEST(Rasterizer, PassesAddUpToTheImageWithReflectionsAndTheSky) {
+    // The environment-reflection scene (mirrors, rough and Fresnel reflections, an "add"
+    // mirror, the sky as background; clamp off, no fog): the six pass images add up to the
+    // image at every pixel, for every method and sample count.
+    Scene scene = load_scene(test::source_dir() + "/scenes/environment-reflection.toml");
+    ASSERT_FALSE(scene.shading.clamp);
+    ASSERT_EQ(scene.fog.mode, FogMode::None);
+    scene.output.width = 160;
+    scene.output.height = 60;
+    for (int samples : {1, 4})
+        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+            scene.output.samples = samples;
+            scene.shading.method = method;
+            const RenderOutput out = render(scene, 2, true);
+            SCOPED_TRACE(::testing::Message() << samples << " samples, method " << int(method));
+            size_t reflecting = 0, sky = 0, worst = 0;
+            float worst_error = 0;
+            for (size_t i = 0; i < out.color.pixels.size(); ++i) {
+                const Color sum = out.ambient.pixels[i] + out.diffuse.pixels[i] + out.specular.pixels[i] +
+                                  out.emission.pixels[i] + out.reflection.pixels[i] + out.background.pixels[i];
+                const Color& c = out.color.pixels[i];
+                for (float d : {sum.x - c.x, sum.y - c.y, sum.z - c.z}) {
+                    const float error = std::abs(d) / std::max(1.0f, std::max({c.x, c.y, c.z}));
+                    if (error > worst_error) worst_error = error, worst = i;
+                }
+                reflecting += out.reflection.pixels[i].x > 0.01f;
+                sky += out.background.pixels[i].x > 0.01f;
+            }
+            EXPECT_LT(worst_error, 1e-5f) << "at pixel " << worst;
+            // Not vacuous: the spheres mirror the sky, and the sky fills the rest.
+            EXPECT_GT(reflecting, out.color.pixels.size() / 20);
+            EXPECT_GT(sky, out.color.pixels.size() / 2);
+        }
+}
+
 TEST(Rasterizer, SupersamplingAveragesCoverage) {
     // Left half white: with 16 samples a pixel cut by a vertical edge through its middle
     // gets the exact fraction of its samples that lie left of the edge.

@@ -155,7 +155,8 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     const raster::Frame frame(scene_, mesh_, vertex_derivatives_, environment_.get(), material_environment_table_,
                               scene_.shadows.enabled ? &buffers.shadows : nullptr, options.block_path,
                               options.lane_setup, options.passes);
-    for (Image* image : {&output.color, &output.ambient, &output.diffuse, &output.specular, &output.emission}) {
+    for (Image* image : {&output.color, &output.ambient, &output.diffuse, &output.specular, &output.emission,
+                          &output.reflection, &output.background}) {
         if (image != &output.color && !frame.passes) continue;
         if (image->width != frame.width || image->height != frame.height) *image = Image(frame.width, frame.height);
     }

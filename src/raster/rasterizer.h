@@ -67,8 +67,20 @@ struct RenderOutput {
     // With RenderOptions::passes: the lighting terms alone, unclamped and unfogged.
     Image ambient, diffuse, specular, emission;
     RenderStats stats;
+    Image reflection, background;  // with passes: the mirrored environment (unfogged), the background alone
 };
 
+// With RenderOptions::passes the output's term images add up to the image:
+//   color = ambient + diffuse + specular + emission + reflection + background
+// per pixel (to float rounding: the image is the mean of each sample's sum, the passes the sums
+// of each term's mean) where fog is off and the classic clamp is off. The terms are the lighting
+// model's (shading/lighting.h; reflection: the environment as the material mirrors it, already
+// weighted), averaged over the pixel's samples that a triangle covers; background is the
+// background (or the sky along the sample's camera ray) averaged over the pixel's samples that no
+// triangle covers. The passes are never clamped and never fogged: with clamp = true the image
+// clamps each sample's sum (each vertex's, for Gouraud) to [0, 1], and with fog each covered
+// sample's clamped sum c becomes f c + (1 - f) fog colour, so there the image differs from the
+// sum of the passes by exactly those steps; the background is not fogged in the image either.
 class Rasterizer {
 public:
     // Prepares what depends only on the scene (it must outlive the Rasterizer).

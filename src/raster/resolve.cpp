@@ -34,9 +34,13 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
         } else {
             std::fill_n(&output.color.at(rect.x0 + lx_begin, py), lx_end - lx_begin, background);
         }
-        if (frame.passes)
-            for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission})
+        if (frame.passes) {
+            for (Image* pass : {&output.ambient, &output.diffuse, &output.specular, &output.emission, &output.reflection})
                 std::fill_n(&pass->at(rect.x0 + lx_begin, py), lx_end - lx_begin, Color{});
+            // Nothing drawn: the pixel is all background.
+            std::copy_n(&output.color.at(rect.x0 + lx_begin, py), lx_end - lx_begin,
+                        &output.background.at(rect.x0 + lx_begin, py));
+        }
     };
     for (int ly = 0; ly < tile_h; ++ly) {
         const int py = rect.y0 + ly;
@@ -49,11 +53,13 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
         for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
             const int px = rect.x0 + lx;
             const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(kSamples);
-            Color sum;
+            Color sum, background_sum;
             for (int i = 0; i < kSamples; ++i) {
                 const uint32_t at = base + uint32_t(i);
                 if (buffer.triangle[at] == kNoTriangle) {
-                    sum += background_at(px, py, i);
+                    const Color b = background_at(px, py, i);
+                    sum += b;
+                    background_sum += b;
                     continue;
                 }
                 sum += frame.needs_position ? frame.fog.apply(buffer.color[at], buffer.position[at]) : buffer.color[at];
@@ -69,11 +75,14 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
                 terms_sum.ambient += terms.ambient;
                 terms_sum.diffuse += terms.diffuse;
                 terms_sum.specular += terms.specular;
+                terms_sum.reflection += terms.reflection;
             }
             output.ambient.at(px, py) = terms_sum.ambient * inv_samples;
             output.diffuse.at(px, py) = terms_sum.diffuse * inv_samples;
             output.specular.at(px, py) = terms_sum.specular * inv_samples;
             output.emission.at(px, py) = terms_sum.emission * inv_samples;
+            output.reflection.at(px, py) = terms_sum.reflection * inv_samples;
+            output.background.at(px, py) = background_sum * inv_samples;
         }
     }
 }

@@ -234,7 +234,8 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
                     return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y + vt[tri[2]].*part * lambda.z;
                 };
                 buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
-                                    mix(&LightingTerms::diffuse), mix(&LightingTerms::specular)};
+                                    mix(&LightingTerms::diffuse), mix(&LightingTerms::specular),
+                                    mix(&LightingTerms::reflection)};
             }
         } else {
             buffer.color[at] = lit.flat_color[t];
