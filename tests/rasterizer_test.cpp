@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "raster/rasterizer.h"
 #include "scene/primitives.h"
@@ -813,5 +814,104 @@ TEST(RasterizerTextures, SameImageForAnyThreadCount) {
         scene.shading.method = method;
         const Image one = render(scene, 1).color, two = render(scene, 2).color;
         EXPECT_TRUE(one.pixels == two.pixels) << int(method);
+    }
+}
+
+namespace {
+
+// The gallery scene (textures, normal and bump maps, mirrors of the sky, shadows, fog) small.
+Scene small_gallery() {
+    Scene scene = load_scene(test::source_dir() + "/scenes/gallery.toml");
+    scene.output.width = 96;
+    scene.output.height = 54;
+    scene.output.samples = 1;
+    scene.shadows.resolution = 256;
+    return scene;
+}
+
+}  // namespace
+
+TEST(RasterizerFrames, EachFrameReadsTheSceneAsItIsThen) {
+    // One Rasterizer, the scene changed between its frames: every frame equals a new
+    // Rasterizer's of the changed scene, bit for bit, for each method. Changed: a material's
+    // diffuse colour (Gouraud lights it at the vertices), a bump map given to a material that
+    // had none (Gouraud's vertex frames are made when first needed), the background (what
+    // the mirrors reflect without the sky), a light, the camera, the image size and samples.
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        Scene scene = small_gallery();
+        scene.shading.method = method;
+        auto material = [&](const std::string& name) -> Material& {
+            for (Material& m : scene.materials)
+                if (m.name == name) return m;
+            throw std::runtime_error("no material " + name);
+        };
+        const std::shared_ptr<const TextureNode> bump = material("bricks").textures.bump;
+        ASSERT_TRUE(bump);
+        const std::shared_ptr<const TextureNode> normal_map = material("tiles").textures.normal;
+        ASSERT_TRUE(normal_map);
+        material("bricks").textures.bump = material("tiles").textures.normal = nullptr;  // none perturbs normals yet
+        ASSERT_FALSE(std::any_of(scene.materials.begin(), scene.materials.end(),
+                                 [](const Material& m) { return m.textures.perturbs_normal(); }));
+        const Rasterizer reused(scene);
+        RenderOptions options;
+        options.threads = 2;
+        auto expect_fresh = [&](const char* what) {
+            const Image again = reused.render(options).color;
+            const Image fresh = Rasterizer(scene).render(options).color;
+            ASSERT_EQ(again.pixels.size(), fresh.pixels.size()) << what;
+            EXPECT_EQ(differing_pixels(again, fresh), 0u) << what << ", method " << int(method);
+        };
+        const Image first = reused.render(options).color;
+        material("frame").diffuse = Color{0.8f, 0.1f, 0.0f};
+        expect_fresh("diffuse colour");
+        EXPECT_GT(differing_pixels(first, reused.render(options).color), 10u) << "the change shows";
+        material("bricks").textures.bump = bump;
+        material("tiles").textures.normal = normal_map;
+        expect_fresh("bump and normal maps");
+        scene.environment.reset();
+        expect_fresh("no environment");
+        scene.output.background = {0.2f, 0.5f, 0.9f};
+        expect_fresh("background");
+        scene.lights[0].diffuse = scene.lights[0].diffuse * 0.5f;
+        expect_fresh("light");
+        scene.camera.position = scene.camera.position + Vec3{0.3f, 0.1f, 0};
+        expect_fresh("camera");
+        scene.output.width = 80, scene.output.samples = 4;
+        expect_fresh("size and samples");
+    }
+}
+
+TEST(RasterizerFrames, UpdateMeshTakesTheChangedMesh) {
+    Scene scene = dense_and_coarse_spheres({0, 0, 0}, {-1.1f, 0.4f, -0.3f});
+    scene.shading.method = ShadingMethod::Gouraud;
+    Rasterizer reused(scene);
+    const Image before = reused.render(RenderOptions{}).color;
+    for (Vec3& p : scene.mesh.positions) p = p * 0.8f;
+    reused.update_mesh();
+    const Image after = reused.render(RenderOptions{}).color;
+    EXPECT_GT(differing_pixels(before, after), 0u);
+    EXPECT_EQ(differing_pixels(after, Rasterizer(scene).render(RenderOptions{}).color), 0u);
+}
+
+TEST(RasterizerFrames, ConcurrentFramesOnOneRasterizer) {
+    // Frames rendered at the same time on one Rasterizer (four threads, each with its own
+    // options and output) equal the frame rendered alone.
+    for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        Scene scene = small_gallery();
+        scene.shading.method = method;
+        const Rasterizer rasterizer(scene);
+        RenderOptions options;
+        options.threads = 1;
+        const Image alone = rasterizer.render(options).color;
+        std::vector<Image> images(8);
+        std::vector<std::thread> threads;
+        for (int t = 0; t < 4; ++t)
+            threads.emplace_back([&, t] {
+                RenderOptions own;
+                own.threads = 1 + t % 2;
+                for (int frame = 0; frame < 2; ++frame) images[size_t(2 * t + frame)] = rasterizer.render(own).color;
+            });
+        for (std::thread& thread : threads) thread.join();
+        for (const Image& image : images) EXPECT_EQ(differing_pixels(alone, image), 0u) << int(method);
     }
 }

@@ -113,32 +113,76 @@ void render_tile(const Frame& frame, FrameBuffers& buffers, int tile, TileBuffer
 
 using raster::FrameBuffers;
 
-Rasterizer::Rasterizer(const Scene& scene) : scene_(scene), buffers_(std::make_unique<FrameBuffers>()) {
-    const Mesh& mesh = scene.mesh;
+struct Rasterizer::FrameInputs {
+    std::shared_ptr<const MaterialVertexSplit> mesh;
+    std::shared_ptr<const VertexDerivatives> vertex_derivatives;
+    std::shared_ptr<const EnvironmentMap> environment;
+    std::vector<std::shared_ptr<const EnvironmentMap>> material_maps;  // kept alive for the frame
+    MaterialEnvironments material_environments;                         // the lighting model's table
+};
+
+Rasterizer::Rasterizer(const Scene& scene) : scene_(scene) { update_mesh(); }
+
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::update_mesh() {
+    const Mesh& mesh = scene_.mesh;
     if (!mesh.has_normals() && mesh.vertex_count() > 0) throw RenderError("mesh has no vertex normals");
     if (mesh.triangle_count() > raster::kMaxTriangles)
         throw RenderError("too many triangles (" + std::to_string(mesh.triangle_count()) + "; at most " +
                           std::to_string(raster::kMaxTriangles) + ")");
-    environment_ = scene.environment ? std::make_unique<EnvironmentMap>(*scene.environment)
-                                     : std::make_unique<EnvironmentMap>(scene.output.background);
-    mesh_ = split_vertices_by_material(mesh);
-    for (const Material& material : scene.materials) {
-        const Environment* own = material.reflection_environment.get();
-        if (!own || !own->has_image()) continue;
-        bool known = false;
-        for (const auto& entry : material_environment_table_) known = known || entry.first == own;
-        if (known) continue;
-        material_environments_.push_back(std::make_unique<EnvironmentMap>(*own));
-        material_environment_table_.emplace_back(own, material_environments_.back().get());
-    }
-    // Gouraud lights the vertices, so its normal and bump maps need each vertex's surface frame:
-    // the mean of its triangles' dP/du and dP/dv (equal on a flat, evenly mapped surface).
-    const bool perturbs = std::any_of(scene.materials.begin(), scene.materials.end(),
-                                      [](const Material& m) { return m.textures.perturbs_normal(); });
-    if (perturbs && mesh.has_texcoords()) vertex_derivatives_ = mean_position_derivatives(mesh_, mesh);
+    auto split = std::make_shared<const MaterialVertexSplit>(split_vertices_by_material(mesh));
+    std::lock_guard<std::mutex> lock(mutex_);
+    mesh_ = std::move(split);
+    vertex_derivatives_.reset();
 }
 
-Rasterizer::~Rasterizer() = default;
+// The mesh, and the maps made of the scene's current materials and environment (reusing the
+// last frame's where they are the same).
+Rasterizer::FrameInputs Rasterizer::frame_inputs() const {
+    FrameInputs in;
+    in.mesh = mesh_;
+    // Gouraud lights the vertices, so its normal and bump maps need each vertex's surface frame:
+    // the mean of its triangles' dP/du and dP/dv (equal on a flat, evenly mapped surface).
+    const bool perturbs = std::any_of(scene_.materials.begin(), scene_.materials.end(),
+                                      [](const Material& m) { return m.textures.perturbs_normal(); });
+    if (perturbs && scene_.mesh.has_texcoords() && !vertex_derivatives_)
+        vertex_derivatives_ = std::make_shared<const VertexDerivatives>(mean_position_derivatives(*mesh_, scene_.mesh));
+    static const auto none = std::make_shared<const VertexDerivatives>();  // no material perturbs normals
+    in.vertex_derivatives = perturbs && vertex_derivatives_ ? vertex_derivatives_ : none;
+    EnvironmentKey key;
+    if (const std::optional<Environment>& e = scene_.environment) {
+        key = {true, e->color, e->image.pixels.data(), e->image.width, e->image.height, e->intensity,
+               e->rotation_degrees};
+    } else {
+        key.color = scene_.output.background;
+    }
+    if (!environment_ || !(key == environment_key_)) {
+        environment_ = scene_.environment ? std::make_shared<const EnvironmentMap>(*scene_.environment)
+                                          : std::make_shared<const EnvironmentMap>(scene_.output.background);
+        environment_key_ = key;
+    }
+    in.environment = environment_;
+    // Materials' own environments: the maps of those still named, made for new ones.
+    decltype(material_environments_) kept;
+    for (const Material& material : scene_.materials) {
+        const std::shared_ptr<const Environment>& own = material.reflection_environment;
+        if (!own || !own->has_image()) continue;
+        bool known = false;
+        for (const auto& entry : kept) known = known || entry.first == own;
+        if (known) continue;
+        auto cached = std::find_if(material_environments_.begin(), material_environments_.end(),
+                                   [&](const auto& entry) { return entry.first == own; });
+        kept.emplace_back(own, cached != material_environments_.end() ? cached->second
+                                                                      : std::make_shared<const EnvironmentMap>(*own));
+    }
+    material_environments_ = kept;
+    for (const auto& [environment, map] : kept) {
+        in.material_maps.push_back(map);
+        in.material_environments.emplace_back(environment.get(), map.get());
+    }
+    return in;
+}
 
 RenderOutput Rasterizer::render(const RenderOptions& options) const {
     RenderOutput output;
@@ -151,8 +195,31 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     // Covered pixel rectangles are kept in 16 bits.
     if (scene_.output.width > INT16_MAX || scene_.output.height > INT16_MAX)
         throw RenderError("image sides must be at most " + std::to_string(INT16_MAX) + " pixels");
-    FrameBuffers& buffers = *buffers_;
-    const raster::Frame frame(scene_, mesh_, vertex_derivatives_, environment_.get(), material_environment_table_,
+    // This frame's inputs and buffers (a frame in flight keeps its own; they go back for reuse
+    // when it ends, however it ends).
+    FrameInputs in;
+    std::unique_ptr<FrameBuffers> own_buffers;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        in = frame_inputs();
+        if (idle_buffers_.empty()) {
+            own_buffers = std::make_unique<FrameBuffers>();
+        } else {
+            own_buffers = std::move(idle_buffers_.back());
+            idle_buffers_.pop_back();
+        }
+    }
+    struct GiveBack {
+        const Rasterizer& r;
+        std::unique_ptr<FrameBuffers>& buffers;
+        ~GiveBack() {
+            std::lock_guard<std::mutex> lock(r.mutex_);
+            r.idle_buffers_.push_back(std::move(buffers));
+        }
+    } give_back{*this, own_buffers};
+    FrameBuffers& buffers = *own_buffers;
+    const MaterialVertexSplit& mesh = *in.mesh;
+    const raster::Frame frame(scene_, mesh, *in.vertex_derivatives, in.environment.get(), in.material_environments,
                               scene_.shadows.enabled ? &buffers.shadows : nullptr, options.block_path,
                               options.lane_setup, options.passes);
     for (Image* image : {&output.color, &output.ambient, &output.diffuse, &output.specular, &output.emission,
@@ -172,7 +239,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     buffers.arena->execute([&] {
         auto start = Clock::now();
         if (scene_.shadows.enabled)
-            buffers.shadows.build(scene_, mesh_.positions, mesh_.indices, mesh_.texcoords, scene_.mesh.material_ids);
+            buffers.shadows.build(scene_, mesh.positions, mesh.indices, mesh.texcoords, scene_.mesh.material_ids);
         stats.shadow_ms = ms_since(start);
 
         start = Clock::now();

@@ -25,6 +25,7 @@
 
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -83,7 +84,7 @@ struct RenderOutput {
 // sum of the passes by exactly those steps; the background is not fogged in the image either.
 class Rasterizer {
 public:
-    // Prepares what depends only on the scene (it must outlive the Rasterizer).
+    // Prepares what depends on the scene's mesh alone (the scene must outlive the Rasterizer).
     explicit Rasterizer(const Scene& scene);
     ~Rasterizer();
     Rasterizer(const Rasterizer&) = delete;
@@ -91,26 +92,58 @@ public:
 
     // Renders one frame.
     RenderOutput render(const RenderOptions& options) const;
-    // Renders one frame into output, reusing its images when their size fits. Not re-entrant:
-    // one Rasterizer renders one frame at a time (it keeps its buffers between frames).
+    // Renders one frame into output, reusing its images when their size fits.
+    //
+    // Between frames everything in the scene may change but its mesh: materials (colours,
+    // textures, normal and bump maps, their own environments), lights, camera, shading settings,
+    // fog, shadows, [output] (size, samples, background) and the [environment]; every frame reads
+    // them as they are when it starts, so it draws what a new Rasterizer of the scene would. The
+    // mesh (its triangles, vertex attributes and material ids) is copied, split by material, at
+    // construction: after changing it call update_mesh(). A prefiltered [environment] map is
+    // made again when the environment's colour, intensity, rotation or image (its pixels'
+    // address and size) differ from the last frame's; a material's own environment is kept as
+    // long as the material holds it (it is immutable).
+    //
+    // Safe to call from several threads at once (not while the scene is being changed): each
+    // frame in flight has buffers of its own (a Rasterizer keeps one set per frame that ran at
+    // the same time, for reuse).
     void render(const RenderOptions& options, RenderOutput& output) const;
 
+    // Copies the scene's mesh again (after the scene's mesh changed). Frames in flight finish
+    // with the mesh they started with.
+    void update_mesh();
+
 private:
+    struct EnvironmentKey {
+        bool present = false;  // the scene has an [environment]
+        Color color{};         // with none: the [output] background, which the map is then made of
+        const void* pixels = nullptr;
+        int width = 0, height = 0;
+        float intensity = 0, rotation = 0;
+        bool operator==(const EnvironmentKey&) const = default;
+    };
+    // What a frame reads besides the scene: taken under mutex_ at its start.
+    struct FrameInputs;
+    FrameInputs frame_inputs() const;
+
     const Scene& scene_;
-    std::unique_ptr<raster::FrameBuffers> buffers_;  // raster/frame.h
+    mutable std::mutex mutex_;  // guards everything below
+    // Buffers of frames not in flight (raster/frame.h), reused by the next.
+    mutable std::vector<std::unique_ptr<raster::FrameBuffers>> idle_buffers_;
     // The scene's mesh with vertices split where triangles of different materials meet,
     // so a vertex lit once per frame (Gouraud) has exactly one material.
-    MaterialVertexSplit mesh_;
+    std::shared_ptr<const MaterialVertexSplit> mesh_;
     // Gouraud with normal or bump maps: per vertex the mean dP/du, dP/dv of its triangles with
-    // texture coordinates; empty when no material perturbs normals.
-    VertexDerivatives vertex_derivatives_;
+    // texture coordinates; made by the first frame in which a material perturbs normals.
+    mutable std::shared_ptr<const VertexDerivatives> vertex_derivatives_;
     // What reflective materials mirror and, with an [environment], the background: the scene's
     // [environment], else its constant [output] background (the path tracer's sky either way).
-    std::unique_ptr<EnvironmentMap> environment_;
+    mutable std::shared_ptr<const EnvironmentMap> environment_;
+    mutable EnvironmentKey environment_key_;
     // The environments of materials that name their own (Material::reflection_environment, MTL
-    // refl), prefiltered once each, and the table the lighting model looks them up in.
-    std::vector<std::unique_ptr<EnvironmentMap>> material_environments_;
-    std::vector<std::pair<const Environment*, const EnvironmentMap*>> material_environment_table_;
+    // refl), prefiltered once each (holding the environment keeps the map's image alive).
+    mutable std::vector<std::pair<std::shared_ptr<const Environment>, std::shared_ptr<const EnvironmentMap>>>
+        material_environments_;
 };
 
 }  // namespace senca
