@@ -202,7 +202,6 @@ struct TileBuffers {
     size_t visible_count = 0;
     std::vector<Vec3> position, normal;
     std::vector<uint32_t> material;
-    std::vector<ShadingPoint> point;  // Phong with textured materials: where their textures are looked up
     std::vector<Color> color;
     std::vector<LightingTerms> terms;
     // The tile-local pixel rectangle the last tile's triangles touched: only it needs clearing

@@ -85,7 +85,6 @@ void prepare(const Frame& frame, TileBuffers& buffer) {
     if (frame.method == ShadingMethod::Phong) {
         buffer.normal.resize(tile_samples);
         buffer.material.resize(tile_samples);
-        if (frame.any_textured) buffer.point.resize(tile_samples);
     }
     if (frame.passes) buffer.terms.resize(tile_samples);
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace senca::raster {
 
@@ -88,53 +89,83 @@ ShadingPoint textured_point(const Frame& frame, const VertexBuffers& vertices, c
     return point;
 }
 
-// perturbed_normal in `surface` (its normal, dP/du, dP/dv and handedness set) with the tangent
-// made orthogonal to the normal; the normal unchanged where that leaves no tangent.
-Vec3 normal_in_frame(const Material& material, const ShadingPoint& point, SurfaceFrame& surface, Vec3 tangent) {
-    tangent = tangent - surface.normal * dot(tangent, surface.normal);  // Gram-Schmidt against the normal
-    if (!(length(tangent) > 0)) return surface.normal;
-    surface.tangent = normalize(tangent);
-    return perturbed_normal(material, point, surface);
-}
-
-// Phong: the normal and bump maps tilt the interpolated (outward) normal n, in the frame the
-// path tracer builds: dP/du, dP/dv of the mesh triangle, the tangent the mesh's interpolated
-// one (or dP/du) made orthogonal to n.
-Vec3 mapped_normal(const Frame& frame, const Material& material, const ShadingPoint& point, const Vec3& n,
-                   const uint32_t* tri, const Vec3& lambda) {
+// The frame in which a normal or bump map tilts the normal of a point of mesh triangle tri at
+// vertex weights lambda (Phong's samples, flat's one point), the frame the path tracer builds:
+// dP/du, dP/dv of the triangle, the tangent the mesh's interpolated one (or dP/du).
+void set_triangle_frame(const Frame& frame, const uint32_t* tri, const Vec3& lambda, SurfacePoint& point) {
     const auto& p = frame.mesh.positions;
     const auto& tc = frame.mesh.texcoords;
     const auto& tangents = frame.mesh.tangents;
-    SurfaceFrame surface;
-    surface.normal = n;
+    SurfaceFrame& surface = point.frame;
+    surface.normal = point.normal;
     position_derivatives(p[tri[0]], p[tri[1]], p[tri[2]], tc[tri[0]], tc[tri[1]], tc[tri[2]], surface.dp_du,
                          surface.dp_dv);
-    Vec3 tangent = surface.dp_du;
+    point.tangent = surface.dp_du;
     if (!tangents.empty()) {
         const Vec4 &t0 = tangents[tri[0]], &t1 = tangents[tri[1]], &t2 = tangents[tri[2]];
-        tangent = Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
+        point.tangent =
+            Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
         surface.handedness = t0.w < 0 ? -1.0f : 1.0f;
     }
-    return normal_in_frame(material, point, surface, tangent);
+    point.has_frame = true;
 }
 
-// Gouraud: the normal and bump maps at vertex v, point-sampled at its texture coordinate, in
-// its own frame: its normal, its tangent (or dP/du) and the mean dP/du, dP/dv of its
-// triangles. A vertex of no triangle with texture coordinates keeps its normal.
-Vec3 vertex_mapped_normal(const Frame& frame, const Material& material, const ShadingPoint& point, size_t v) {
-    SurfaceFrame surface;
-    surface.normal = frame.mesh.normals[v];
+// Gouraud: the frame of vertex v: its normal, its tangent (or dP/du) and the mean dP/du, dP/dv
+// of its triangles; none for a vertex of no triangle with texture coordinates.
+void set_vertex_frame(const Frame& frame, size_t v, SurfacePoint& point) {
+    SurfaceFrame& surface = point.frame;
+    surface.normal = point.normal;
     surface.dp_du = frame.vertex_derivatives.dp_du[v];
     surface.dp_dv = frame.vertex_derivatives.dp_dv[v];
-    if (!(length(cross(surface.dp_du, surface.dp_dv)) > 0)) return surface.normal;
-    Vec3 tangent = surface.dp_du;
+    if (!(length(cross(surface.dp_du, surface.dp_dv)) > 0)) return;
+    point.tangent = surface.dp_du;
     if (!frame.mesh.tangents.empty()) {
         const Vec4& t = frame.mesh.tangents[v];
-        tangent = Vec3{t.x, t.y, t.z};
+        point.tangent = Vec3{t.x, t.y, t.z};
         surface.handedness = t.w < 0 ? -1.0f : 1.0f;
     }
-    return normal_in_frame(material, point, surface, tangent);
+    point.has_frame = true;
 }
+
+// The colour into *color and, with passes, the terms into *terms.
+inline void keep(const Frame& frame, const Shaded& shaded, Color* color, LightingTerms* terms) {
+    *color = shaded.color;
+    if (frame.passes) *terms = shaded.terms;
+}
+
+}  // namespace
+
+Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& material, Material* parameters) {
+    const Material* lit = &material;
+    Vec3 n = point.normal;
+    std::optional<Material> copy;  // made only when needed: a Material is costly to make and destroy
+    if (!material.textures.empty()) {
+        if (!parameters) parameters = &copy.emplace(material);
+        material_at(material, point.texture, *parameters);
+        lit = parameters;
+        if (point.has_frame && material.textures.perturbs_normal()) {
+            // perturbed_normal with the tangent made orthogonal to the normal (Gram-Schmidt); the
+            // normal unchanged where that leaves no tangent.
+            const Vec3 tangent = point.tangent - point.normal * dot(point.tangent, point.normal);
+            if (length(tangent) > 0) {
+                SurfaceFrame surface = point.frame;
+                surface.tangent = normalize(tangent);
+                n = perturbed_normal(material, point.texture, surface);
+            }
+        }
+    }
+    if (point.back) n = -n;
+    const LightingTerms terms = frame.lighting.evaluate(point.position, n, *lit);
+    return {frame.lighting.finish(terms), terms};
+}
+
+ShadedOf<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
+                           const Material& material) {
+    const LightingTermsOf<FloatLanes> terms = frame.lighting.evaluate(p, n, material);
+    return {frame.lighting.finish(terms), terms};
+}
+
+namespace {
 
 // Gouraud's colours alone (no fog, no passes): the loop above, with each triangle's record,
 // weights and vertex colours fetched once per run of its samples (neighbouring samples
@@ -197,6 +228,8 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
     }
     const auto& positions = frame.mesh.positions;
     const auto& normals = frame.mesh.normals;
+    Material scratch;
+    uint32_t scratch_material = MaterialVertexSplit::kNoMaterial;
     for (size_t v = 0; v < visible_count; ++v) {
         const uint32_t at = visible[v];
         const uint32_t id = triangle[at];
@@ -213,15 +246,26 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
             buffer.position[at] = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y +
                                   positions[tri[2]] * lambda.z;
         if (frame.method == ShadingMethod::Phong) {
-            Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
+            const Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
             const uint32_t material = frame.scene.mesh.material_ids[t];
             buffer.material[at] = material;
             if (frame.any_textured && frame.textured[material]) {
-                const ShadingPoint& point = buffer.point[at] =
-                    textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
+                // Every sample has its own parameters: shaded here, one at a time (light_samples
+                // takes the constant materials' samples a register's worth at a time).
+                SurfacePoint point;
+                point.position = buffer.position[at];
+                point.normal = n;
+                point.back = back;
+                point.texture = textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
                 const Material& constants = frame.scene.materials[material];
                 if (constants.textures.perturbs_normal() && frame.scene.mesh.triangle_has_texcoords(t))
-                    n = mapped_normal(frame, constants, point, n, tri, lambda);
+                    set_triangle_frame(frame, tri, lambda, point);
+                // One copy of the material per run of its samples, whose textured parameters each
+                // sample overwrites.
+                if (material != scratch_material) scratch = constants, scratch_material = material;
+                keep(frame, shade(frame, point, constants, &scratch), &buffer.color[at],
+                     frame.passes ? &buffer.terms[at] : nullptr);
+                continue;
             }
             buffer.normal[at] = back ? -n : n;
         } else if (frame.method == ShadingMethod::Gouraud) {
@@ -283,22 +327,12 @@ void light_samples(const Frame& frame, TileBuffers& buffer) {
     const size_t count = buffer.visible_count;
     for (size_t first = 0; first < count;) {
         const uint32_t material_id = buffer.material[buffer.visible[first]];
-        // A constant material's run fills the lanes; a textured one's runs to its end.
+        // A constant material's run fills the lanes; a textured one's (shaded already, by
+        // interpolate_samples) runs to its end.
         const size_t longest = frame.textured[material_id] ? count : size_t(kLanes);
         size_t last = first + 1;
         while (last < count && last - first < longest && buffer.material[buffer.visible[last]] == material_id) ++last;
-        const Material& material = frame.scene.materials[material_id];
         if (frame.textured[material_id]) {
-            // Every sample has its own parameters: the lighting model one point at a time, with
-            // one copy of the material per run whose textured parameters each sample overwrites.
-            Material parameters = material;
-            for (size_t v = first; v < last; ++v) {
-                const uint32_t at = buffer.visible[v];
-                material_at(material, buffer.point[at], parameters);
-                LightingTerms terms = frame.lighting.evaluate(buffer.position[at], buffer.normal[at], parameters);
-                buffer.color[at] = frame.lighting.finish(terms);
-                if (frame.passes) buffer.terms[at] = terms;
-            }
             first = last;
             continue;
         }
@@ -309,17 +343,14 @@ void light_samples(const Frame& frame, TileBuffers& buffer) {
             p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
             n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
         }
-        LightingTermsOf<FloatLanes> lanes = frame.lighting.evaluate(p, n, material);
+        const ShadedOf<FloatLanes> lanes = shade(frame, p, n, frame.scene.materials[material_id]);
         for (size_t i = 0; i < last - first; ++i) {
-            uint32_t at = buffer.visible[first + i];
-            LightingTerms terms = lane(lanes, int(i));
-            buffer.color[at] = frame.lighting.finish(terms);
-            if (frame.passes) buffer.terms[at] = terms;
+            const uint32_t at = buffer.visible[first + i];
+            keep(frame, lane(lanes, int(i)), &buffer.color[at], frame.passes ? &buffer.terms[at] : nullptr);
         }
         first = last;
     }
 }
-
 
 }  // namespace
 
@@ -333,38 +364,38 @@ void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3
     bool one_material = v_end - v_begin == size_t(kLanes);
     for (size_t v = v_begin + 1; v < v_end && one_material; ++v)
         one_material = vertex_material[v] == vertex_material[v_begin];
-    one_material = one_material && vertex_material[v_begin] != MaterialVertexSplit::kNoMaterial && !frame.textured[vertex_material[v_begin]];
+    one_material = one_material && vertex_material[v_begin] != MaterialVertexSplit::kNoMaterial &&
+                   !frame.textured[vertex_material[v_begin]];
     if (one_material) {
         const Vec3Of<FloatLanes>& p = block_positions;
         const Vec3Of<FloatLanes> n = load_interleaved3(&normals[v_begin].x);
         const Material& material = frame.scene.materials[vertex_material[v_begin]];
         for (int side = 0; side < frame.sides; ++side) {
-            const LightingTermsOf<FloatLanes> lanes = frame.lighting.evaluate(p, side == 0 ? n : -n, material);
-            store_interleaved3(frame.lighting.finish(lanes), &lit.vertex_color[side][v_begin].x);
+            const ShadedOf<FloatLanes> lanes = shade(frame, p, side == 0 ? n : -n, material);
+            store_interleaved3(lanes.color, &lit.vertex_color[side][v_begin].x);
             if (frame.passes)
-                for (int i = 0; i < kLanes; ++i) lit.vertex_terms[side][v_begin + i] = lane(lanes, i);
+                for (int i = 0; i < kLanes; ++i) lit.vertex_terms[side][v_begin + i] = lane(lanes.terms, i);
         }
         return;
     }
     for (size_t v = v_begin; v < v_end; ++v) {
-        if (vertex_material[v] == MaterialVertexSplit::kNoMaterial) continue;  // in no triangle: never drawn, no material
-        const Material& constants = frame.scene.materials[vertex_material[v]];
+        if (vertex_material[v] == MaterialVertexSplit::kNoMaterial) continue;  // in no triangle: never drawn
+        const Material& material = frame.scene.materials[vertex_material[v]];
         // Gouraud lights vertices, so a texture counts at the vertices alone: looked up at the
         // vertex's texture coordinate as a point sample, and interpolated with the colour.
         // Normal and bump maps tilt the vertex's normal there too, in the vertex's own frame.
-        Material textured;
-        Vec3 n = normals[v];
+        SurfacePoint point;
+        point.position = positions[v];
+        point.normal = normals[v];
         if (frame.textured[vertex_material[v]]) {
-            const ShadingPoint point = point_sample(frame.mesh.texcoords[v], positions[v]);
-            textured = material_at(constants, point);
-            if (constants.textures.perturbs_normal() && !frame.vertex_derivatives.dp_du.empty())
-                n = vertex_mapped_normal(frame, constants, point, v);
+            point.texture = point_sample(frame.mesh.texcoords[v], positions[v]);
+            if (material.textures.perturbs_normal() && !frame.vertex_derivatives.dp_du.empty())
+                set_vertex_frame(frame, v, point);
         }
-        const Material& material = frame.textured[vertex_material[v]] ? textured : constants;
         for (int side = 0; side < frame.sides; ++side) {
-            LightingTerms terms = frame.lighting.evaluate(positions[v], side == 0 ? n : -n, material);
-            lit.vertex_color[side][v] = frame.lighting.finish(terms);
-            if (frame.passes) lit.vertex_terms[side][v] = terms;
+            point.back = side == 1;
+            keep(frame, shade(frame, point, material), &lit.vertex_color[side][v],
+                 frame.passes ? &lit.vertex_terms[side][v] : nullptr);
         }
     }
 }
@@ -375,38 +406,31 @@ void light_flat(const Frame& frame, size_t t, bool front, LitColors& lit) {
     const Material& material = frame.scene.materials[frame.scene.mesh.material_ids[t]];
     const uint32_t* tri = &frame.mesh.indices[3 * t];
     const auto& positions = frame.mesh.positions;
-    Vec3 p, n;
-    if (frame.shading.flat == FlatSource::ProvokingVertex) {
-        p = positions[tri[2]];
-        n = frame.mesh.normals[tri[2]];
+    const bool provoking = frame.shading.flat == FlatSource::ProvokingVertex;
+    SurfacePoint point;
+    if (provoking) {
+        point.position = positions[tri[2]];
+        point.normal = frame.mesh.normals[tri[2]];
     } else {
         const Vec3 &a = positions[tri[0]], &b = positions[tri[1]], &d = positions[tri[2]];
-        p = (a + b + d) * (1.0f / 3.0f);
-        n = normalize(cross(b - a, d - a));
+        point.position = (a + b + d) * (1.0f / 3.0f);
+        point.normal = normalize(cross(b - a, d - a));
     }
+    point.back = frame.two_sided && !front;
     if (frame.textured[frame.scene.mesh.material_ids[t]]) {
         // One colour per triangle, so its textures are point-sampled where it is lit, and its
         // normal and bump maps tilt the normal there (the triangle's frame at that point).
         Vec2 uv{0, 0};
         const bool has_texcoords = frame.scene.mesh.triangle_has_texcoords(t);
-        const bool provoking = frame.shading.flat == FlatSource::ProvokingVertex;
         if (has_texcoords) {
             const auto& tc = frame.mesh.texcoords;
             uv = provoking ? tc[tri[2]] : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
         }
-        const ShadingPoint point = point_sample(uv, p);
+        point.texture = point_sample(uv, point.position);
         if (material.textures.perturbs_normal() && has_texcoords)
-            n = mapped_normal(frame, material, point, n, tri, provoking ? Vec3{0, 0, 1} : Vec3{1, 1, 1} * (1.0f / 3.0f));
-        if (frame.two_sided && !front) n = -n;
-        LightingTerms terms = frame.lighting.evaluate(p, n, material_at(material, point));
-        lit.flat_color[t] = frame.lighting.finish(terms);
-        if (frame.passes) lit.flat_terms[t] = terms;
-        return;
+            set_triangle_frame(frame, tri, provoking ? Vec3{0, 0, 1} : Vec3{1, 1, 1} * (1.0f / 3.0f), point);
     }
-    if (frame.two_sided && !front) n = -n;
-    LightingTerms terms = frame.lighting.evaluate(p, n, material);
-    lit.flat_color[t] = frame.lighting.finish(terms);
-    if (frame.passes) lit.flat_terms[t] = terms;
+    keep(frame, shade(frame, point, material), &lit.flat_color[t], frame.passes ? &lit.flat_terms[t] : nullptr);
 }
 
 void shade_samples(const Frame& frame, const VertexBuffers& vertices, const std::vector<Chunk>& chunks, const LitColors& lit,

@@ -11,6 +11,47 @@
 
 namespace senca::raster {
 
+// A point to shade, as each method makes it: Gouraud at a vertex, flat at a triangle's centroid
+// or provoking vertex, Phong at a visible sample.
+struct SurfacePoint {
+    Vec3 position;        // world space
+    Vec3 normal;          // unit (or zero), the surface's outward one: before a map tilts it
+    bool back = false;    // two-sided lighting of a back face: the (tilted) normal is reversed
+    ShadingPoint texture;  // where a textured material's textures are looked up
+    // The frame a normal or bump map tilts the normal in (frame.normal = normal, its dP/du, dP/dv
+    // and handedness), with the tangent still to be made orthogonal to the normal; has_frame
+    // false where there is none (no texture coordinates), and the maps then leave the normal.
+    bool has_frame = false;
+    SurfaceFrame frame;
+    Vec3 tangent;
+};
+
+// What shading a point gives: the colour the vertex, triangle or sample gets (the lighting
+// model's sum, clamped in the classic mode) and the terms it is the sum of (the passes).
+struct Shaded {
+    Color color;
+    LightingTerms terms;
+};
+template <class F>
+struct ShadedOf {
+    Vec3Of<F> color;
+    LightingTermsOf<F> terms;
+};
+inline Shaded lane(const ShadedOf<FloatLanes>& s, int i) {
+    return {{s.color.x[i], s.color.y[i], s.color.z[i]}, lane(s.terms, i)};
+}
+
+// The one shading step of every method (they differ only in where they call it): a textured
+// material's parameters at the point (material_at), its normal and bump maps tilting the normal
+// in the point's frame, the side drawn, the lighting model, its colour. parameters, if given, is
+// a copy of material that the textured parameters are written into (so a run of samples of one
+// material copies it once); null makes a copy per call.
+Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& material, Material* parameters = nullptr);
+// The same at kLanes points of one untextured material (unit normals, or zero, already on the
+// side drawn).
+ShadedOf<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& position, const Vec3Of<FloatLanes>& normal,
+                           const Material& material);
+
 // Gouraud: the lighting model at vertices [v_begin, v_end) (positions: theirs on lanes, a short
 // block padded), clamped there as OpenGL does, into lit.vertex_color (and terms).
 void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3Of<FloatLanes>& block_positions,

@@ -39,7 +39,8 @@
 // "add") and the reflection is a fifth term, so the terms still add up to the colour. A zero
 // normal reflects nothing. Without an EnvironmentMap nothing is reflected.
 //
-// Flat, Gouraud and Phong shading differ only in where the rasterizer calls evaluate().
+// Flat, Gouraud and Phong shading differ only in where the rasterizer calls evaluate(): per
+// vertex, per triangle or per sample, each through the one shading step of raster/shade.h.
 #pragma once
 
 #include <utility>
