@@ -67,10 +67,37 @@ Vec3Of<F> product(const Vec3Of<F>& a, const Vec3Of<F>& b) {
 
 }  // namespace
 
+// The light factors, written once for one float and for lanes (F = FloatLanes): the public
+// functions below (the path tracer's) and the lighting equation call these.
+namespace {
+
+// 1 / (k_c + k_l d + k_q d^2) of a point or spot light at distance d.
+template <class F>
+F distance_attenuation(const Light& light, F d) {
+    return 1.0f / (light.constant_attenuation + light.linear_attenuation * d + light.quadratic_attenuation * d * d);
+}
+
+// A spot's factor at c = -l.s (the cosine of the angle to its axis): max(0, c)^exponent inside
+// the cone (c >= cos_cutoff), 0 outside, times t^2 of the penumbra's ramp t = c scale + offset
+// clamped to [0, 1] where the light has one.
+template <class F>
+F spot_cone(const Light& light, float cos_cutoff, float penumbra_scale, float penumbra_offset, F cos_angle) {
+    const F zero = splat(0.0f, cos_angle), one = splat(1.0f, cos_angle);
+    F spot = select(cos_angle >= cos_cutoff, power(max_of(cos_angle, zero), light.exponent), zero);
+    if (light.has_penumbra()) {
+        const F t = min_of(max_of(cos_angle * penumbra_scale + penumbra_offset, zero), one);
+        spot = spot * (t * t);
+    }
+    return spot;
+}
+
+bool is_spot(const Light& light) { return light.type == LightType::Spot && light.cutoff_degrees < 180.0f; }
+
+}  // namespace
+
 float attenuation(const Light& light, float distance) {
     if (light.type == LightType::Directional) return 1.0f;
-    return 1.0f / (light.constant_attenuation + light.linear_attenuation * distance +
-                   light.quadratic_attenuation * distance * distance);
+    return distance_attenuation(light, distance);
 }
 
 PenumbraRamp penumbra_ramp(const Light& light) {
@@ -83,16 +110,9 @@ PenumbraRamp penumbra_ramp(const Light& light) {
 }
 
 float spot_factor(const Light& light, float cos_cutoff, const Vec3& l) {
-    if (light.type != LightType::Spot || light.cutoff_degrees >= 180.0f) return 1.0f;
-    float cos_angle = dot(-l, light.direction);  // -l is the direction from the light to the point
-    if (cos_angle < cos_cutoff) return 0.0f;     // outside the cone
-    float factor = power(std::max(0.0f, cos_angle), light.exponent);
-    if (light.has_penumbra()) {
-        const PenumbraRamp ramp = penumbra_ramp(light);
-        const float t = std::clamp(cos_angle * ramp.scale + ramp.offset, 0.0f, 1.0f);
-        factor *= t * t;
-    }
-    return factor;
+    if (!is_spot(light)) return 1.0f;
+    const PenumbraRamp ramp = penumbra_ramp(light);
+    return spot_cone(light, cos_cutoff, ramp.scale, ramp.offset, -dot(l, light.direction));
 }
 
 LightingModel::LightingModel(const Scene& scene, const LightVisibility* visibility, const EnvironmentMap* environment,
@@ -113,9 +133,8 @@ LightingModel::LightingModel(const std::vector<Light>& lights, const ShadingSett
       material_environments_(std::move(material_environments)),
       orthographic_(camera.projection == Projection::Orthographic) {
     for (const Light& light : lights) {
-        bool is_spot = light.type == LightType::Spot && light.cutoff_degrees < 180.0f;
         const PenumbraRamp ramp = penumbra_ramp(light);
-        lights_.push_back({light, std::cos(radians(light.cutoff_degrees)), is_spot, ramp.scale, ramp.offset});
+        lights_.push_back({light, std::cos(radians(light.cutoff_degrees)), is_spot(light), ramp.scale, ramp.offset});
     }
 }
 
@@ -143,16 +162,12 @@ LightingTermsOf<F> LightingModel::evaluate_of(const Vec3Of<F>& p, const Vec3Of<F
             Vec3Of<F> to_light = splat3(light.position, zero) - p;
             F d = square_root(dot(to_light, to_light));
             l = to_light * select(d > 0.0f, 1.0f / d, zero);
-            att = 1.0f / (light.constant_attenuation + light.linear_attenuation * d + light.quadratic_attenuation * d * d);
+            att = distance_attenuation(light, d);
         }
         F spot = one;
         if (prepared.is_spot) {
-            F cos_angle = -dot(l, splat3(light.direction, zero));  // from the light to the point, against the axis
-            spot = select(cos_angle >= prepared.cos_cutoff, power(max_of(cos_angle, zero), light.exponent), zero);
-            if (light.has_penumbra()) {
-                const F t = min_of(max_of(cos_angle * prepared.penumbra_scale + prepared.penumbra_offset, zero), one);
-                spot = spot * (t * t);
-            }
+            const F cos_angle = -dot(l, splat3(light.direction, zero));  // from the light to the point, against the axis
+            spot = spot_cone(light, prepared.cos_cutoff, prepared.penumbra_scale, prepared.penumbra_offset, cos_angle);
         }
         const F scale = att * spot;
         if (!any(scale != 0.0f)) continue;
