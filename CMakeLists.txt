@@ -58,10 +58,13 @@ set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 # points were grouped), and the rasterizer's stages - projection on lanes (vertex stage) and
 # alone (setup's clipped vertices), setup on lanes and one triangle at a time, depth_at on the
 # block path and the general scan (which must pick the same triangle on depth ties), Gouraud's
-# colours in the fast path and the general one.
+# colours in the fast path and the general one; and the surface of a triangle at a point
+# (shading/surface.h, inline), which the rasterizer and the path tracer compute alike. (Where
+# GCC fuses also depends on the code around an expression, so without this a change elsewhere
+# in a function could change an image's bits.)
 set_source_files_properties(src/shading/lighting.cpp
   src/raster/vertex_stage.cpp src/raster/setup.cpp src/raster/tile_raster.cpp src/raster/shade.cpp
-  src/raster/resolve.cpp
+  src/raster/resolve.cpp src/trace/path_tracer.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
