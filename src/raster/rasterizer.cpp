@@ -25,6 +25,8 @@ Frame::Frame(const Scene& scene_, const MaterialVertexSplit& mesh_, const Vertex
              const LightVisibility* shadows, bool block_path_, bool lane_setup_, bool passes_)
     : scene(scene_),
       mesh(mesh_),
+      view{mesh.positions.data(), mesh.normals.data(), mesh.texcoords.data(),
+           mesh.tangents.empty() ? nullptr : mesh.tangents.data()},
       vertex_derivatives(vertex_derivatives_),
       environment(environment_),
       width(scene.output.width),

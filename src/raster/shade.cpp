@@ -93,20 +93,7 @@ ShadingPoint textured_point(const Frame& frame, const VertexBuffers& vertices, c
 // vertex weights lambda (Phong's samples, flat's one point), the frame the path tracer builds:
 // dP/du, dP/dv of the triangle, the tangent the mesh's interpolated one (or dP/du).
 void set_triangle_frame(const Frame& frame, const uint32_t* tri, const Vec3& lambda, SurfacePoint& point) {
-    const auto& p = frame.mesh.positions;
-    const auto& tc = frame.mesh.texcoords;
-    const auto& tangents = frame.mesh.tangents;
-    SurfaceFrame& surface = point.frame;
-    surface.normal = point.normal;
-    position_derivatives(p[tri[0]], p[tri[1]], p[tri[2]], tc[tri[0]], tc[tri[1]], tc[tri[2]], surface.dp_du,
-                         surface.dp_dv);
-    point.tangent = surface.dp_du;
-    if (!tangents.empty()) {
-        const Vec4 &t0 = tangents[tri[0]], &t1 = tangents[tri[1]], &t2 = tangents[tri[2]];
-        point.tangent =
-            Vec3{t0.x, t0.y, t0.z} * lambda.x + Vec3{t1.x, t1.y, t1.z} * lambda.y + Vec3{t2.x, t2.y, t2.z} * lambda.z;
-        surface.handedness = t0.w < 0 ? -1.0f : 1.0f;
-    }
+    point.frame = triangle_frame(frame.view, tri, lambda, point.normal, point.tangent);
     point.has_frame = true;
 }
 
@@ -143,16 +130,8 @@ Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& mate
         if (!parameters) parameters = &copy.emplace(material);
         material_at(material, point.texture, *parameters);
         lit = parameters;
-        if (point.has_frame && material.textures.perturbs_normal()) {
-            // perturbed_normal with the tangent made orthogonal to the normal (Gram-Schmidt); the
-            // normal unchanged where that leaves no tangent.
-            const Vec3 tangent = point.tangent - point.normal * dot(point.tangent, point.normal);
-            if (length(tangent) > 0) {
-                SurfaceFrame surface = point.frame;
-                surface.tangent = normalize(tangent);
-                n = perturbed_normal(material, point.texture, surface);
-            }
-        }
+        if (point.has_frame && material.textures.perturbs_normal())
+            n = tilted_normal(material, point.texture, point.frame, point.tangent);
     }
     if (point.back) n = -n;
     const LightingTerms terms = frame.lighting.evaluate(point.position, n, *lit);
@@ -184,7 +163,7 @@ GouraudTriangle gouraud_triangle(const Frame& frame, const std::vector<Chunk>& c
 }
 Color gouraud_color(const Frame& frame, const GouraudTriangle& g, float e1, float e2) {
     const Vec3 lambda = vertex_weights(frame, *g.shade, g.clipped, e1, e2);
-    return g.c0 * lambda.x + g.c1 * lambda.y + g.c2 * lambda.z;
+    return barycentric(g.c0, g.c1, g.c2, lambda);
 }
 void interpolate_vertex_colors(const Frame& frame, const std::vector<Chunk>& chunks, const LitColors& lit,
                                TileBuffers& buffer) {
@@ -227,7 +206,8 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
         return;
     }
     const auto& positions = frame.mesh.positions;
-    const auto& normals = frame.mesh.normals;
+    TriangleMeshView no_uv = frame.view;  // Phong's samples' uv (and its derivatives): textured_point
+    no_uv.texcoords = nullptr;
     Material scratch;
     uint32_t scratch_material = MaterialVertexSplit::kNoMaterial;
     for (size_t v = 0; v < visible_count; ++v) {
@@ -242,11 +222,10 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
         const uint32_t t = s.source_triangle();
         const uint32_t* tri = &frame.mesh.indices[3 * t];
         const bool back = frame.two_sided && !s.front();
-        if (frame.needs_position)
-            buffer.position[at] = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y +
-                                  positions[tri[2]] * lambda.z;
         if (frame.method == ShadingMethod::Phong) {
-            const Vec3 n = normalize(normals[tri[0]] * lambda.x + normals[tri[1]] * lambda.y + normals[tri[2]] * lambda.z);
+            const TrianglePoint surface = triangle_point(no_uv, tri, lambda);
+            buffer.position[at] = surface.position;
+            const Vec3 n = surface.normal;
             const uint32_t material = frame.scene.mesh.material_ids[t];
             buffer.material[at] = material;
             if (frame.any_textured && frame.textured[material]) {
@@ -268,14 +247,17 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
                 continue;
             }
             buffer.normal[at] = back ? -n : n;
-        } else if (frame.method == ShadingMethod::Gouraud) {
+            continue;
+        }
+        if (frame.needs_position) buffer.position[at] = barycentric(positions[tri[0]], positions[tri[1]], positions[tri[2]], lambda);
+        if (frame.method == ShadingMethod::Gouraud) {
             const int side = back ? 1 : 0;
             const auto& vc = lit.vertex_color[side];
-            buffer.color[at] = vc[tri[0]] * lambda.x + vc[tri[1]] * lambda.y + vc[tri[2]] * lambda.z;
+            buffer.color[at] = barycentric(vc[tri[0]], vc[tri[1]], vc[tri[2]], lambda);
             if (frame.passes) {
                 const auto& vt = lit.vertex_terms[side];
                 auto mix = [&](Color LightingTerms::*part) {
-                    return vt[tri[0]].*part * lambda.x + vt[tri[1]].*part * lambda.y + vt[tri[2]].*part * lambda.z;
+                    return barycentric(vt[tri[0]].*part, vt[tri[1]].*part, vt[tri[2]].*part, lambda);
                 };
                 buffer.terms[at] = {mix(&LightingTerms::emission), mix(&LightingTerms::ambient),
                                     mix(&LightingTerms::diffuse), mix(&LightingTerms::specular),

@@ -73,9 +73,9 @@ bool sample_present(const Frame& frame, const Chunk& chunk, uint32_t local, cons
     ShadingPoint point;
     const auto& positions = frame.mesh.positions;
     const auto& texcoords = frame.mesh.texcoords;
-    point.object_position = positions[tri[0]] * lambda.x + positions[tri[1]] * lambda.y + positions[tri[2]] * lambda.z;
+    point.object_position = barycentric(positions[tri[0]], positions[tri[1]], positions[tri[2]], lambda);
     if (frame.scene.mesh.triangle_has_texcoords(t))
-        point.lookup.uv = texcoords[tri[0]] * lambda.x + texcoords[tri[1]] * lambda.y + texcoords[tri[2]] * lambda.z;
+        point.lookup.uv = barycentric(texcoords[tri[0]], texcoords[tri[1]], texcoords[tri[2]], lambda);
     return surface_present(material, point);
 }
 

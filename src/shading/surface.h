@@ -3,6 +3,7 @@
 #pragma once
 
 #include "scene/material.h"
+#include "scene/mesh.h"
 #include "texture/lookup.h"
 
 namespace senca {
@@ -52,5 +53,77 @@ void position_derivatives(const Vec3& p0, const Vec3& p1, const Vec3& p2, Vec2 u
 //   s = sign((dP/du x dP/dv) . n) for mirrored texture coordinates. A constant height leaves n.
 // The normal map applies first, the bump on top of it.
 Vec3 perturbed_normal(const Material& material, const ShadingPoint& point, const SurfaceFrame& frame);
+
+// ---- The shading point of a triangle, for both backends ----
+// (pbrt-v4's Triangle::InteractionFromIntersection: what a triangle is at barycentric weights.)
+// Inline, so that each backend's build flags (the rasterizer's stages are built without fused
+// multiply-adds) decide its arithmetic as they did for the copies these replace.
+
+// A vertex attribute at weights w of the triangle's vertices: a0 w.x + a1 w.y + a2 w.z.
+template <class T>
+inline T barycentric(const T& a0, const T& a1, const T& a2, const Vec3& w) {
+    return a0 * w.x + a1 * w.y + a2 * w.z;
+}
+
+// The vertex arrays of a triangle mesh: a Mesh's, or a backend's copy of them. normals,
+// texcoords and tangents may be null (the mesh has none).
+struct TriangleMeshView {
+    const Vec3* positions;
+    const Vec3* normals;
+    const Vec2* texcoords;
+    const Vec4* tangents;
+};
+
+inline TriangleMeshView view_of(const Mesh& mesh) {
+    return {mesh.positions.data(), mesh.has_normals() ? mesh.normals.data() : nullptr,
+            mesh.has_texcoords() ? mesh.texcoords.data() : nullptr, mesh.has_tangents() ? mesh.tangents.data() : nullptr};
+}
+
+// What the triangle with vertices tri is at weights w: the position, the interpolated vertex
+// normal made unit (the zero vector without normals, and where they cancel), and the texture
+// coordinate ((0, 0) without texcoords).
+struct TrianglePoint {
+    Vec3 position;
+    Vec3 normal;
+    Vec2 uv;
+};
+inline TrianglePoint triangle_point(const TriangleMeshView& mesh, const uint32_t tri[3], const Vec3& w) {
+    TrianglePoint point;
+    point.position = barycentric(mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]], w);
+    point.normal = mesh.normals ? normalize(barycentric(mesh.normals[tri[0]], mesh.normals[tri[1]], mesh.normals[tri[2]], w))
+                                : Vec3{};
+    point.uv = mesh.texcoords ? barycentric(mesh.texcoords[tri[0]], mesh.texcoords[tri[1]], mesh.texcoords[tri[2]], w)
+                              : Vec2{0, 0};
+    return point;
+}
+
+// The frame normal and bump maps tilt shading normal n in at weights w of triangle tri (which
+// has texture coordinates): dP/du, dP/dv of the triangle, the handedness of vertex 0's tangent,
+// and in `tangent` the tangent still to be made orthogonal to n: the interpolated mesh tangent,
+// or dP/du without tangents.
+inline SurfaceFrame triangle_frame(const TriangleMeshView& mesh, const uint32_t tri[3], const Vec3& w, const Vec3& n,
+                                   Vec3& tangent) {
+    const Vec3* p = mesh.positions;
+    const Vec2* tc = mesh.texcoords;
+    SurfaceFrame frame;
+    frame.normal = n;
+    position_derivatives(p[tri[0]], p[tri[1]], p[tri[2]], tc[tri[0]], tc[tri[1]], tc[tri[2]], frame.dp_du, frame.dp_dv);
+    tangent = frame.dp_du;
+    if (mesh.tangents) {
+        const Vec4 &t0 = mesh.tangents[tri[0]], &t1 = mesh.tangents[tri[1]], &t2 = mesh.tangents[tri[2]];
+        tangent = barycentric(Vec3{t0.x, t0.y, t0.z}, Vec3{t1.x, t1.y, t1.z}, Vec3{t2.x, t2.y, t2.z}, w);
+        frame.handedness = t0.w < 0 ? -1.0f : 1.0f;
+    }
+    return frame;
+}
+
+// The shading normal frame.normal tilted by the material's normal and bump maps, with the
+// tangent made orthogonal to it first (Gram-Schmidt); frame.normal where no tangent is left.
+inline Vec3 tilted_normal(const Material& material, const ShadingPoint& point, SurfaceFrame frame, const Vec3& tangent) {
+    const Vec3 t = tangent - frame.normal * dot(tangent, frame.normal);
+    if (!(length(t) > 0)) return frame.normal;
+    frame.tangent = normalize(t);
+    return perturbed_normal(material, point, frame);
+}
 
 }  // namespace senca

@@ -57,12 +57,11 @@ Color PathTracer::emitted(uint32_t triangle, float b1, float b2) const {
     const Mesh& mesh = scene_.mesh;
     const Material& m = scene_.materials[mesh.material_ids[triangle]];
     if (!m.textures.emission) return m.emission;
-    const uint32_t i0 = mesh.indices[3 * triangle], i1 = mesh.indices[3 * triangle + 1], i2 = mesh.indices[3 * triangle + 2];
-    const float b0 = 1.0f - b1 - b2;
+    const uint32_t* const vertices = &mesh.indices[3 * triangle];
+    const TrianglePoint surface = triangle_point(view_of(mesh), vertices, {1.0f - b1 - b2, b1, b2});
     ShadingPoint point;
-    point.object_position = mesh.positions[i0] * b0 + mesh.positions[i1] * b1 + mesh.positions[i2] * b2;
-    if (mesh.triangle_has_texcoords(triangle))
-        point.lookup.uv = mesh.texcoords[i0] * b0 + mesh.texcoords[i1] * b1 + mesh.texcoords[i2] * b2;
+    point.object_position = surface.position;
+    if (mesh.triangle_has_texcoords(triangle)) point.lookup.uv = surface.uv;
     const Color le = m.textures.emission->evaluate(point);
     return {std::max(0.0f, le.x), std::max(0.0f, le.y), std::max(0.0f, le.z)};
 }
@@ -163,6 +162,7 @@ PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
 
 Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
     const Mesh& mesh = scene_.mesh;
+    const TriangleMeshView view = view_of(mesh);
     const Vec2 film = sampler.next_2d();
     Ray ray;
     if (settings_.filter == PixelFilter::Box) {
@@ -193,14 +193,15 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
             break;
         }
         const uint32_t tri = hit->triangle;
-        const uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
-        const Vec3 &p0 = mesh.positions[i0], &p1 = mesh.positions[i1], &p2 = mesh.positions[i2];
-        const float w0 = 1.0f - hit->u - hit->v;
-        const Vec3 p = p0 * w0 + p1 * hit->u + p2 * hit->v;
+        const uint32_t* const vertices = &mesh.indices[3 * tri];
+        const Vec3 &p0 = mesh.positions[vertices[0]], &p1 = mesh.positions[vertices[1]], &p2 = mesh.positions[vertices[2]];
+        const Vec3 weights{1.0f - hit->u - hit->v, hit->u, hit->v};
+        const TrianglePoint surface = triangle_point(view, vertices, weights);
+        const Vec3 p = surface.position;
         Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
         Vec3 ns = ng;
         if (mesh.has_normals()) {
-            ns = normalize(mesh.normals[i0] * w0 + mesh.normals[i1] * hit->u + mesh.normals[i2] * hit->v);
+            ns = surface.normal;
             if (dot(ns, ng) < 0) ns = -ns;
             if (dot(ns, ns) == 0) ns = ng;
         }
@@ -216,26 +217,14 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
             ShadingPoint point;
             point.object_position = p;
             const bool has_uv = mesh.triangle_has_texcoords(tri);
-            if (has_uv) point.lookup.uv = mesh.texcoords[i0] * w0 + mesh.texcoords[i1] * hit->u + mesh.texcoords[i2] * hit->v;
+            if (has_uv) point.lookup.uv = surface.uv;
             textured_bsdf = bsdf_for(material_at(material, point));
             bsdf_here = &textured_bsdf;
             if (material.textures.perturbs_normal() && has_uv) {
                 // The normal and bump maps tilt the shading normal (outward, before it turns to the viewer).
-                SurfaceFrame frame;
-                frame.normal = ns;
-                position_derivatives(p0, p1, p2, mesh.texcoords[i0], mesh.texcoords[i1], mesh.texcoords[i2], frame.dp_du,
-                                     frame.dp_dv);
-                Vec3 tangent = frame.dp_du;
-                if (mesh.has_tangents()) {
-                    const Vec4 &t0 = mesh.tangents[i0], &t1 = mesh.tangents[i1], &t2 = mesh.tangents[i2];
-                    tangent = Vec3{t0.x, t0.y, t0.z} * w0 + Vec3{t1.x, t1.y, t1.z} * hit->u + Vec3{t2.x, t2.y, t2.z} * hit->v;
-                    frame.handedness = t0.w < 0 ? -1.0f : 1.0f;
-                }
-                tangent = tangent - ns * dot(tangent, ns);  // Gram-Schmidt against the shading normal
-                if (length(tangent) > 0) {
-                    frame.tangent = normalize(tangent);
-                    ns = perturbed_normal(material, point, frame);
-                }
+                Vec3 tangent;
+                const SurfaceFrame frame = triangle_frame(view, vertices, weights, ns, tangent);
+                ns = tilted_normal(material, point, frame, tangent);
             }
         }
         const Bsdf& bsdf = *bsdf_here;
