@@ -23,4 +23,44 @@ struct Camera {
     Vec3 forward() const { return normalize(look_at - position); }
 };
 
+// The camera's rays through an image of width x height pixels, for the projection the rasterizer
+// draws (projection_matrix over the whole image, gluLookAt's basis: f forward, s = normalize(f x
+// up), u = s x f): through image point (x, y) in pixels (row 0 at the top, (0, 0) the top-left
+// corner), with x_ndc = 2x/w - 1, y_ndc = 1 - 2y/h, t = tan(fov_y / 2) (perspective) or
+// ortho_height / 2 and a = w / h,
+//   perspective   from the eye along normalize(f + x_ndc a t s + y_ndc t u)
+//   orthographic  from the eye + x_ndc a t s + y_ndc t u along f
+// between the near and the far plane (t_min, t_max along the unit direction). Both backends
+// take their camera rays here: the path tracer's paths start on them, and the rasterizer looks
+// its [environment] sky up along them. ray() is inline, so each caller's build flags decide its
+// arithmetic as they did for the copies it replaces.
+struct CameraRay {
+    Vec3 origin, direction;
+    float t_min, t_max;
+};
+
+class CameraRays {
+public:
+    CameraRays(const Camera& camera, int width, int height);
+    CameraRay ray(float x, float y) const {
+        const float ndc_x = 2.0f * x / width_ - 1.0f;
+        const float ndc_y = 1.0f - 2.0f * y / height_;
+        if (orthographic_) {
+            const Vec3 origin = position_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
+            return {origin, forward_, near_, far_};
+        }
+        const Vec3 d = normalize(forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_));
+        const float c = dot(d, forward_);  // the planes z = -near and z = -far in eye space
+        return {position_, d, near_ / c, far_ / c};
+    }
+    Vec3 direction(float x, float y) const { return ray(x, y).direction; }
+
+private:
+    Vec3 position_, forward_, right_, up_;  // right_ and up_ unit
+    float half_width_, half_height_;        // of the image plane at distance 1, or in world units
+    float near_, far_;
+    float width_, height_;
+    bool orthographic_;
+};
+
 }  // namespace senca

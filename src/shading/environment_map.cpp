@@ -173,25 +173,4 @@ Color EnvironmentMap::prefiltered(const Vec3& direction, float roughness) const 
     return lerp(a, lookup(level(k + 1), direction), f);
 }
 
-CameraRays::CameraRays(const Camera& camera, int width, int height)
-    : inv_width_(1.0f / float(width)),
-      inv_height_(1.0f / float(height)),
-      orthographic_(camera.projection == Projection::Orthographic) {
-    // gluLookAt's basis, as Mat4::look_at builds it.
-    forward_ = camera.forward();
-    const Vec3 s = normalize(cross(forward_, camera.up));
-    const Vec3 u = cross(s, forward_);
-    // gluPerspective: x_ndc = (f / a) x_e / -z_e, y_ndc = f y_e / -z_e, f = 1 / tan(fov_y / 2).
-    const float t = std::tan(radians(camera.fov_y_degrees) * 0.5f);
-    const float aspect = float(width) / float(height);
-    right_ = s * (t * aspect);
-    up_ = u * t;
-}
-
-Vec3 CameraRays::direction(float x, float y) const {
-    if (orthographic_) return forward_;
-    const float ndc_x = 2.0f * x * inv_width_ - 1.0f, ndc_y = 1.0f - 2.0f * y * inv_height_;
-    return normalize(forward_ + right_ * ndc_x + up_ * ndc_y);
-}
-
 }  // namespace senca

@@ -79,20 +79,4 @@ private:
     float rotation_ = 0.0f;         // radians about +y
 };
 
-// The camera rays through the image: the world direction of the ray through image point (x, y)
-// in pixels (row 0 at the top, (0, 0) the top-left corner), for the projection the rasterizer
-// draws (Camera::projection_matrix over the whole image): perspective, normalize(f +
-// (2x/w - 1) a t s + (1 - 2y/h) t u) with t = tan(fov_y / 2), a = w / h and gluLookAt's basis f
-// (forward), s = normalize(f x up), u = s x f; orthographic, f everywhere.
-class CameraRays {
-public:
-    CameraRays(const Camera& camera, int width, int height);
-    Vec3 direction(float x, float y) const;
-
-private:
-    Vec3 forward_, right_, up_;  // right_ and up_ scaled by the half extents at distance 1
-    float inv_width_, inv_height_;
-    bool orthographic_;
-};
-
 }  // namespace senca

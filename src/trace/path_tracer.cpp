@@ -99,7 +99,8 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
       settings_(settings),
       accelerator_(std::make_unique<Accelerator>(scene.mesh, scene.materials)),
       environment_(scene),
-      sample_environment_(settings.sample_environment && !environment_.is_black()) {
+      sample_environment_(settings.sample_environment && !environment_.is_black()),
+      camera_rays_(scene.camera, scene.output.width, scene.output.height) {
     for (const Material& m : scene.materials) bsdfs_.push_back(bsdf_for(m));
     const Mesh& mesh = scene.mesh;
     const size_t n = mesh.triangle_count();
@@ -135,29 +136,13 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
     if (!emitter_cdf_.empty()) emitter_cdf_.back() = 1.0f;
     for (const Light& l : scene.lights) spot_cos_cutoff_.push_back(std::cos(radians(l.cutoff_degrees)));
 
-    const Camera& cam = scene.camera;
-    forward_ = cam.forward();
-    right_ = normalize(cross(forward_, cam.up));
-    up_ = cross(right_, forward_);
-    const float aspect = float(scene.output.width) / float(scene.output.height);
-    half_height_ = cam.projection == Projection::Orthographic ? 0.5f * cam.ortho_height
-                                                              : std::tan(0.5f * radians(cam.fov_y_degrees));
-    half_width_ = half_height_ * aspect;
 }
 
 PathTracer::~PathTracer() = default;
 
 PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
-    const Camera& cam = scene_.camera;
-    const float ndc_x = 2.0f * px / float(scene_.output.width) - 1.0f;
-    const float ndc_y = 1.0f - 2.0f * py / float(scene_.output.height);
-    if (cam.projection == Projection::Orthographic) {
-        Vec3 origin = cam.position + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_);
-        return {origin, forward_, cam.near, cam.far};
-    }
-    Vec3 d = normalize(forward_ + right_ * (ndc_x * half_width_) + up_ * (ndc_y * half_height_));
-    const float c = dot(d, forward_);  // the planes z = -near and z = -far in eye space
-    return {cam.position, d, cam.near / c, cam.far / c};
+    const CameraRay r = camera_rays_.ray(px, py);
+    return {r.origin, r.direction, r.t_min, r.t_max};
 }
 
 Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {

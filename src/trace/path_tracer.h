@@ -119,9 +119,7 @@ private:
     std::vector<float> spot_cos_cutoff_;
     EnvironmentLight environment_;
     bool sample_environment_ = false;  // the environment is a light worth sampling
-    // The camera frame.
-    Vec3 right_, up_, forward_;
-    float half_width_, half_height_;  // of the image plane at distance 1 (perspective) or in world units
+    CameraRays camera_rays_;  // scene/camera.h
 };
 
 }  // namespace senca::trace
