@@ -17,6 +17,7 @@
 #include "scene/scene_loader.h"
 #include "shading/environment_map.h"
 #include "shading/lighting.h"
+#include "shading/lighting_lanes.h"
 #include "shading/surface.h"
 #include "test_support.h"
 #include "trace/environment_light.h"
@@ -356,7 +357,7 @@ TEST(EnvironmentReflection, LanesGiveTheSameBitsAsOnePoint) {
                 p.x[i] = ps[i].x, p.y[i] = ps[i].y, p.z[i] = ps[i].z;
                 n.x[i] = ns[i].x, n.y[i] = ns[i].y, n.z[i] = ns[i].z;
             }
-            const LightingTermsOf<FloatLanes> batch = model.evaluate(p, n, m);
+            const LightingTermsOf<FloatLanes> batch = LightingLanes::evaluate(model, p, n, m);
             for (int i = 0; i < kLanes; ++i) {
                 const LightingTerms one = model.evaluate(ps[i], ns[i], m), from_batch = lane(batch, i);
                 EXPECT_EQ(one.reflection, from_batch.reflection) << i;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "shading/lighting.h"
+#include "shading/lighting_lanes.h"
 
 using namespace senca;
 
@@ -303,7 +304,7 @@ TEST(Lighting, LanesEqualTheScalarModelBitForBit) {
                 p.x[i] = ps[i].x, p.y[i] = ps[i].y, p.z[i] = ps[i].z;
                 n.x[i] = ns[i].x, n.y[i] = ns[i].y, n.z[i] = ns[i].z;
             }
-            LightingTermsOf<FloatLanes> batch = model.evaluate(p, n, m);
+            LightingTermsOf<FloatLanes> batch = LightingLanes::evaluate(model, p, n, m);
             for (int i = 0; i < kLanes; ++i) {
                 LightingTerms one = model.evaluate(ps[i], ns[i], m), from_batch = lane(batch, i);
                 EXPECT_EQ(one.ambient, from_batch.ambient) << i;

@@ -29,6 +29,7 @@
 #include "scene/scene.h"
 #include "shading/fog.h"
 #include "shading/lighting.h"
+#include "shading/lighting_lanes.h"
 #include "shading/surface.h"
 
 namespace senca {

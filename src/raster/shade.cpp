@@ -140,8 +140,8 @@ Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& mate
 
 ShadedOf<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
                            const Material& material) {
-    const LightingTermsOf<FloatLanes> terms = frame.lighting.evaluate(p, n, material);
-    return {frame.lighting.finish(terms), terms};
+    const LightingTermsOf<FloatLanes> terms = LightingLanes::evaluate(frame.lighting, p, n, material);
+    return {LightingLanes::finish(frame.lighting, terms), terms};
 }
 
 namespace {

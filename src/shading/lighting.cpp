@@ -1,4 +1,5 @@
 #include "shading/lighting.h"
+#include "shading/lighting_lanes.h"
 #include "shading/environment_map.h"
 #include "shading/reflectance.h"
 
@@ -307,9 +308,9 @@ LightingTerms LightingModel::evaluate(const Vec3& p, const Vec3& n, const Materi
     return {to_vec3(t.emission), to_vec3(t.ambient), to_vec3(t.diffuse), to_vec3(t.specular), to_vec3(t.reflection)};
 }
 
-LightingTermsOf<FloatLanes> LightingModel::evaluate(const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
-                                                    const Material& m) const {
-    return evaluate_of<FloatLanes>(p, n, m);
+LightingTermsOf<FloatLanes> LightingLanes::evaluate(const LightingModel& model, const Vec3Of<FloatLanes>& p,
+                                                   const Vec3Of<FloatLanes>& n, const Material& m) {
+    return model.evaluate_of<FloatLanes>(p, n, m);
 }
 
 }  // namespace senca

@@ -48,7 +48,6 @@
 
 #include "core/color.h"
 #include "scene/scene.h"
-#include "shading/lanes.h"
 
 namespace senca {
 
@@ -70,17 +69,13 @@ struct LightingTerms {
     Color sum() const { return emission + ambient + diffuse + specular + reflection; }
 };
 
-// The same five terms for F = float or for kLanes points at once (F = FloatLanes).
+// The lighting equation is written once for one point and for a SIMD register's worth of points
+// (shading/lighting_lanes.h, the rasterizer's: types whose width depends on the build's target
+// stay out of this header, so its surface is the same whatever the flags).
 template <class F>
-struct LightingTermsOf {
-    Vec3Of<F> emission, ambient, diffuse, specular, reflection;
-};
-
-// Lane i of a batch, as the scalar terms.
-inline LightingTerms lane(const LightingTermsOf<FloatLanes>& t, int i) {
-    auto at = [i](const Vec3Of<FloatLanes>& v) { return Vec3{v.x[i], v.y[i], v.z[i]}; };
-    return {at(t.emission), at(t.ambient), at(t.diffuse), at(t.specular), at(t.reflection)};
-}
+struct Vec3Of;
+template <class F>
+struct LightingTermsOf;
 
 // How much of light i reaches a point: 1 lit, 0 in its shadow, between them at a soft shadow edge.
 // A shadowed point keeps the light's ambient part (ambient light is not blocked) and loses its
@@ -111,25 +106,14 @@ public:
     // The terms at world-space point p with unit normal n (the zero vector lights nothing but
     // ambient and emission). The normal is used as given: two-sided lighting flips it first.
     LightingTerms evaluate(const Vec3& p, const Vec3& n, const Material& material) const;
-    // The same at kLanes points with one material (unit normals, or zero).
-    LightingTermsOf<FloatLanes> evaluate(const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
-                                         const Material& material) const;
 
     // The colour the pixel gets: the sum, clamped to [0, 1] in the classic mode.
     Color shade(const Vec3& p, const Vec3& n, const Material& material) const { return finish(evaluate(p, n, material)); }
     Color finish(const LightingTerms& terms) const { return clamp_ ? clamp01(terms.sum()) : terms.sum(); }
-    // The same for kLanes points: the same sum and clamp on every lane.
-    Vec3Of<FloatLanes> finish(const LightingTermsOf<FloatLanes>& t) const {
-        Vec3Of<FloatLanes> c = t.emission + t.ambient + t.diffuse + t.specular + t.reflection;
-        if (clamp_) {
-            auto clamp = [](FloatLanes v) { return v < 0.0f ? FloatLanes{} : (1.0f < v ? FloatLanes{} + 1.0f : v); };
-            c = {clamp(c.x), clamp(c.y), clamp(c.z)};
-        }
-        return c;
-    }
     bool clamps() const { return clamp_; }
 
 private:
+    friend struct LightingLanes;  // shading/lighting_lanes.h
     // The lighting equation, written once for both.
     template <class F>
     LightingTermsOf<F> evaluate_of(const Vec3Of<F>& p, const Vec3Of<F>& n, const Material& material) const;
