@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "raster/rasterizer.h"
 #include "scene/primitives.h"
@@ -333,6 +334,89 @@ TEST(Rasterizer, LaneSetupGivesTheOneByOneRecords) {
                 EXPECT_GT(lanes.stats.screen_triangles, 2000u);
                 EXPECT_GT(lit_pixels(lanes.color), lanes.color.pixels.size() / 10);
             }
+}
+
+TEST(Rasterizer, DepthTiesAndCutOutsPickTheSameTriangleOnEveryPath) {
+    // Two coplanar layers of small triangles on a plane tilted in depth, the second shifted by
+    // a fraction of a triangle and of another colour: nearly every covered sample is a depth tie
+    // or a near-tie between the layers, which the block path and the general scan must break
+    // alike (depth_at's bits, the same on both: no fused multiply-add in one and not the other).
+    // A cut-out material that keeps every sample (alpha_cutoff 0, opacity 1) sends the block
+    // path's records through the general scan, which takes their vertices from the shade record
+    // (the raster record of such a triangle holds its edges instead).
+    Scene scene = empty_scene(96, 64);
+    scene.materials[0].emission = {1, 0, 0};
+    Material green = scene.materials[0];
+    green.emission = {0, 1, 0};
+    scene.materials.push_back(green);
+    const Vec3 n{0, 0, 1};
+    auto on_plane = [](float x, float y) { return Vec3{x, y, -3.0f - 0.4f * x + 0.2f * y}; };
+    const float size = 0.085f;
+    for (uint32_t layer = 0; layer < 2; ++layer) {
+        const float shift = float(layer) * 0.013f;
+        for (int j = 0; j < 24; ++j)
+            for (int i = 0; i < 36; ++i) {
+                const float x0 = -1.5f + float(i) * size + shift, y0 = -1.0f + float(j) * size + shift * 0.7f;
+                const float x1 = x0 + size, y1 = y0 + size;
+                add_triangle(scene.mesh, on_plane(x0, y0), on_plane(x1, y0), on_plane(x1, y1), n, n, n, layer);
+                add_triangle(scene.mesh, on_plane(x0, y0), on_plane(x1, y1), on_plane(x0, y1), n, n, n, layer);
+            }
+    }
+    for (int samples : {1, 4, 16}) {
+        scene.output.samples = samples;
+        scene.materials[0].alpha_cutoff = scene.materials[1].alpha_cutoff = -1.0f;
+        RenderOptions options;
+        options.threads = 2;
+        const Image block = Rasterizer(scene).render(options).color;
+        options.block_path = false;
+        const Image general = Rasterizer(scene).render(options).color;
+        scene.materials[0].alpha_cutoff = scene.materials[1].alpha_cutoff = 0.0f;
+        options.block_path = true;
+        const Image cut_out = Rasterizer(scene).render(options).color;
+        SCOPED_TRACE(::testing::Message() << samples << " samples");
+        EXPECT_EQ(differing_pixels(block, general), 0u);
+        EXPECT_EQ(differing_pixels(block, cut_out), 0u);
+        // Not vacuous: both layers win somewhere.
+        size_t red = 0, green_pixels = 0;
+        for (const Color& c : block.pixels) red += c.x > 0.5f, green_pixels += c.y > 0.5f;
+        EXPECT_GT(red, 50u);
+        EXPECT_GT(green_pixels, 50u);
+    }
+}
+
+TEST(Rasterizer, PassesAddUpToTheImageWithReflectionsAndTheSky) {
+    // The environment-reflection scene (mirrors, rough and Fresnel reflections, an "add"
+    // mirror, the sky as background; clamp off, no fog): the six pass images add up to the
+    // image at every pixel, for every method and sample count.
+    Scene scene = load_scene(test::source_dir() + "/scenes/environment-reflection.toml");
+    ASSERT_FALSE(scene.shading.clamp);
+    ASSERT_EQ(scene.fog.mode, FogMode::None);
+    scene.output.width = 160;
+    scene.output.height = 60;
+    for (int samples : {1, 4})
+        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+            scene.output.samples = samples;
+            scene.shading.method = method;
+            const RenderOutput out = render(scene, 2, true);
+            SCOPED_TRACE(::testing::Message() << samples << " samples, method " << int(method));
+            size_t reflecting = 0, sky = 0, worst = 0;
+            float worst_error = 0;
+            for (size_t i = 0; i < out.color.pixels.size(); ++i) {
+                const Color sum = out.ambient.pixels[i] + out.diffuse.pixels[i] + out.specular.pixels[i] +
+                                  out.emission.pixels[i] + out.reflection.pixels[i] + out.background.pixels[i];
+                const Color& c = out.color.pixels[i];
+                for (float d : {sum.x - c.x, sum.y - c.y, sum.z - c.z}) {
+                    const float error = std::abs(d) / std::max(1.0f, std::max({c.x, c.y, c.z}));
+                    if (error > worst_error) worst_error = error, worst = i;
+                }
+                reflecting += out.reflection.pixels[i].x > 0.01f;
+                sky += out.background.pixels[i].x > 0.01f;
+            }
+            EXPECT_LT(worst_error, 1e-5f) << "at pixel " << worst;
+            // Not vacuous: the spheres mirror the sky, and the sky fills the rest.
+            EXPECT_GT(reflecting, out.color.pixels.size() / 20);
+            EXPECT_GT(sky, out.color.pixels.size() / 2);
+        }
 }
 
 TEST(Rasterizer, SupersamplingAveragesCoverage) {
@@ -730,5 +814,104 @@ TEST(RasterizerTextures, SameImageForAnyThreadCount) {
         scene.shading.method = method;
         const Image one = render(scene, 1).color, two = render(scene, 2).color;
         EXPECT_TRUE(one.pixels == two.pixels) << int(method);
+    }
+}
+
+namespace {
+
+// The gallery scene (textures, normal and bump maps, mirrors of the sky, shadows, fog) small.
+Scene small_gallery() {
+    Scene scene = load_scene(test::source_dir() + "/scenes/gallery.toml");
+    scene.output.width = 96;
+    scene.output.height = 54;
+    scene.output.samples = 1;
+    scene.shadows.resolution = 256;
+    return scene;
+}
+
+}  // namespace
+
+TEST(RasterizerFrames, EachFrameReadsTheSceneAsItIsThen) {
+    // One Rasterizer, the scene changed between its frames: every frame equals a new
+    // Rasterizer's of the changed scene, bit for bit, for each method. Changed: a material's
+    // diffuse colour (Gouraud lights it at the vertices), a bump map given to a material that
+    // had none (Gouraud's vertex frames are made when first needed), the background (what
+    // the mirrors reflect without the sky), a light, the camera, the image size and samples.
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        Scene scene = small_gallery();
+        scene.shading.method = method;
+        auto material = [&](const std::string& name) -> Material& {
+            for (Material& m : scene.materials)
+                if (m.name == name) return m;
+            throw std::runtime_error("no material " + name);
+        };
+        const std::shared_ptr<const TextureNode> bump = material("bricks").textures.bump;
+        ASSERT_TRUE(bump);
+        const std::shared_ptr<const TextureNode> normal_map = material("tiles").textures.normal;
+        ASSERT_TRUE(normal_map);
+        material("bricks").textures.bump = material("tiles").textures.normal = nullptr;  // none perturbs normals yet
+        ASSERT_FALSE(std::any_of(scene.materials.begin(), scene.materials.end(),
+                                 [](const Material& m) { return m.textures.perturbs_normal(); }));
+        const Rasterizer reused(scene);
+        RenderOptions options;
+        options.threads = 2;
+        auto expect_fresh = [&](const char* what) {
+            const Image again = reused.render(options).color;
+            const Image fresh = Rasterizer(scene).render(options).color;
+            ASSERT_EQ(again.pixels.size(), fresh.pixels.size()) << what;
+            EXPECT_EQ(differing_pixels(again, fresh), 0u) << what << ", method " << int(method);
+        };
+        const Image first = reused.render(options).color;
+        material("frame").diffuse = Color{0.8f, 0.1f, 0.0f};
+        expect_fresh("diffuse colour");
+        EXPECT_GT(differing_pixels(first, reused.render(options).color), 10u) << "the change shows";
+        material("bricks").textures.bump = bump;
+        material("tiles").textures.normal = normal_map;
+        expect_fresh("bump and normal maps");
+        scene.environment.reset();
+        expect_fresh("no environment");
+        scene.output.background = {0.2f, 0.5f, 0.9f};
+        expect_fresh("background");
+        scene.lights[0].diffuse = scene.lights[0].diffuse * 0.5f;
+        expect_fresh("light");
+        scene.camera.position = scene.camera.position + Vec3{0.3f, 0.1f, 0};
+        expect_fresh("camera");
+        scene.output.width = 80, scene.output.samples = 4;
+        expect_fresh("size and samples");
+    }
+}
+
+TEST(RasterizerFrames, UpdateMeshTakesTheChangedMesh) {
+    Scene scene = dense_and_coarse_spheres({0, 0, 0}, {-1.1f, 0.4f, -0.3f});
+    scene.shading.method = ShadingMethod::Gouraud;
+    Rasterizer reused(scene);
+    const Image before = reused.render(RenderOptions{}).color;
+    for (Vec3& p : scene.mesh.positions) p = p * 0.8f;
+    reused.update_mesh();
+    const Image after = reused.render(RenderOptions{}).color;
+    EXPECT_GT(differing_pixels(before, after), 0u);
+    EXPECT_EQ(differing_pixels(after, Rasterizer(scene).render(RenderOptions{}).color), 0u);
+}
+
+TEST(RasterizerFrames, ConcurrentFramesOnOneRasterizer) {
+    // Frames rendered at the same time on one Rasterizer (four threads, each with its own
+    // options and output) equal the frame rendered alone.
+    for (ShadingMethod method : {ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        Scene scene = small_gallery();
+        scene.shading.method = method;
+        const Rasterizer rasterizer(scene);
+        RenderOptions options;
+        options.threads = 1;
+        const Image alone = rasterizer.render(options).color;
+        std::vector<Image> images(8);
+        std::vector<std::thread> threads;
+        for (int t = 0; t < 4; ++t)
+            threads.emplace_back([&, t] {
+                RenderOptions own;
+                own.threads = 1 + t % 2;
+                for (int frame = 0; frame < 2; ++frame) images[size_t(2 * t + frame)] = rasterizer.render(own).color;
+            });
+        for (std::thread& thread : threads) thread.join();
+        for (const Image& image : images) EXPECT_EQ(differing_pixels(alone, image), 0u) << int(method);
     }
 }

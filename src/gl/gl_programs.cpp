@@ -514,7 +514,8 @@ ProgramSources background_sources(bool passes, bool environment_map) {
     ProgramSources s;
     s.vertex = kFullscreenVertex;
     s.fragment = program_header(variant) + R"glsl(
-uniform vec3 u_ray_forward, u_ray_right, u_ray_up;  // CameraRays' frame
+uniform vec3 u_ray_forward, u_ray_right, u_ray_up;  // CameraRays' frame (scene/camera.h), unit
+uniform vec2 u_ray_half_extent;                     // of the image plane at distance 1
 uniform bool u_ray_orthographic;
 uniform vec2 u_sample_offset;  // the sample point in its pixel, from the pixel's top-left corner
 uniform vec2 u_viewport;
@@ -528,9 +529,10 @@ layout(location = 4) out vec4 o_emission;
 void main() {
     // The image is drawn upside down (gl_renderer.cpp): window y is senca's screen y.
     vec2 at = floor(gl_FragCoord.xy) + u_sample_offset;
+    float ndc_x = 2.0 * at.x / u_viewport.x - 1.0, ndc_y = 1.0 - 2.0 * at.y / u_viewport.y;
     vec3 d = u_ray_orthographic ? u_ray_forward
-                                : normalize(u_ray_forward + u_ray_right * (2.0 * at.x / u_viewport.x - 1.0) +
-                                            u_ray_up * (1.0 - 2.0 * at.y / u_viewport.y));
+                                : normalize(u_ray_forward + u_ray_right * (ndc_x * u_ray_half_extent.x) +
+                                            u_ray_up * (ndc_y * u_ray_half_extent.y));
     o_color = vec4(senca_environment_radiance(d), 1.0);
 #ifdef SENCA_PASSES
     o_ambient = o_diffuse = o_specular = o_emission = vec4(0.0);

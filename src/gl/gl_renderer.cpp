@@ -14,6 +14,7 @@
 #include "gl/gpu_scene.h"
 #include "raster/sample_pattern.h"
 #include "render/scene_overrides.h"
+#include "scene/camera.h"
 #include "shading/environment_map.h"
 #include "shading/surface.h"
 
@@ -390,6 +391,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_vec3(b, "u_ray_right", rays.right());
         set_vec3(b, "u_ray_up", rays.up());
         set_int(b, "u_ray_orthographic", rays.orthographic());
+        glProgramUniform2f(b, glGetUniformLocation(b, "u_ray_half_extent"), rays.half_width(), rays.half_height());
         glProgramUniform2f(b, glGetUniformLocation(b, "u_viewport"), float(width), float(height));
         set_environment(b);
     }
