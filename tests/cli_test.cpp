@@ -445,14 +445,15 @@ TEST(CliErrors, FailedWriteNamesTheOutputNotItsTemporaryFile) {
 // ---------------------------------------------------------------------------------------------
 // --passes
 
-TEST(CliPasses, WritesFourPassImagesBesideTheOutput) {
+TEST(CliPasses, WritesSixPassImagesBesideTheOutput) {
     std::string dir = test::scratch_dir();
     std::string out = dir + "/frame.png";
     test::CommandResult r = test::run_senca("render " + quote(scene_path("demo.toml")) + " -o " + quote(out) +
                                             " --size 160x90 --passes --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"frame-ambient.png", "frame-diffuse.png", "frame-emission.png",
-                                                       "frame-specular.png", "frame.png"}));
+    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"frame-ambient.png", "frame-background.png", "frame-diffuse.png",
+                                                       "frame-emission.png", "frame-reflection.png", "frame-specular.png",
+                                                       "frame.png"}));
     Image color = read_codes(out);
     std::vector<Image> passes;
     for (const char* pass : {"ambient", "diffuse", "specular", "emission"}) {
@@ -484,7 +485,8 @@ TEST(CliPasses, PassPixelsOfAmbientAndEmissionOnly) {
         test::run_senca("render " + quote(scene) + " -o " + quote(dir + "/out/p.png") + " --passes --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_EQ(files_in(dir + "/out"),
-              (std::vector<std::string>{"p-ambient.png", "p-diffuse.png", "p-emission.png", "p-specular.png", "p.png"}));
+              (std::vector<std::string>{"p-ambient.png", "p-background.png", "p-diffuse.png", "p-emission.png",
+                                        "p-reflection.png", "p-specular.png", "p.png"}));
     struct Expected {
         const char* file;
         Rgb8 value;
@@ -528,6 +530,35 @@ TEST(CliPasses, ExrPassesAreExactAndUnclamped) {
         EXPECT_EQ(c.y, e.value.y) << e.file;
         EXPECT_EQ(c.z, e.value.z) << e.file;
         EXPECT_EQ(differing_pixels(image, Image(24, 12, e.value)), 0) << e.file;
+    }
+}
+
+// The reproduction: a mirror of an environment, whose reflection and background were in
+// the image and in no pass. The six EXR passes add up to the image (fog and clamp are off there)
+// to float rounding, by either backend that draws passes.
+TEST(CliPasses, TheSixPassesAddUpToTheImageOfAReflectiveScene) {
+    const std::string dir = test::scratch_dir();
+    for (const char* backend : {"raster", "gl"}) {
+        const std::string out = dir + "/er-" + backend + ".exr";
+        test::CommandResult r = test::run_senca("render " + quote(scene_path("environment-reflection.toml")) +
+                                                " --passes --size 200x75 --quiet --backend " + backend + " -o " + quote(out));
+        if (std::string(backend) == "gl" && r.exit_code != 0 && !std::getenv("CI") &&
+            r.output.find("no OpenGL 4.5 context") != std::string::npos)
+            continue;  // no GL context here (CI has one)
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        const Image image = read_image(out, OutputEncoding::Linear);
+        Image sum(image.width, image.height);
+        for (const char* pass : {"ambient", "diffuse", "specular", "emission", "reflection", "background"}) {
+            const std::string path = dir + "/er-" + backend + "-" + pass + ".exr";
+            const Image p = read_image(path, OutputEncoding::Linear);
+            ASSERT_EQ(p.pixels.size(), sum.pixels.size()) << path;
+            for (size_t i = 0; i < p.pixels.size(); ++i) sum.pixels[i] += p.pixels[i];
+        }
+        float worst = 0;
+        for (size_t i = 0; i < image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::abs(sum.pixels[i][c] - image.pixels[i][c]) / std::max(1.0f, image.pixels[i][c]));
+        EXPECT_LE(worst, 1e-5f) << backend;
     }
 }
 

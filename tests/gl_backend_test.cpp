@@ -499,7 +499,7 @@ TEST(GlShaders, EveryVariantValidates) {
         }
     }
     EXPECT_GE(scene_programs, 20);
-    for (int images : {1, 5}) {
+    for (int images : {1, 7}) {
         const gl::ProgramSources sum = gl::accumulate_sources(images);
         add("sum-" + std::to_string(images) + ".vert", sum.vertex);
         add("sum-" + std::to_string(images) + ".frag", sum.fragment);
@@ -542,12 +542,14 @@ TEST(GlImages, SamplesAndPassesAgreeWithTheRasterizer) {
             const RenderOutput cpu = Rasterizer(scene).render(options);
             gl::GlRenderer renderer(scene, context);
             const RenderOutput gpu = renderer.render(options);
-            const Image RenderOutput::*images[] = {&RenderOutput::color, &RenderOutput::ambient, &RenderOutput::diffuse,
-                                                   &RenderOutput::specular, &RenderOutput::emission};
-            const char* names[] = {"color", "ambient", "diffuse", "specular", "emission"};
-            for (int i = 0; i < 5; ++i) {
+            const Image RenderOutput::*images[] = {&RenderOutput::color,    &RenderOutput::ambient,
+                                                   &RenderOutput::diffuse,  &RenderOutput::specular,
+                                                   &RenderOutput::emission, &RenderOutput::reflection,
+                                                   &RenderOutput::background};
+            const char* names[] = {"color", "ambient", "diffuse", "specular", "emission", "reflection", "background"};
+            for (int i = 0; i < 7; ++i) {
                 Image a = cpu.*images[i], b = gpu.*images[i];
-                if (i > 0) {
+                if (i > 0 && i < 6) {
                     // The passes have no background: give both the test's green where nothing is drawn.
                     for (size_t p = 0; p < a.pixels.size(); ++p)
                         if (cpu.color.pixels[p].x == 0 && cpu.color.pixels[p].y == 1 && cpu.color.pixels[p].z == 0) {
@@ -602,7 +604,8 @@ TEST(GlCommand, RendersComparesAndReports) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* key : {"load_ms=", "upload_ms=", "render_ms_median=", "gpu_ms_median="})
         EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
-    for (const char* name : {"gl.png", "gl-ambient.png", "gl-diffuse.png", "gl-specular.png", "gl-emission.png"})
+    for (const char* name : {"gl.png", "gl-ambient.png", "gl-diffuse.png", "gl-specular.png", "gl-emission.png",
+                             "gl-reflection.png", "gl-background.png"})
         EXPECT_TRUE(test::file_exists(dir + "/" + name)) << name;
 
     r = test::run_senca("compare " + demo + " --backends raster,gl --size 160x90 --quiet -o " + quote(dir + "/both.png"));

@@ -242,6 +242,8 @@ int run_render(const RenderFlags& flags) {
         write_output(pass_path(flags.output, "diffuse"), frame.diffuse, scene);
         write_output(pass_path(flags.output, "specular"), frame.specular, scene);
         write_output(pass_path(flags.output, "emission"), frame.emission, scene);
+        write_output(pass_path(flags.output, "reflection"), frame.reflection, scene);
+        write_output(pass_path(flags.output, "background"), frame.background, scene);
     }
     return 0;
 }
@@ -382,7 +384,7 @@ int run(int argc, char** argv) {
     CLI::App* render = app.add_subcommand("render", "render a scene or a mesh to an image");
     add_common_flags(*render, render_flags, true);
     render->add_flag("--passes", render_flags.passes,
-                     "also write OUT-ambient, OUT-diffuse, OUT-specular and OUT-emission images");
+                     "also write OUT-ambient, -diffuse, -specular, -emission, -reflection and -background: they add up to the image");
     render->add_option("--repeat", render_flags.repeat, "render N times; print load_ms and render_ms_median on stderr")
         ->check(CLI::Range(1, 100000));
     render->add_option("--backend", render_flags.backend,

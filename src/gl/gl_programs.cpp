@@ -124,7 +124,7 @@ out SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 out SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
-out SENCA_INTERP vec3 v_terms[8];  // ambient, diffuse, specular, emission; front then back
+out SENCA_INTERP vec3 v_terms[10];  // ambient, diffuse, specular, emission, reflection; front then back
 #endif
 #endif
 
@@ -142,16 +142,17 @@ void main() {
         SencaTerms t = senca_evaluate(a_position, side == 0 ? a_normal : -a_normal, m);
         v_color[side] = senca_finish(t);
 #ifdef SENCA_PASSES
-        v_terms[4 * side + 0] = t.ambient;
-        v_terms[4 * side + 1] = t.diffuse;
-        v_terms[4 * side + 2] = t.specular;
-        v_terms[4 * side + 3] = t.emission;
+        v_terms[5 * side + 0] = t.ambient;
+        v_terms[5 * side + 1] = t.diffuse;
+        v_terms[5 * side + 2] = t.specular;
+        v_terms[5 * side + 3] = t.emission;
+        v_terms[5 * side + 4] = t.reflection;
 #endif
     }
     if (!u_two_sided) {
         v_color[1] = v_color[0];
 #ifdef SENCA_PASSES
-        for (int i = 0; i < 4; ++i) v_terms[4 + i] = v_terms[i];
+        for (int i = 0; i < 5; ++i) v_terms[5 + i] = v_terms[i];
 #endif
     }
 #endif
@@ -168,7 +169,7 @@ out SENCA_INTERP vec3 f_position;
 out SENCA_INTERP vec2 f_texcoord;
 flat out vec3 f_color[2];
 #ifdef SENCA_PASSES
-flat out vec3 f_terms[8];
+flat out vec3 f_terms[10];
 #endif
 
 void main() {
@@ -202,19 +203,20 @@ void main() {
 #endif
 #endif
     vec3 color[2];
-    vec3 terms[8];
+    vec3 terms[10];
     for (int side = 0; side < 2; ++side) {
         if (side == 1 && !u_two_sided) {
             color[1] = color[0];
-            for (int i = 0; i < 4; ++i) terms[4 + i] = terms[i];
+            for (int i = 0; i < 5; ++i) terms[5 + i] = terms[i];
             break;
         }
         SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
         color[side] = senca_finish(t);
-        terms[4 * side + 0] = t.ambient;
-        terms[4 * side + 1] = t.diffuse;
-        terms[4 * side + 2] = t.specular;
-        terms[4 * side + 3] = t.emission;
+        terms[5 * side + 0] = t.ambient;
+        terms[5 * side + 1] = t.diffuse;
+        terms[5 * side + 2] = t.specular;
+        terms[5 * side + 3] = t.emission;
+        terms[5 * side + 4] = t.reflection;
     }
     for (int k = 0; k < 3; ++k) {
         gl_Position = gl_in[k].gl_Position;
@@ -224,7 +226,7 @@ void main() {
         f_color[0] = color[0];
         f_color[1] = color[1];
 #ifdef SENCA_PASSES
-        for (int i = 0; i < 8; ++i) f_terms[i] = terms[i];
+        for (int i = 0; i < 10; ++i) f_terms[i] = terms[i];
 #endif
         EmitVertex();
     }
@@ -239,6 +241,8 @@ layout(location = 1) out vec4 o_ambient;
 layout(location = 2) out vec4 o_diffuse;
 layout(location = 3) out vec4 o_specular;
 layout(location = 4) out vec4 o_emission;
+layout(location = 5) out vec4 o_reflection;
+layout(location = 6) out vec4 o_background;
 #endif
 
 #ifdef SENCA_FLAT
@@ -246,7 +250,7 @@ in SENCA_INTERP vec3 f_position;
 in SENCA_INTERP vec2 f_texcoord;
 flat in vec3 f_color[2];
 #ifdef SENCA_PASSES
-flat in vec3 f_terms[8];
+flat in vec3 f_terms[10];
 #endif
 #else
 in SENCA_INTERP vec3 v_position;
@@ -255,7 +259,7 @@ in SENCA_INTERP vec2 v_texcoord;
 #ifdef SENCA_GOURAUD
 in SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
-in SENCA_INTERP vec3 v_terms[8];
+in SENCA_INTERP vec3 v_terms[10];
 #endif
 #endif
 #endif
@@ -377,7 +381,7 @@ void main() {
     // on screen is the front, as in the rasterizer).
     int side = (u_two_sided && !gl_FrontFacing) ? 1 : 0;
     vec3 color, position;
-    vec3 ambient = vec3(0.0), diffuse = vec3(0.0), specular = vec3(0.0), emission = vec3(0.0);
+    vec3 ambient = vec3(0.0), diffuse = vec3(0.0), specular = vec3(0.0), emission = vec3(0.0), reflection = vec3(0.0);
 #ifdef SENCA_SCREEN
     vec3 b;
     bool exact = senca_screen_weights(b);
@@ -389,15 +393,15 @@ void main() {
 #endif
     color = f_color[side];
 #ifdef SENCA_PASSES
-    ambient = f_terms[4 * side]; diffuse = f_terms[4 * side + 1];
-    specular = f_terms[4 * side + 2]; emission = f_terms[4 * side + 3];
+    ambient = f_terms[5 * side]; diffuse = f_terms[5 * side + 1];
+    specular = f_terms[5 * side + 2]; emission = f_terms[5 * side + 3]; reflection = f_terms[5 * side + 4];
 #endif
 #elif defined(SENCA_GOURAUD)
     position = v_position;
     color = v_color[side];
 #ifdef SENCA_PASSES
-    ambient = v_terms[4 * side]; diffuse = v_terms[4 * side + 1];
-    specular = v_terms[4 * side + 2]; emission = v_terms[4 * side + 3];
+    ambient = v_terms[5 * side]; diffuse = v_terms[5 * side + 1];
+    specular = v_terms[5 * side + 2]; emission = v_terms[5 * side + 3]; reflection = v_terms[5 * side + 4];
 #endif
 #ifdef SENCA_SCREEN
     if (exact) {
@@ -405,7 +409,7 @@ void main() {
         // the vertex shader's), weighted by the triangle's own screen weights.
         position = vec3(0.0);
         color = vec3(0.0);
-        ambient = diffuse = specular = emission = vec3(0.0);
+        ambient = diffuse = specular = emission = reflection = vec3(0.0);
         for (int i = 0; i < 3; ++i) {
             vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
             SencaMaterial m = senca_materials[u_material];
@@ -419,6 +423,7 @@ void main() {
             diffuse += t.diffuse * b[i];
             specular += t.specular * b[i];
             emission += t.emission * b[i];
+            reflection += t.reflection * b[i];
         }
     }
 #endif
@@ -450,7 +455,7 @@ void main() {
     if (side == 1) n = -n;
     SencaTerms t = senca_evaluate(position, n, m);
     color = senca_finish(t);
-    ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission;
+    ambient = t.ambient; diffuse = t.diffuse; specular = t.specular; emission = t.emission; reflection = t.reflection;
 #endif
     o_color = vec4(senca_apply_fog(color, position), 1.0);
 #ifdef SENCA_PASSES
@@ -458,6 +463,8 @@ void main() {
     o_diffuse = vec4(diffuse, 1.0);
     o_specular = vec4(specular, 1.0);
     o_emission = vec4(emission, 1.0);
+    o_reflection = vec4(reflection, 1.0);
+    o_background = vec4(0.0);
 #endif
 }
 )glsl";
@@ -525,6 +532,8 @@ layout(location = 1) out vec4 o_ambient;
 layout(location = 2) out vec4 o_diffuse;
 layout(location = 3) out vec4 o_specular;
 layout(location = 4) out vec4 o_emission;
+layout(location = 5) out vec4 o_reflection;
+layout(location = 6) out vec4 o_background;
 #endif
 void main() {
     // The image is drawn upside down (gl_renderer.cpp): window y is senca's screen y.
@@ -535,7 +544,8 @@ void main() {
                                             u_ray_up * (ndc_y * u_ray_half_extent.y));
     o_color = vec4(senca_environment_radiance(d), 1.0);
 #ifdef SENCA_PASSES
-    o_ambient = o_diffuse = o_specular = o_emission = vec4(0.0);
+    o_ambient = o_diffuse = o_specular = o_emission = o_reflection = vec4(0.0);
+    o_background = o_color;
 #endif
 }
 )glsl";

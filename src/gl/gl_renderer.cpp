@@ -25,8 +25,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
 
-// The colour image and the four passes: ambient, diffuse, specular, emission.
-constexpr int kMaxImages = 5;
+// The colour image and the passes: ambient, diffuse, specular, emission, reflection, background.
+constexpr int kMaxImages = 7;
 
 // A framebuffer of `images` RGBA32F colour attachments, and optionally a depth buffer.
 struct Framebuffer {
@@ -247,7 +247,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     upload_environment(r, scene_);
     const int width = scene_.output.width, height = scene_.output.height;
     const bool passes = options.passes;
-    const int images = passes ? 5 : 1;
+    const int images = passes ? kMaxImages : 1;
     const SamplePattern pattern = sample_pattern(scene_.output.samples);
 
     // Textured and masked materials' GLSL and images, made again where an edit replaced a node.
@@ -417,7 +417,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
 
         glBindFramebuffer(GL_FRAMEBUFFER, r.sample.fbo);
         glClearNamedFramebufferfv(r.sample.fbo, GL_COLOR, 0, background);
-        for (int i = 1; i < images; ++i) glClearNamedFramebufferfv(r.sample.fbo, GL_COLOR, i, zero);
+        for (int i = 1; i < images; ++i) glClearNamedFramebufferfv(r.sample.fbo, GL_COLOR, i, i == 6 ? background : zero);
         const float one = 1.0f;
         glClearNamedFramebufferfv(r.sample.fbo, GL_DEPTH, 0, &one);
         if (background_program) {
@@ -471,7 +471,8 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     const Clock::time_point read_start = Clock::now();
     std::vector<float> rgba(size_t(width) * size_t(height) * 4);
     const float inv_samples = 1.0f / float(pattern.count);
-    Image* targets[kMaxImages] = {&output.color, &output.ambient, &output.diffuse, &output.specular, &output.emission};
+    Image* targets[kMaxImages] = {&output.color,    &output.ambient,    &output.diffuse,   &output.specular,
+                                  &output.emission, &output.reflection, &output.background};
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     for (int i = 0; i < images; ++i) {
         glNamedFramebufferReadBuffer(r.sums.fbo, GLenum(GL_COLOR_ATTACHMENT0 + i));
