@@ -234,7 +234,9 @@ void main() {
 }
 )glsl";
 
-constexpr const char* kFragment = R"glsl(
+// The fragment outputs: the colour, and with passes the terms (gl_renderer.cpp reads them back
+// in this order into RenderOutput).
+constexpr const char* kOutputs = R"glsl(
 layout(location = 0) out vec4 o_color;
 #ifdef SENCA_PASSES
 layout(location = 1) out vec4 o_ambient;
@@ -244,6 +246,9 @@ layout(location = 4) out vec4 o_emission;
 layout(location = 5) out vec4 o_reflection;
 layout(location = 6) out vec4 o_background;
 #endif
+)glsl";
+
+constexpr const char* kFragment = R"glsl(
 
 #ifdef SENCA_FLAT
 in SENCA_INTERP vec3 f_position;
@@ -494,7 +499,7 @@ ProgramSources program_sources(const ProgramVariant& variant) {
     const std::string head = program_header(variant);
     s.vertex = head + kVertex;
     if (variant.method == ShadingMethod::Flat) s.geometry = head + kGeometry;
-    s.fragment = head + std::string(kGlslFog) + kFragment;
+    s.fragment = head + std::string(kGlslFog) + kOutputs + kFragment;
     return s;
 }
 
@@ -526,15 +531,7 @@ uniform vec2 u_ray_half_extent;                     // of the image plane at dis
 uniform bool u_ray_orthographic;
 uniform vec2 u_sample_offset;  // the sample point in its pixel, from the pixel's top-left corner
 uniform vec2 u_viewport;
-layout(location = 0) out vec4 o_color;
-#ifdef SENCA_PASSES
-layout(location = 1) out vec4 o_ambient;
-layout(location = 2) out vec4 o_diffuse;
-layout(location = 3) out vec4 o_specular;
-layout(location = 4) out vec4 o_emission;
-layout(location = 5) out vec4 o_reflection;
-layout(location = 6) out vec4 o_background;
-#endif
+)glsl" + std::string(kOutputs) + R"glsl(
 void main() {
     // The image is drawn upside down (gl_renderer.cpp): window y is senca's screen y.
     vec2 at = floor(gl_FragCoord.xy) + u_sample_offset;
