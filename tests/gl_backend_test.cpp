@@ -380,9 +380,6 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
     for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
         scene = loaded;
         scene.shading.method = method;
-        // Gouraud's vertex frames for normal and bump maps are not drawn by the GL backend yet.
-        if (method == ShadingMethod::Gouraud)
-            for (Material& m : scene.materials) m.textures.normal = m.textures.bump = nullptr;
         RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
         gl::GlRenderer renderer(scene, context);
         RenderOutput gpu = renderer.render(RenderOptions{});

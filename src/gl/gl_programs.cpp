@@ -50,6 +50,7 @@ SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
 constexpr const char* kMappedNormal = R"glsl(
 layout(std430, binding = 13) readonly buffer SencaTangents { vec4 senca_tangents[]; };
 uniform bool u_has_tangents;
+uniform bool u_has_vertex_frames;  // Gouraud: the vertices' mean dP/du, dP/dv are there
 
 vec3 senca_mapped_normal(SencaShadingPoint p, vec3 n, vec3 lambda, int triangle) {
     uint v0 = senca_vertex_index(triangle, 0), v1 = senca_vertex_index(triangle, 1), v2 = senca_vertex_index(triangle, 2);
@@ -116,6 +117,9 @@ constexpr const char* kVertex = R"glsl(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_texcoord;
+layout(location = 3) in vec3 a_dp_du;    // the mean dP/du, dP/dv of the vertex's triangles
+layout(location = 4) in vec3 a_dp_dv;
+layout(location = 5) in vec4 a_tangent;  // the mesh's (u_has_tangents)
 uniform mat4 u_view_projection;
 
 out SENCA_INTERP vec3 v_position;
@@ -135,11 +139,22 @@ void main() {
     v_texcoord = a_texcoord;
 #ifdef SENCA_GOURAUD
     SencaMaterial m = senca_materials[u_material];
+    vec3 n = a_normal;
 #ifdef SENCA_TEXTURED
-    senca_material_at(m, senca_point_sample(a_texcoord, a_position));
+    SencaShadingPoint point = senca_point_sample(a_texcoord, a_position);
+    senca_material_at(m, point);
+#ifdef SENCA_PERTURBS_NORMAL
+    // The normal and bump maps at the vertex, in its own frame (raster: vertex_mapped_normal).
+    if (u_has_vertex_frames && length(cross(a_dp_du, a_dp_dv)) > 0.0) {
+        vec3 tangent = u_has_tangents ? a_tangent.xyz : a_dp_du;
+        float handedness = u_has_tangents && a_tangent.w < 0.0 ? -1.0 : 1.0;
+        tangent = tangent - n * dot(tangent, n);
+        if (length(tangent) > 0.0) n = senca_perturbed_normal(point, n, normalize(tangent), handedness, a_dp_du, a_dp_dv);
+    }
+#endif
 #endif
     for (int side = 0; side < (u_two_sided ? 2 : 1); ++side) {
-        SencaTerms t = senca_evaluate(a_position, side == 0 ? a_normal : -a_normal, m);
+        SencaTerms t = senca_evaluate(a_position, side == 0 ? n : -n, m);
         v_color[side] = senca_finish(t);
 #ifdef SENCA_PASSES
         v_terms[5 * side + 0] = t.ambient;

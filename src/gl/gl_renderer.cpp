@@ -12,6 +12,7 @@
 #include "gl/gl_shadows.h"
 #include "gl/gl_textures.h"
 #include "gl/gpu_scene.h"
+#include "raster/material_split.h"
 #include "raster/sample_pattern.h"
 #include "render/scene_overrides.h"
 #include "scene/camera.h"
@@ -102,6 +103,7 @@ int fog_mode_code(FogMode mode) {
 
 struct GlRenderer::Resources {
     GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0;
+    GLuint dp_du = 0, dp_dv = 0;  // per vertex: the mean dP/du, dP/dv of its triangles (Gouraud's frames)
     // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
     // were made of, to make them again when an edit replaces a node.
     std::vector<std::unique_ptr<GlMaterialTextures>> material_textures;
@@ -131,8 +133,8 @@ struct GlRenderer::Resources {
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
         material_textures.clear();
-        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, lights, materials};
-        glDeleteBuffers(8, buffers);
+        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, dp_du, dp_dv, lights, materials};
+        glDeleteBuffers(10, buffers);
         glDeleteVertexArrays(1, &vao);
         if (timer) glDeleteQueries(1, &timer);
         if (shadow_timer) glDeleteQueries(1, &shadow_timer);
@@ -156,8 +158,6 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
         reflective |= m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0 || m.textures.reflectivity ||
                       m.bsdf == ScatteringModel::Mirror;
     }
-    if (textured && scene_.shading.method == ShadingMethod::Gouraud)
-        unsupported_.push_back("normal and bump maps in Gouraud shading (the vertices keep their normals)");
     bool own_environments = false;
     for (const Material& m : scene_.materials) own_environments |= bool(m.reflection_environment);
     if (own_environments && reflective)
@@ -175,32 +175,39 @@ std::string GlRenderer::label() const { return std::string("gl, ") + method_name
 void GlRenderer::upload_mesh() {
     const Mesh& mesh = scene_.mesh;
     Resources& r = *gl_;
+    // The rasterizer's vertex split (raster/material_split.h): every vertex of one material, as
+    // Gouraud's vertex frames need; a mesh without normals (not drawn lit) as it is.
+    MaterialVertexSplit split;
+    if (mesh.has_normals()) {
+        split = split_vertices_by_material(mesh);
+    } else {
+        split.positions = mesh.positions;
+        split.normals.assign(mesh.vertex_count(), Vec3{});
+        split.texcoords = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
+        split.indices = mesh.indices;
+    }
+    bool perturbs = false;
+    for (const Material& m : scene_.materials) perturbs |= m.textures.perturbs_normal();
+    VertexDerivatives derivatives;
+    if (perturbs && mesh.has_normals()) derivatives = mean_position_derivatives(split, mesh);
+    const size_t vertices = std::max<size_t>(1, split.vertex_count());
+    auto storage = [vertices](GLuint& buffer, size_t element, const void* data) {
+        glCreateBuffers(1, &buffer);
+        std::vector<char> zeros;
+        if (!data) {
+            zeros.assign(vertices * element, 0);
+            data = zeros.data();
+        }
+        glNamedBufferStorage(buffer, GLsizeiptr(vertices * element), data, 0);
+    };
     glCreateVertexArrays(1, &r.vao);
-    glCreateBuffers(1, &r.positions);
-    glCreateBuffers(1, &r.normals);
+    storage(r.positions, sizeof(Vec3), split.positions.empty() ? nullptr : split.positions.data());
+    storage(r.normals, sizeof(Vec3), split.normals.empty() ? nullptr : split.normals.data());
+    storage(r.texcoords, sizeof(Vec2), split.texcoords.empty() ? nullptr : split.texcoords.data());
+    storage(r.tangents, sizeof(Vec4), split.tangents.empty() ? nullptr : split.tangents.data());
+    storage(r.dp_du, sizeof(Vec3), derivatives.dp_du.empty() ? nullptr : derivatives.dp_du.data());
+    storage(r.dp_dv, sizeof(Vec3), derivatives.dp_dv.empty() ? nullptr : derivatives.dp_dv.data());
     glCreateBuffers(1, &r.indices);
-    const size_t vertices = std::max<size_t>(1, mesh.vertex_count());
-    glNamedBufferStorage(r.positions, GLsizeiptr(vertices * sizeof(Vec3)), mesh.positions.empty() ? nullptr : mesh.positions.data(),
-                         0);
-    std::vector<Vec3> zero_normals;
-    const Vec3* normals = mesh.normals.data();
-    if (!mesh.has_normals()) {
-        zero_normals.assign(vertices, Vec3{});
-        normals = zero_normals.data();
-    }
-    glNamedBufferStorage(r.normals, GLsizeiptr(vertices * sizeof(Vec3)), normals, 0);
-    glCreateBuffers(1, &r.texcoords);
-    std::vector<Vec2> zero_texcoords;
-    const Vec2* texcoords = mesh.texcoords.data();
-    if (!mesh.has_texcoords()) {
-        zero_texcoords.assign(vertices, Vec2{});
-        texcoords = zero_texcoords.data();
-    }
-    glNamedBufferStorage(r.texcoords, GLsizeiptr(vertices * sizeof(Vec2)), texcoords, 0);
-    glCreateBuffers(1, &r.tangents);
-    const std::vector<Vec4> no_tangents(1);
-    glNamedBufferStorage(r.tangents, GLsizeiptr(mesh.has_tangents() ? vertices * sizeof(Vec4) : sizeof(Vec4)),
-                         mesh.has_tangents() ? mesh.tangents.data() : no_tangents.data(), 0);
 
     // The triangles sorted by material (stable: each material's in submission order).
     const size_t materials = scene_.materials.size();
@@ -214,7 +221,7 @@ void GlRenderer::upload_mesh() {
     std::vector<uint32_t> has_texcoords(std::max<size_t>(1, mesh.triangle_count()), 0);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
         const size_t at = next[mesh.material_ids[t]]++;
-        std::memcpy(&sorted[3 * at], &mesh.indices[3 * t], 3 * sizeof(uint32_t));
+        std::memcpy(&sorted[3 * at], &split.indices[3 * t], 3 * sizeof(uint32_t));
         has_texcoords[at] = mesh.triangle_has_texcoords(t) ? 1 : 0;
     }
     glNamedBufferStorage(r.indices, GLsizeiptr(sorted.size() * sizeof(uint32_t)), sorted.data(), 0);
@@ -224,9 +231,12 @@ void GlRenderer::upload_mesh() {
     glVertexArrayVertexBuffer(r.vao, 0, r.positions, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 1, r.normals, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 2, r.texcoords, 0, sizeof(Vec2));
-    for (GLuint a = 0; a < 3; ++a) {
+    glVertexArrayVertexBuffer(r.vao, 3, r.dp_du, 0, sizeof(Vec3));
+    glVertexArrayVertexBuffer(r.vao, 4, r.dp_dv, 0, sizeof(Vec3));
+    glVertexArrayVertexBuffer(r.vao, 5, r.tangents, 0, sizeof(Vec4));
+    for (GLuint a = 0; a < 6; ++a) {
         glEnableVertexArrayAttrib(r.vao, a);
-        glVertexArrayAttribFormat(r.vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, 0);
+        glVertexArrayAttribFormat(r.vao, a, a == 2 ? 2 : a == 5 ? 4 : 3, GL_FLOAT, GL_FALSE, 0);
         glVertexArrayAttribBinding(r.vao, a, a);
     }
     glVertexArrayElementBuffer(r.vao, r.indices);
@@ -327,9 +337,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         ProgramVariant variant = material_variant(base, material);
         if (r.material_textures[m]) {
             variant.textures_key = r.material_textures[m]->key;
-            // Gouraud lights vertices in their own frames (the mean dP/du, dP/dv of a vertex's
-            // triangles), which the GL backend does not make yet: its maps tilt flat and Phong.
-            variant.perturbs_normal = r.material_textures[m]->perturbs_normal && shading.method != ShadingMethod::Gouraud;
+            variant.perturbs_normal = r.material_textures[m]->perturbs_normal;
             variant.masked = r.material_textures[m]->masked;
             variant.textures_source = &r.material_textures[m]->source;
             variant.material_name = material.name;
@@ -363,6 +371,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_int(program, "u_clamp", shading.clamp);
         set_int(program, "u_two_sided", shading.two_sided);
         set_int(program, "u_has_tangents", scene_.mesh.has_tangents());
+        set_int(program, "u_has_vertex_frames", scene_.mesh.has_normals());
         glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
         set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
         set_environment(program);
