@@ -540,8 +540,9 @@ TEST(CliPasses, TheSixPassesAddUpToTheImageOfAReflectiveScene) {
     const std::string dir = test::scratch_dir();
     for (const char* backend : {"raster", "gl"}) {
         const std::string out = dir + "/er-" + backend + ".exr";
-        test::CommandResult r = test::run_senca("render " + quote(scene_path("environment-reflection.toml")) +
-                                                " --passes --size 200x75 --quiet --backend " + backend + " -o " + quote(out));
+        const std::string args = "render " + quote(scene_path("environment-reflection.toml")) +
+                                 " --passes --size 200x75 --quiet --backend " + backend + " -o " + quote(out);
+        test::CommandResult r = std::string(backend) == "gl" ? test::run_senca_on_gl(args) : test::run_senca(args);
         if (std::string(backend) == "gl" && r.exit_code != 0 && !std::getenv("CI") &&
             r.output.find("no OpenGL 4.5 context") != std::string::npos)
             continue;  // no GL context here (CI has one)

@@ -596,7 +596,7 @@ TEST(GlCommand, RendersComparesAndReports) {
     REQUIRE_GL_CONTEXT(context);
     const std::string dir = test::scratch_dir();
     const std::string demo = quote(test::source_dir() + "/scenes/demo.toml");
-    test::CommandResult r = test::run_senca("render " + demo + " --backend gl --size 160x90 --repeat 3 --passes -o " +
+    test::CommandResult r = test::run_senca_on_gl("render " + demo + " --backend gl --size 160x90 --repeat 3 --passes -o " +
                                             quote(dir + "/gl.png"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* key : {"load_ms=", "upload_ms=", "render_ms_median=", "gpu_ms_median="})
@@ -605,11 +605,11 @@ TEST(GlCommand, RendersComparesAndReports) {
                              "gl-reflection.png", "gl-background.png"})
         EXPECT_TRUE(test::file_exists(dir + "/" + name)) << name;
 
-    r = test::run_senca("compare " + demo + " --backends raster,gl --size 160x90 --quiet -o " + quote(dir + "/both.png"));
+    r = test::run_senca_on_gl("compare " + demo + " --backends raster,gl --size 160x90 --quiet -o " + quote(dir + "/both.png"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(test::file_exists(dir + "/both.png"));
 
-    r = test::run_senca("info --gl");
+    r = test::run_senca_on_gl("info --gl");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* key : {"platform:", "vendor:", "renderer:", "version:    4."})
         EXPECT_NE(r.output.find(key), std::string::npos) << key << " in " << r.output;
@@ -619,7 +619,7 @@ TEST(GlCommand, RefusesWhatItCannotDo) {
     const std::string dir = test::scratch_dir();
     const std::string demo = quote(test::source_dir() + "/scenes/demo.toml");
     // An EGL device that does not exist: one line, exit 1, no file.
-    test::CommandResult r = test::run_senca("render " + demo + " --backend gl --gpu 63 --quiet -o " + quote(dir + "/x.png"));
+    test::CommandResult r = test::run_senca_on_gl("render " + demo + " --backend gl --gpu 63 --quiet -o " + quote(dir + "/x.png"));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("senca: --gpu 63"), std::string::npos) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;

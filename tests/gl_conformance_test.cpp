@@ -112,7 +112,7 @@ TEST_P(GlConformance, AgreesWithTheRasterizer) {
     test::CommandResult r =
         test::run_senca("render " + quote(scene_path) + " --backend raster --quiet -o " + quote(raster) + shading);
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    r = test::run_senca("render " + quote(scene_path) + " --backend gl --quiet -o " + quote(gl) + shading);
+    r = test::run_senca_on_gl("render " + quote(scene_path) + " --backend gl --quiet -o " + quote(gl) + shading);
     ASSERT_EQ(r.exit_code, 0) << r.output;
 
     if (const char* keep = std::getenv("SENCA_CONFORMANCE_KEEP")) {

@@ -67,6 +67,12 @@ CommandResult run_command(const std::string& command) {
 
 CommandResult run_senca(const std::string& args) { return run_command(std::string("'") + SENCA_EXECUTABLE + "' " + args); }
 
+CommandResult run_senca_on_gl(const std::string& args) {
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string options = std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "detect_leaks=0";
+    return run_command("ASAN_OPTIONS='" + options + "' '" + std::string(SENCA_EXECUTABLE) + "' " + args);
+}
+
 std::string refusal_by_both_backends(const std::string& input, const std::string& line) {
     const std::string out = scratch_dir() + "/refused.png";
     std::string problems;

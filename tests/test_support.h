@@ -34,6 +34,11 @@ struct CommandResult {
 CommandResult run_command(const std::string& command);
 // Runs the built `senca` with the given arguments (a shell-quoted string).
 CommandResult run_senca(const std::string& args);
+// The same for a command that makes an OpenGL context (--backend gl, info --gl), with the leak
+// checker's exit check off in that child under the sanitizers: LeakSanitizer's stop-the-world
+// crashes now and then ("Tracer caught signal 11") on a process whose driver (llvmpipe) still
+// has threads as it exits. The GL code's own leaks are checked in process (gl_backend_test).
+CommandResult run_senca_on_gl(const std::string& args);
 // `senca render INPUT` by both backends (raster, and trace at 2 samples per pixel), each of which
 // must refuse it as bad input: exit status 2, the one line "senca: " + `line` (the file, the line
 // number and the message), and no output file left.

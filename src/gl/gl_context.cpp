@@ -1,6 +1,10 @@
 #include "gl/gl_context.h"
 
+#include <dlfcn.h>
+#include <link.h>
+
 #include <cstring>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -76,6 +80,24 @@ EGLContext make_core_context(EGLDisplay display, std::string& why) {
     return context;
 }
 
+// Keeps the driver libraries that EGL loaded (Mesa's libEGL_mesa, its DRI driver, libglapi) in
+// the process until it exits, rather than until eglTerminate unloads them: Mesa keeps a few small
+// allocations for the life of the process, and with the library still mapped a leak checker's
+// report names it (tests/lsan.supp suppresses it) instead of an unknown module.
+void keep_driver_libraries_loaded() {
+    std::vector<std::string> paths;
+    dl_iterate_phdr(
+        [](dl_phdr_info* info, size_t, void* data) {
+            const std::string_view name = info->dlpi_name ? info->dlpi_name : "";
+            if (name.find("_dri.so") != std::string_view::npos || name.find("libEGL_") != std::string_view::npos ||
+                name.find("libglapi") != std::string_view::npos || name.find("libgallium") != std::string_view::npos)
+                static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+            return 0;
+        },
+        &paths);
+    for (const std::string& path : paths) dlopen(path.c_str(), RTLD_LAZY | RTLD_NOLOAD | RTLD_NODELETE);
+}
+
 }  // namespace
 
 std::unique_ptr<GlContext> GlContext::create_headless(int gpu) {
@@ -100,6 +122,7 @@ std::unique_ptr<GlContext> GlContext::create_headless(int gpu) {
             eglTerminate(display);
             return nullptr;
         }
+        keep_driver_libraries_loaded();
         std::unique_ptr<GlContext> result(new GlContext());
         result->display_ = display;
         result->context_ = context;
@@ -145,6 +168,7 @@ GlContext::~GlContext() {
     eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display, static_cast<EGLContext>(context_));
     eglTerminate(display);
+    eglReleaseThread();  // the thread's EGL state, so the driver can end its own threads
 }
 
 void GlContext::make_current() const {
