@@ -489,6 +489,25 @@ void main() {
 }
 )glsl";
 
+// The driver's first message: the one line of a senca error.
+std::string first_line(const char* log) {
+    std::string first(log);
+    if (size_t nl = first.find('\n'); nl != std::string::npos) first.resize(nl);
+    return first;
+}
+
+// Links the program; on failure deletes it and throws a one-line RenderError naming `what`.
+void link_or_throw(GLuint program, const std::string& what) {
+    glLinkProgram(program);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (ok) return;
+    char log[1024] = {};
+    glGetProgramInfoLog(program, sizeof log, nullptr, log);
+    glDeleteProgram(program);
+    throw RenderError("--backend gl: the program of " + what + " does not link: " + first_line(log));
+}
+
 unsigned compile_stage(GLenum type, const std::string& source, const std::string& what, const char* stage) {
     GLuint shader = glCreateShader(type);
     const char* text = source.c_str();
@@ -500,9 +519,8 @@ unsigned compile_stage(GLenum type, const std::string& source, const std::string
         char log[1024] = {};
         glGetShaderInfoLog(shader, sizeof log, nullptr, log);
         glDeleteShader(shader);
-        std::string first(log);
-        if (size_t nl = first.find('\n'); nl != std::string::npos) first.resize(nl);
-        throw RenderError("--backend gl: the " + std::string(stage) + " shader of " + what + " does not compile: " + first);
+        throw RenderError("--backend gl: the " + std::string(stage) + " shader of " + what + " does not compile: " +
+                          first_line(log));
     }
     return shader;
 }
@@ -603,18 +621,8 @@ unsigned compile_program(const ProgramSources& sources, const std::string& what)
         throw;
     }
     for (GLuint s : shaders) glAttachShader(program, s);
-    glLinkProgram(program);
-    for (GLuint s : shaders) glDeleteShader(s);
-    GLint ok = 0;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[1024] = {};
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
-        glDeleteProgram(program);
-        std::string first(log);
-        if (size_t nl = first.find('\n'); nl != std::string::npos) first.resize(nl);
-        throw RenderError("--backend gl: the program of " + what + " does not link: " + first);
-    }
+    for (GLuint s : shaders) glDeleteShader(s);  // flagged: freed with the program
+    link_or_throw(program, what);
     return program;
 }
 
@@ -622,16 +630,8 @@ unsigned compile_compute_program(const std::string& source, const std::string& w
     GLuint shader = compile_stage(GL_COMPUTE_SHADER, source, what, "compute");
     GLuint program = glCreateProgram();
     glAttachShader(program, shader);
-    glLinkProgram(program);
     glDeleteShader(shader);
-    GLint ok = 0;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[1024] = {};
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
-        glDeleteProgram(program);
-        throw RenderError("--backend gl: the program of " + what + " does not link: " + std::string(log));
-    }
+    link_or_throw(program, what);
     return program;
 }
 
