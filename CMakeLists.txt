@@ -69,9 +69,17 @@ set_source_files_properties(src/shading/lighting.cpp
   src/raster/resolve.cpp src/trace/path_tracer.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
+# The viewer (src/view/): a GLFW window (Debian libglfw3-dev) with Dear ImGui panels (Debian
+# libimgui-dev, a static library with its GLFW and OpenGL 3 backends) over the GL backend.
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+file(GLOB SENCA_VIEW_SOURCES CONFIGURE_DEPENDS src/view/*.cpp)
+add_library(senca_view STATIC ${SENCA_VIEW_SOURCES})
+target_link_libraries(senca_view PUBLIC senca_lib PkgConfig::GLFW PkgConfig::IMGUI ${CMAKE_DL_LIBS})
+
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(senca ${SENCA_CLI_SOURCES})
-target_link_libraries(senca PRIVATE senca_lib CLI11::CLI11)
+target_link_libraries(senca PRIVATE senca_view CLI11::CLI11)
 
 # The Stanford bunny, converted from the npm package `bunny` into an OBJ in the build tree.
 set(SENCA_BUNNY_OBJ ${CMAKE_BINARY_DIR}/assets/bunny.obj)
@@ -92,7 +100,7 @@ if(SENCA_TESTS)
   foreach(test_source ${SENCA_TEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)
     add_executable(${test_name} ${test_source} tests/test_support.cpp)
-    target_link_libraries(${test_name} PRIVATE senca_lib GTest::gtest_main)
+    target_link_libraries(${test_name} PRIVATE senca_view GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
       SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}"
       SENCA_EXECUTABLE="$<TARGET_FILE:senca>")

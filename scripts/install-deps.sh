@@ -20,6 +20,10 @@ packages=(
   libepoxy-dev           # OpenGL and EGL entry points: the GL backend, src/gl/
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # EGL, and Mesa's llvmpipe behind it where no GPU driver is
   glslang-tools          # glslangValidator: the tests validate every generated shader (gl, texture nodes)
+  libglfw3-dev           # the viewer's window and its GL context (senca view, src/view/)
+  libimgui-dev           # the viewer's panels: Dear ImGui with its GLFW and OpenGL 3 backends
+  libgl1 libglx-mesa0    # GLX: the window's OpenGL through Mesa where no GPU driver is
+  xvfb xauth             # an X server without a screen: the tests open the viewer's real window there
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

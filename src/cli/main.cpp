@@ -18,6 +18,7 @@
 
 #include "cli/progress_bar.h"
 #include "cli/texture_command.h"
+#include "cli/view_command.h"
 #include "core/error.h"
 #include "core/image_file.h"
 #include "core/text.h"
@@ -423,11 +424,15 @@ int run(int argc, char** argv) {
 
     TextureCommandFlags texture_flags;
     CLI::App* texture = add_texture_command(app, texture_flags);
+    ViewCommandFlags view_flags;
+    CLI::App* view = add_view_command(app, view_flags);
 
     if (argc > 1 && argv[1][0] != '-') {
         std::string command = argv[1];
-        if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture") {
-            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare, info or merge; see senca --help)\n",
+        if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture" &&
+            command != "view") {
+            std::fprintf(stderr,
+                         "senca: unknown command '%s' (use render, compare, info, merge, texture or view; see senca --help)\n",
                          command.c_str());
             return 2;
         }
@@ -454,6 +459,7 @@ int run(int argc, char** argv) {
     if (*compare) return run_compare(compare_flags);
     if (*merge) return run_merge(merge_flags);
     if (*texture) return run_texture_command(texture_flags);
+    if (*view) return run_view_command(view_flags);
     return run_info(info_input, info_gl, info_gpu);
 }
 
