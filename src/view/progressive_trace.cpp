@@ -59,6 +59,8 @@ void ProgressiveTrace::restart(const Scene& scene, bool mesh_changed, const trac
         pending_ = std::move(job);
         paused_ = false;
         samples_ = 0;
+        fresh_ = false;  // an image of the old view is not taken after this
+        ready_samples_ = 0;
     }
     wake_.notify_all();
 }
