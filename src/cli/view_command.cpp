@@ -10,6 +10,7 @@ CLI::App* add_view_command(CLI::App& app, ViewCommandFlags& flags) {
         ->required();
     command->add_option("--script", flags.options.script, "commands to run in the window, one per line (README: senca view)");
     command->add_option("--size", flags.size, "picture size WxH (default: the scene's [output])");
+    command->add_option("--window", flags.window, "window size WxH (default: the picture and the panels)");
     command->add_option("--trace-spp", flags.options.trace_samples,
                         "the converging path trace stops at this many samples per pixel (0: never)")
         ->check(CLI::Range(0, 1 << 20));
@@ -24,6 +25,12 @@ int run_view_command(ViewCommandFlags& flags) {
         parse_size(flags.size, overrides);
         flags.options.width = overrides.width;
         flags.options.height = overrides.height;
+    }
+    if (!flags.window.empty()) {
+        SceneOverrides window;
+        parse_size(flags.window, window);
+        flags.options.window_width = window.width;
+        flags.options.window_height = window.height;
     }
     return view::run_viewer(flags.options);
 }

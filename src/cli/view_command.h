@@ -12,7 +12,7 @@ namespace senca {
 
 struct ViewCommandFlags {
     view::ViewerOptions options;
-    std::string size;
+    std::string size, window;
 };
 
 // Adds the `view` subcommand to the app, filling flags when it is parsed.

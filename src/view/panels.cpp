@@ -189,17 +189,26 @@ void Viewer::draw_panels() {
         if (ImGui::DragInt("trace spp", &trace_samples, 4.0f, 0, 1 << 20)) changed = true;
         ImGui::TextDisabled("drag: orbit, right: pan, wheel: dolly, WASDQE: fly, F: frame, Home, P: screenshot");
     }
-    if (ImGui::CollapsingHeader("Camera")) changed |= edit_fields(camera_fields(), scene->camera, error);
+    for (const char* header : {"camera", "output", "fog", "shadows", "environment", "materials"})
+        if (take_open_request(header)) opened_headers_.push_back(header);
+    auto header = [&](const char* title, const char* key, ImGuiTreeNodeFlags flags = 0) {
+        if (std::find(opened_headers_.begin(), opened_headers_.end(), std::string(key)) != opened_headers_.end()) {
+            ImGui::SetNextItemOpen(true);
+            opened_headers_.erase(std::find(opened_headers_.begin(), opened_headers_.end(), std::string(key)));
+        }
+        return ImGui::CollapsingHeader(title, flags);
+    };
+    if (header("Camera", "camera")) changed |= edit_fields(camera_fields(), scene->camera, error);
     if (ImGui::CollapsingHeader("Shading", ImGuiTreeNodeFlags_DefaultOpen))
         changed |= edit_fields(shading_fields(), scene->shading, error);
-    if (ImGui::CollapsingHeader("Output")) {
+    if (header("Output", "output")) {
         // The size is the window's: the others (samples, exposure, tone map, background, encoding).
         for (const Field<OutputSettings>& f : output_fields())
             if (f.key != "width" && f.key != "height") changed |= edit_field(f, scene->output, error);
     }
-    if (ImGui::CollapsingHeader("Fog")) changed |= edit_fields(fog_fields(), scene->fog, error);
-    if (ImGui::CollapsingHeader("Shadows")) changed |= edit_fields(shadow_fields(), scene->shadows, error);
-    if (scene->environment && ImGui::CollapsingHeader("Environment"))
+    if (header("Fog", "fog")) changed |= edit_fields(fog_fields(), scene->fog, error);
+    if (header("Shadows", "shadows")) changed |= edit_fields(shadow_fields(), scene->shadows, error);
+    if (scene->environment && header("Environment", "environment"))
         changed |= edit_fields(environment_fields(), *scene->environment, error);
 
     if (ImGui::CollapsingHeader("Lights", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -227,6 +236,7 @@ void Viewer::draw_panels() {
                 changed = true;
             }
             ImGui::SameLine();
+            if (take_open_request("light " + std::to_string(i))) ImGui::SetNextItemOpen(true);
             const bool open = ImGui::TreeNode("light", "%s", title.c_str());
             if (open) {
                 changed |= edit_fields(light_fields(), light, error);
@@ -249,11 +259,12 @@ void Viewer::draw_panels() {
         }
     }
 
-    if (ImGui::CollapsingHeader("Materials")) {
+    if (header("Materials", "materials")) {
         toml::array* doc_materials = document ? (*document)["material"].as_array() : nullptr;
         for (size_t i = 0; i < scene->materials.size(); ++i) {
             Material& material = scene->materials[i];
             ImGui::PushID(int(1000 + i));
+            if (take_open_request("material " + material.name)) ImGui::SetNextItemOpen(true);
             if (ImGui::TreeNode("material", "%s", material.name.c_str())) {
                 bool edited = edit_fields(material_fields(), material, error);
                 // Texture nodes: their parameters, edited in the scene document and parsed again.

@@ -17,7 +17,7 @@ const std::map<std::string, int, std::less<>>& commands() {
         {"set", -1},          {"orbit", 2},        {"pan", 2},         {"dolly", 1},          {"fly", 3},
         {"frame", 0},         {"home", 0},         {"view", 1},        {"backend", 1},        {"pass", 1},
         {"trace-samples", 1}, {"wait-samples", 1}, {"wait-reload", 0}, {"reload", 0},         {"save", 1},
-        {"screenshot", 1},    {"screenshot-window", 1}, {"print-status", 0}, {"frames", 1}, {"sleep", 1},
+        {"screenshot", 1},    {"screenshot-window", 1}, {"print-status", 0}, {"open", -1}, {"frames", 1}, {"sleep", 1},
         {"quit", 0}};
     return table;
 }

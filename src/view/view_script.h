@@ -17,6 +17,8 @@
 //   save FILE.toml          "Save as"
 //   screenshot FILE.png     the pictures as the window shows them (read from the window)
 //   screenshot-window FILE.png   the whole window, panels included
+//   open PANEL              opens a panel: camera, output, fog, shadows, environment, materials,
+//                           light N, material NAME (for screenshots of the panels)
 //   print-status            prints the status line (the last message or error) to stdout
 //   frames N | sleep MS     lets N frames or MS milliseconds pass
 //   quit

@@ -96,8 +96,8 @@ void Viewer::open_window() {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-    int width = int(kPanelWidth) + scene->output.width + 20;
-    int height = std::max(scene->output.height + 40, 760);
+    int width = options.window_width.value_or(int(kPanelWidth) + scene->output.width + 20);
+    int height = options.window_height.value_or(std::max(scene->output.height + 40, 760));
     if (GLFWmonitor* monitor = glfwGetPrimaryMonitor())
         if (const GLFWvidmode* mode = glfwGetVideoMode(monitor)) {
             width = std::min(width, mode->width);
@@ -528,6 +528,8 @@ bool Viewer::run_script_command() {
         } else if (n == "screenshot" || n == "screenshot-window") {
             pending_screenshot_ = c.words[0];
             pending_screenshot_window_ = n == "screenshot-window";
+        } else if (n == "open") {
+            open_panels.push_back(c.rest);
         } else if (n == "print-status") {
             std::printf("%s\n", status.c_str());
             std::fflush(stdout);

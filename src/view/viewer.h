@@ -16,6 +16,7 @@ struct ViewerOptions {
     std::string script;               // commands to run, then stay open (or `quit`)
     std::optional<int> width, height; // the picture's size (default: the scene's [output])
     int trace_samples = 1024;         // the converging trace stops at this many samples per pixel (0: never)
+    std::optional<int> window_width, window_height;  // the window (default: the picture and the panels)
     int threads = 0;                  // the CPU backends' threads (0: one per core)
 };
 

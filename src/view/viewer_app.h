@@ -2,6 +2,7 @@
 // panels (panels.cpp). Internal to src/view.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <memory>
@@ -80,6 +81,7 @@ public:
     Backend backend = Backend::Gl;
     Pass pass = Pass::Sum;
     int trace_samples = 1024;
+    std::optional<int> window_width, window_height;
     bool dirty = true;           // the pictures must be made again
     bool mesh_changed = true;    // the trace's copy of the mesh too
     std::string status;
@@ -87,6 +89,14 @@ public:
     std::vector<std::optional<std::array<Color, 3>>> light_off_colours;  // per light: its colours while it is off
     std::vector<std::string> edited_materials;  // names, for Save as's warning
     char save_path[512] = {};
+    std::vector<std::string> open_panels;
+    std::vector<std::string> opened_headers_;  // taken from open_panels, opened at their header  // panels a script asked to open ("light 0", "materials", ...)
+    bool take_open_request(const std::string& name) {
+        auto it = std::find(open_panels.begin(), open_panels.end(), name);
+        if (it == open_panels.end()) return false;
+        open_panels.erase(it);
+        return true;
+    }
     double cpu_ms = 0, gpu_ms = 0;  // the last frame's renders
 
 private:
