@@ -366,5 +366,29 @@ TEST(Viewer, PassesAreTheRendersPasses) {
     EXPECT_GT(difference(codes(dir + "/diffuse.png"), codes(dir + "/specular.png")).pixels, size_t(320 * 180 / 2));
 }
 
+// A texture node's parameter edited live (the checker floor's scale): the picture changes, and
+// the saved scene (the document's node as edited) renders it.
+TEST(Viewer, TextureNodeParametersEditLive) {
+    REQUIRE_DISPLAY();
+    const std::string dir = test::scratch_dir();
+    const std::string scene = test::source_dir() + "/scenes/textures.toml";
+    const CommandResult r = view(scene, "--size 240x135",
+                                 "screenshot " + dir + "/before.png\nset material[\"floor\"].diffuse.scale = 3\n" +
+                                     "set material[\"marble\"].diffuse.b = [0.6, 0.1, 0.1]\nscreenshot " + dir +
+                                     "/after.png\nsave " + dir + "/saved.toml\nquit\n");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_GT(difference(codes(dir + "/before.png"), codes(dir + "/after.png")).pixels, size_t(240 * 135 / 10));
+    const std::string saved = test::read_bytes(dir + "/saved.toml");
+    EXPECT_NE(saved.find("scale = 3"), std::string::npos) << saved;
+    const CommandResult render =
+        test::run_senca_on_gl("render " + dir + "/saved.toml --backend gl --quiet -o " + dir + "/render.png");
+    ASSERT_EQ(render.exit_code, 0) << render.output;
+    EXPECT_LE(difference(codes(dir + "/after.png"), codes(dir + "/render.png")).largest, 2);
+    // A bad parameter is the node parser's error, on the script's line.
+    const CommandResult bad = view(scene, "--size 120x68", "set material[\"floor\"].diffuse.scale = \"big\"\nquit\n");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.output.find("script.txt:1: "), std::string::npos) << bad.output;
+}
+
 }  // namespace
 }  // namespace senca

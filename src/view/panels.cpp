@@ -168,6 +168,69 @@ bool combo(const char* label, int& value, const char* const (&names)[N]) {
 
 }  // namespace
 
+static TextureNodePtr* texture_slot(Material& material, const std::string& k) {
+    MaterialTextures& t = material.textures;
+    if (k == "ambient") return &t.ambient;
+    if (k == "diffuse") return &t.diffuse;
+    if (k == "specular") return &t.specular;
+    if (k == "shininess") return &t.shininess;
+    if (k == "emission") return &t.emission;
+    if (k == "roughness") return &t.roughness;
+    if (k == "metallic") return &t.metallic;
+    if (k == "normal") return &t.normal;
+    if (k == "bump") return &t.bump;
+    if (k == "reflectivity") return &t.reflectivity;
+    if (k == "opacity") return &t.opacity;
+    return nullptr;
+}
+
+void Viewer::reparse_node(Material& material, const std::string& key, const toml::table& node_table) {
+    TextureNodePtr* slot = texture_slot(material, key);
+    if (!slot) throw InputError("'" + key + "' in [[material]] '" + material.name + "' is not a texture node the window can edit");
+    TextureCache cache;
+    const std::filesystem::path folder = std::filesystem::path(scene->source).parent_path();
+    const TextureParseContext context{scene->source, folder, &cache};
+    *slot = parse_texture_node(node_table, "'" + key + "' in [[material]] '" + material.name + "'", context);
+}
+
+void Viewer::set_node_value(const std::string& material_name, const std::vector<std::string>& node_path,
+                            const std::string& value_text) {
+    const std::string where = "material[\"" + material_name + "\"]";
+    Material* material = nullptr;
+    for (Material& m : scene->materials)
+        if (m.name == material_name) material = &m;
+    if (!material) throw InputError(where + ": no material is named '" + material_name + "'");
+    toml::table* table = nullptr;
+    if (document)
+        if (toml::array* materials = (*document)["material"].as_array())
+            for (toml::node& n : *materials)
+                if (auto* t = n.as_table(); t && (*t)["name"].value<std::string>() == material_name) table = t;
+    if (!table) throw InputError(where + ": not a [[material]] of the scene file, so it has no texture nodes to edit");
+    toml::table* node = (*table)[node_path[0]].as_table();
+    if (!node) throw InputError(where + "." + node_path[0] + " is not a texture node");
+    toml::table* parent = node;
+    for (size_t i = 1; i + 1 < node_path.size(); ++i) {
+        parent = (*parent)[node_path[i]].as_table();
+        if (!parent) throw InputError(where + ": '" + node_path[i] + "' is not a texture node input");
+    }
+    toml::table parsed;
+    try {
+        parsed = toml::parse("value = " + value_text);
+    } catch (const toml::parse_error& e) {
+        throw InputError(where + ": the value is not TOML (" + std::string(e.description()) + "): " + value_text);
+    }
+    const std::string& key = node_path.back();
+    const toml::table before = *node;
+    parent->insert_or_assign(key, *parsed.get("value"));
+    try {
+        reparse_node(*material, node_path[0], *node);
+    } catch (const InputError&) {
+        *node = before;  // the node as it was, and its error
+        throw;
+    }
+    edited_materials.push_back(material_name);
+}
+
 void Viewer::draw_panels() {
     ImGuiIO& io = ImGui::GetIO();
     ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -280,25 +343,7 @@ void Viewer::draw_panels() {
                         if (!ImGui::TreeNode(k.c_str(), "%s (texture node)", k.c_str())) continue;
                         if (edit_node_table(*node_table, material.name + "." + k)) {
                             try {
-                                TextureCache cache;
-                                const std::filesystem::path folder = std::filesystem::path(scene->source).parent_path();
-                                const TextureParseContext context{scene->source, folder, &cache};
-                                TextureNodePtr parsed =
-                                    parse_texture_node(*node_table, "'" + k + "' in [[material]]", context);
-                                MaterialTextures& t = material.textures;
-                                TextureNodePtr* slot = k == "ambient"     ? &t.ambient
-                                                       : k == "diffuse"   ? &t.diffuse
-                                                       : k == "specular"  ? &t.specular
-                                                       : k == "shininess" ? &t.shininess
-                                                       : k == "emission"  ? &t.emission
-                                                       : k == "roughness" ? &t.roughness
-                                                       : k == "metallic"  ? &t.metallic
-                                                       : k == "normal"    ? &t.normal
-                                                       : k == "bump"      ? &t.bump
-                                                       : k == "reflectivity" ? &t.reflectivity
-                                                       : k == "opacity"   ? &t.opacity
-                                                                          : nullptr;
-                                if (slot) *slot = parsed;
+                                reparse_node(material, k, *node_table);
                                 edited = true;
                             } catch (const InputError& e) {
                                 error = e.what();

@@ -1,7 +1,8 @@
 // The viewer's scripts: one command per line, `#` starts a comment. The window runs one command
 // per frame, so each sees the picture of everything before it drawn:
 //
-//   set PATH = VALUE        an edit, as scene/scene_fields.h names it: set light[0].cutoff = 20
+//   set PATH = VALUE        an edit, as scene/scene_fields.h names it: set light[0].cutoff = 20;
+//                           or a texture node's parameter: set material["floor"].diffuse.scale = 4
 //   orbit YAW PITCH         degrees about the point looked at (view/camera_control.h)
 //   pan DX DY               in view heights
 //   dolly FACTOR            distance times FACTOR

@@ -455,6 +455,21 @@ bool Viewer::run_script_command() {
             std::string path = c.rest.substr(0, eq), value = c.rest.substr(eq + 1);
             path.erase(path.find_last_not_of(" \t") + 1);
             value.erase(0, value.find_first_not_of(" \t"));
+            // material[NAME].KEY.PARAM...: a texture node's parameter.
+            const size_t close_bracket = path.find(']');
+            if (path.rfind("material[", 0) == 0 && close_bracket != std::string::npos &&
+                std::count(path.begin() + std::ptrdiff_t(close_bracket), path.end(), '.') >= 2) {
+                std::string name = path.substr(9, close_bracket - 9);
+                if (name.size() > 1 && (name[0] == '"' || name[0] == '\'')) name = name.substr(1, name.size() - 2);
+                std::vector<std::string> node_path;
+                std::string rest = path.substr(close_bracket + 2);
+                for (size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1))
+                    node_path.push_back(rest.substr(0, dot));
+                node_path.push_back(rest);
+                set_node_value(name, node_path, value);
+                dirty = true;
+                return done();
+            }
             set_scene_value(*scene, path, value);
             if (path.rfind("material", 0) == 0) {
                 const size_t open = path.find('['), close = path.find(']');

@@ -54,6 +54,12 @@ public:
 
     // The panels (panels.cpp): returns whether the scene or the view changed.
     void draw_panels();
+    // A texture node's parameter in the scene document (material["floor"].diffuse.scale = 4:
+    // material_name "floor", node_path {"diffuse", "scale"}), the node parsed again from it;
+    // InputError (the node parser's) leaves the node as it was.
+    void set_node_value(const std::string& material_name, const std::vector<std::string>& node_path,
+                        const std::string& value_text);
+    void reparse_node(Material& material, const std::string& key, const toml::table& node_table);
 
 private:
     friend struct Panels;
