@@ -218,6 +218,7 @@ void Viewer::layout_pictures() {
 }
 
 void Viewer::render_pictures() {
+    if (!dirty && !interacting_ && preview_shown_) dirty = true;  // the hand stopped: the full picture
     if (!dirty) {
         if (trace_picture_ >= 0) {
             Image mean;
@@ -230,6 +231,15 @@ void Viewer::render_pictures() {
         return;
     }
     dirty = false;
+    const bool preview = interacting_ && scene->output.samples > 1;
+    preview_shown_ = preview;
+    const int own_samples = scene->output.samples;
+    if (preview) scene->output.samples = 1;
+    struct RestoreSamples {
+        Scene& scene;
+        int samples;
+        ~RestoreSamples() { scene.output.samples = samples; }
+    } restore_samples{*scene, own_samples};
     const Clock::time_point start = Clock::now();
     gpu_ms = 0;
     const int width = scene->output.width, height = scene->output.height;
@@ -246,7 +256,8 @@ void Viewer::render_pictures() {
     }
     pictures_.resize(size_t(count));
     const bool passes = pass != Pass::Sum;
-    const std::string pass_caption = passes ? std::string(", ") + kPassNames[int(pass)] : "";
+    const std::string pass_caption =
+        (passes ? std::string(", ") + kPassNames[int(pass)] : std::string()) + (preview ? " (moving: 1 sample)" : "");
     auto pick = [&](const RenderOutput& out) -> const Image& {
         switch (pass) {
             case Pass::Ambient: return out.ambient;
@@ -326,6 +337,10 @@ void Viewer::handle_input() {
     last_y_ = y;
     Camera& camera = scene->camera;
     const float view_pixels = pictures_.empty() ? 500.0f : std::max(1.0f, pictures_[0].h);
+    const bool dragging = !io.WantCaptureMouse && (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS ||
+                                                   glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
+                                                   glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);
+    interacting_ = dragging || ImGui::IsAnyItemActive();
     if (!io.WantCaptureMouse) {
         if ((dx != 0 || dy != 0)) {
             if (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
@@ -357,6 +372,7 @@ void Viewer::handle_input() {
         if (move.x != 0 || move.y != 0 || move.z != 0) {
             fly(camera, move);
             dirty = true;
+            interacting_ = true;
         }
         if (ImGui::IsKeyPressed(GLFW_KEY_F, false)) {
             frame_camera(*scene);

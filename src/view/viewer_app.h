@@ -124,6 +124,10 @@ private:
     std::string pending_screenshot_;
     bool pending_screenshot_window_ = false;
     bool quit_ = false;
+    // While a drag or a slider moves, frames are drawn at 1 sample per pixel (a preview) and at
+    // the scene's samples once it stops, so the window follows the hand on a slow GPU.
+    bool interacting_ = false;
+    bool preview_shown_ = false;
     int exit_status_ = 0;
     double last_x_ = 0, last_y_ = 0;
     std::chrono::steady_clock::time_point last_frame_ = std::chrono::steady_clock::now();
