@@ -75,6 +75,18 @@ std::vector<std::pair<std::string, const toml::node*>> in_file_order(const toml:
     return entries;
 }
 
+// target as the scene file in folder names it: relative, unless that climbs to the root (the two
+// share no folder but "/"), then absolute.
+std::string file_name_from(const fs::path& target, const fs::path& folder) {
+    const fs::path relative = target.lexically_relative(folder);
+    if (relative.empty()) return target.string();
+    size_t climbs = 0, depth = 0;
+    for (const fs::path& part : relative)
+        if (part == "..") ++climbs;
+    for (const fs::path& part : folder.relative_path()) depth += !part.empty();
+    return climbs >= depth && depth > 0 ? target.string() : relative.generic_string();
+}
+
 // Where a relative file name the source names is found from the destination's folder.
 class PathRebase {
 public:
@@ -90,8 +102,7 @@ public:
         std::error_code ec;
         const fs::path target = (from_ / p).lexically_normal();
         if (!fs::exists(target, ec)) return name;
-        const fs::path relative = target.lexically_relative(to_);
-        return relative.empty() ? target.string() : relative.generic_string();
+        return file_name_from(target, to_);
     }
 
 private:
@@ -158,7 +169,7 @@ SceneText scene_toml(const Scene& scene, const std::string& destination, const t
     SceneText result;
     std::ostringstream out;
     out << "# " << fs::path(destination).filename().string() << ": " << fs::path(source).filename().string()
-        << " as senca's viewer left it (docs/scene-format.md).\n\n";
+        << " with its edits, saved by senca (docs/scene-format.md).\n\n";
 
     out << "[output]\n";
     write_fields(out, output_fields(), scene.output);
@@ -218,8 +229,7 @@ SceneText scene_toml(const Scene& scene, const std::string& destination, const t
         std::error_code ec;
         const fs::path target = fs::absolute(source, ec).lexically_normal();
         const fs::path folder = fs::absolute(fs::path(destination).parent_path(), ec).lexically_normal();
-        const fs::path relative = target.lexically_relative(folder);
-        out << "\n[[object]]\nmesh = " << toml_quoted(relative.empty() ? target.string() : relative.generic_string()) << "\n";
+        out << "\n[[object]]\nmesh = " << toml_quoted(file_name_from(target, folder)) << "\n";
     }
     result.toml = out.str();
     return result;
