@@ -44,6 +44,8 @@ find_package(TinyGLTF REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # libepoxy (Debian libepoxy-dev): OpenGL and EGL entry points for the GL backend, src/gl/.
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# assimp (Debian libassimp-dev 5.2): PLY, STL, Collada, FBX, 3DS, OFF and more, src/scene/assimp_loader.cpp.
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 # The library: every concept in its own file under src/<area>/.
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
@@ -52,7 +54,7 @@ file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
 add_library(senca_lib STATIC ${SENCA_SOURCES})
 target_include_directories(senca_lib PUBLIC src)
 target_link_libraries(senca_lib PUBLIC
-  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF PkgConfig::EPOXY)
+  tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF PkgConfig::EPOXY PkgConfig::ASSIMP)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 # Code that computes one value along two paths must give the same bits both ways, and GCC
 # would otherwise fuse multiplies and adds into FMAs differently in each (where the target has

@@ -7,6 +7,7 @@ packages=(
   libtomlplusplus-dev    # scene files (TOML)
   libtinyobjloader-dev   # OBJ + MTL meshes
   libtinygltf-dev        # glTF 2.0 models
+  libassimp-dev          # every other mesh format: PLY, STL, Collada, FBX, 3DS, OFF, ...
   nlohmann-json3-dev     # glTF JSON checked against the specification (tinygltf skips wrong types)
   assimp-testmodels      # the Khronos glTF sample models the tests load
   libcli11-dev           # command-line parsing

@@ -405,7 +405,8 @@ TEST(CliErrors, UnsupportedInputType) {
     std::string in = test::scratch_dir(), out = test::scratch_dir();
     std::string txt = test::write_file(in, "scene.txt", "[output]\nwidth = 8\n");
     expect_failure("render " + quote(txt) + " -o " + quote(out + "/x.png"), 2, out, "senca: " + txt + ": ",
-                   "unsupported input type '.txt' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
+                   "unsupported input type '.txt' (expected a .toml scene, a mesh (.obj, .ply, .stl, .dae, .fbx, .3ds, "
+                   ".off and the other formats assimp reads) or a .gltf/.glb model)");
     expect_failure("info " + quote(txt), 2, out, "senca: " + txt + ": ", "unsupported input type '.txt'");
 }
 

@@ -582,7 +582,8 @@ TEST(SceneLoaderErrors, MissingSceneFile) {
 }
 
 TEST(SceneLoaderErrors, UnsupportedInputType) {
-    EXPECT_TRUE(fails_at(test::write_file(dir(), "mesh.ply", "ply\n"), 0, "unsupported input type '.ply'"));
+    EXPECT_TRUE(fails_at(test::write_file(dir(), "mesh.xyz1", "ply\n"), 0, "unsupported input type '.xyz1'"));
+    EXPECT_TRUE(fails_at(test::write_file(dir(), "mesh.ply", "ply\n"), 0, "cannot read mesh:"));
 }
 
 TEST(SceneLoaderErrors, MissingObjAsScene) { EXPECT_TRUE(fails_at(dir() + "/nowhere.obj", 0, "cannot open file")); }

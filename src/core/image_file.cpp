@@ -155,12 +155,12 @@ enum class ReadFormat { EightBit, Ppm, Hdr, Exr };
 
 ReadFormat read_format_for(const std::string& path) {
     const std::string ext = lower_extension(path);
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") return ReadFormat::EightBit;
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".tga" || ext == ".bmp") return ReadFormat::EightBit;
     if (ext == ".ppm") return ReadFormat::Ppm;
     if (ext == ".hdr") return ReadFormat::Hdr;
     if (ext == ".exr") return ReadFormat::Exr;
     throw InputError(path, 0, "cannot read image: unknown image format '" + ext +
-                                  "' (readable: .png, .jpg, .jpeg, .ppm, .hdr, .exr)");
+                                  "' (readable: .png, .jpg, .jpeg, .tga, .bmp, .ppm, .hdr, .exr)");
 }
 
 // Where stb_image reads from: a file by its path, or encoded bytes in memory.

@@ -20,6 +20,13 @@
 namespace senca {
 namespace {
 
+// "FILE:LINE" of the statement that named a map, or what names it where there are no lines
+// (a material of a binary format: "material 'name'").
+std::string where(const TextureReference& ref) {
+    return ref.line > 0 ? ref.source + ":" + std::to_string(ref.line) : ref.source;
+}
+
+
 // MTL names no threshold for map_d: cut at half, glTF's default alphaCutoff.
 constexpr float kMtlAlphaCutoff = 0.5f;
 
@@ -49,7 +56,7 @@ public:
                 pyramid = load_mip_pyramid(ref.path, space);
             } catch (const InputError& e) {
                 // As for a missing map file: the material is drawn without this map.
-                warnings_.push_back(ref.source + ":" + std::to_string(ref.line) + ": cannot read texture map '" + ref.path +
+                warnings_.push_back(where(ref) + ": cannot read texture map '" + ref.path +
                                     "' (" + e.message() + "); the map is left out");
                 pyramids_[key] = nullptr;
                 return nullptr;
@@ -72,7 +79,7 @@ public:
     }
 
     void unsupported(const std::optional<TextureReference>& ref, const std::string& what) {
-        if (ref) warnings_.push_back(ref->source + ":" + std::to_string(ref->line) + ": " + what + " is not drawn yet");
+        if (ref) warnings_.push_back(where(*ref) + ": " + what + " is not drawn yet");
     }
 
 private:

@@ -1,4 +1,5 @@
 #include "scene/obj_loader.h"
+#include "scene/asset_path.h"
 #include "scene/mtl_textures.h"
 
 #include <tiny_obj_loader.h>
@@ -289,8 +290,9 @@ std::optional<TextureReference> texture_reference(const MtlFile& mtl, const tiny
     }
 
     TextureReference ref;
-    fs::path file(name);
-    ref.path = (file.is_absolute() ? file : fs::path(mtl.path).parent_path() / file).lexically_normal().string();
+    std::string looked_for;
+    const std::optional<FoundAsset> found = find_asset(fs::path(mtl.path).parent_path(), name, &looked_for);
+    ref.path = found ? found->path.string() : looked_for;
     ref.scale = {option.scale[0], option.scale[1]};
     ref.offset = {option.origin_offset[0], option.origin_offset[1]};
     ref.clamp = option.clamp;
@@ -306,12 +308,12 @@ std::optional<TextureReference> texture_reference(const MtlFile& mtl, const tiny
     if (std::string_view("rgbmlz").find(ref.channel) == std::string_view::npos)
         throw InputError(mtl.path, line, where() + ": -imfchan must be one of r, g, b, m, l, z");
 
-    std::error_code ec;
-    if (!fs::is_regular_file(ref.path, ec)) {
+    if (!found) {
         warnings.push_back(mtl.path + ":" + std::to_string(line) + ": " + where() + ": texture file '" + name +
                            "' not found (looked for " + ref.path + "); the material is drawn without it");
         return std::nullopt;
     }
+    if (!found->note.empty()) warnings.push_back(mtl.path + ":" + std::to_string(line) + ": " + where() + ": " + found->note);
     return ref;
 }
 

@@ -21,6 +21,7 @@
 #include "core/memory_budget.h"
 #include "scene/cube_map.h"
 #include "scene/displacement.h"
+#include "scene/assimp_loader.h"
 #include "scene/gltf_loader.h"
 #include "scene/key_suggestion.h"
 #include "scene/obj_loader.h"
@@ -908,7 +909,8 @@ private:
     Mesh load_file_mesh(const Section& s, const std::string& name, std::optional<uint32_t> material) {
         std::string ext = lowercase_extension(name);
         const bool gltf = ext == ".gltf" || ext == ".glb";
-        if (ext != ".obj" && !gltf) {
+        const bool assimp = !gltf && ext != ".obj" && assimp_reads(ext);
+        if (ext != ".obj" && !gltf && !assimp) {
             std::string message = "unknown mesh \"" + name + "\"";
             if (auto suggestion = nearest_key(name, kPrimitives)) message += "; did you mean \"" + *suggestion + "\"?";
             else message += " (a built-in primitive: " + keys_text(kPrimitives) + "; or the path of an .obj, .gltf or .glb file)";
@@ -926,6 +928,12 @@ private:
             if (model.camera || !model.lights.empty())
                 scene_.warnings.push_back(resolved.string() + ": its cameras and lights are ignored in an [[object]]");
             return adopt_materials(std::move(model.mesh), model.materials, material);
+        }
+        if (assimp) {
+            AssimpModel read = load_assimp(resolved.string());
+            for (const std::string& w : read.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
+            if (!read.normals_from_file) read.mesh.normals.clear();
+            return adopt_materials(std::move(read.mesh), read.materials, material);
         }
         ObjModel model = load_obj(resolved.string());
         for (const std::string& w : model.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
@@ -965,9 +973,11 @@ private:
 Scene load_scene(const std::string& path, const LoadOptions& options) {
     std::string ext = lowercase_extension(path);
     if (ext == ".toml") return load_scene_file(path, options);
-    if (ext == ".obj") return load_mesh_as_scene(path, options);
+    if (ext == ".obj" || assimp_reads(ext)) return load_mesh_as_scene(path, options);
     if (ext == ".gltf" || ext == ".glb") return load_gltf_as_scene(path, options);
-    throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
+    throw InputError(path, 0, "unsupported input type '" + ext +
+                                  "' (expected a .toml scene, a mesh (.obj, .ply, .stl, .dae, .fbx, .3ds, .off and the "
+                                  "other formats assimp reads) or a .gltf/.glb model)");
 }
 
 Scene load_scene_file(const std::string& path, const LoadOptions& options) {
@@ -982,7 +992,16 @@ Scene load_scene_file(const std::string& path, const LoadOptions& options) {
 }
 
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
-    ObjModel model = load_obj(path);
+    ObjModel model;
+    if (lowercase_extension(path) == ".obj") {
+        model = load_obj(path);
+    } else {
+        AssimpModel read = load_assimp(path);
+        model.mesh = std::move(read.mesh);
+        model.materials = std::move(read.materials);
+        model.normals_from_file = read.normals_from_file;
+        model.warnings = std::move(read.warnings);
+    }
     Scene scene;
     scene.source = path;
     apply_size(scene, options);

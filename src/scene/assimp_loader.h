@@ -1,0 +1,36 @@
+// Meshes in the formats assimp reads (Debian libassimp-dev 5.2): PLY, STL, Collada, FBX, 3DS,
+// OFF, and the others its importers know, as a bare input and as `[[object]] mesh = ...`. OBJ
+// stays on tinyobjloader and glTF on tinygltf (their semantics are tested exactly); every other
+// extension assimp claims comes here.
+//
+// What is taken: every mesh of every node under its node transforms (the product down from the
+// root), triangulated; points and lines are dropped (a warning says how many); normals where
+// every mesh has them (else the loader computes them); the first texture-coordinate channel;
+// each material's diffuse, specular, ambient and emissive colours and shininess (assimp's
+// AI_MATKEY_* keys; a format without materials gets assimp's default grey), and its diffuse,
+// specular, emissive, normal and bump texture files as the same image nodes an MTL file's maps
+// become (scene/mtl_textures.h). Not yet: vertex colours and embedded textures (a warning each).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scene/material.h"
+#include "scene/mesh.h"
+
+namespace senca {
+
+struct AssimpModel {
+    Mesh mesh;                        // world space
+    std::vector<Material> materials;  // mesh.material_ids index these
+    bool normals_from_file = false;
+    std::vector<std::string> warnings;
+};
+
+// Whether assimp has an importer for this extension (".ply"; any case), OBJ and glTF excepted.
+bool assimp_reads(const std::string& extension);
+
+// InputError("FILE: cannot read mesh: WHY") where assimp cannot import it or it has no triangles.
+AssimpModel load_assimp(const std::string& path);
+
+}  // namespace senca

@@ -1,0 +1,139 @@
+// Mesh formats through assimp (scene/assimp_loader.h): assimp-testmodels' PLY, STL, Collada, FBX,
+// 3DS and OFF samples load with their materials and draw; its malformed ones are refused in one
+// line, the one that claims 3.5e11 vertices before anything is allocated.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "raster/rasterizer.h"
+#include "scene/assimp_loader.h"
+#include "scene/scene_loader.h"
+#include "test_support.h"
+
+namespace senca {
+namespace {
+
+const std::string kModels = "/usr/share/assimp/models/";
+
+LoadOptions small() {
+    LoadOptions o;
+    o.width = 64;
+    o.height = 48;
+    return o;
+}
+
+// The share of pixels a render covers (differs from the black background).
+double coverage(const Image& image) {
+    size_t covered = 0;
+    for (const Color& c : image.pixels) covered += c.x + c.y + c.z > 0.01f;
+    return double(covered) / double(image.pixels.size());
+}
+
+TEST(AssimpLoader, EveryFormatsSampleLoadsAndDraws) {
+    struct Case {
+        const char* file;
+        size_t min_triangles;
+    };
+    for (const Case& c : {Case{"PLY/Wuson.ply", 1000}, Case{"PLY/cube_binary.ply", 12}, Case{"STL/Spider_binary.stl", 1000},
+                          Case{"STL/Spider_ascii.stl", 1000}, Case{"Collada/duck.dae", 4000}, Case{"FBX/box.fbx", 12},
+                          Case{"3DS/cube_with_diffuse_texture.3DS", 12}, Case{"OFF/Wuson.off", 1000}}) {
+        SCOPED_TRACE(c.file);
+        const Scene scene = load_scene(kModels + c.file, small());
+        EXPECT_GE(scene.mesh.triangle_count(), c.min_triangles);
+        EXPECT_TRUE(scene.mesh.has_normals());
+        EXPECT_FALSE(scene.materials.empty());
+        const Bounds b = mesh_bounds(scene.mesh);
+        EXPECT_TRUE(std::isfinite(b.extent().x) && b.extent().x > 0);
+        const double covered = coverage(Rasterizer(scene).render(RenderOptions{}).color);
+        EXPECT_GT(covered, 0.03);
+        EXPECT_LT(covered, 0.95);
+    }
+}
+
+// The duck's material: its TGA texture bound as the diffuse map; the picture is yellow.
+TEST(AssimpLoader, MaterialsAndTexturesAreMapped) {
+    const Scene scene = load_scene(kModels + "Collada/duck.dae", small());
+    bool textured = false;
+    for (const Material& m : scene.materials) textured |= bool(m.textures.diffuse);
+    EXPECT_TRUE(textured);
+    for (const std::string& w : scene.warnings) ADD_FAILURE() << w;
+    const Image image = Rasterizer(scene).render(RenderOptions{}).color;
+    Color sum{0, 0, 0};
+    for (const Color& c : image.pixels) sum += c;
+    EXPECT_GT(sum.x, 2.0f * sum.z);  // yellow: far more red (and green) than blue
+    EXPECT_GT(sum.y, 1.5f * sum.z);
+}
+
+// A texture named in another case (TEST.PNG for test.png) is taken, with a warning that says so.
+TEST(AssimpLoader, TextureNamesInAnotherCase) {
+    const AssimpModel model = load_assimp(kModels + "3DS/cube_with_diffuse_texture.3DS");
+    ASSERT_FALSE(model.materials.empty());
+    EXPECT_TRUE(model.materials[0].textures.diffuse);
+    ASSERT_EQ(model.warnings.size(), 1u);
+    EXPECT_NE(model.warnings[0].find("'TEST.PNG' taken as test.png"), std::string::npos) << model.warnings[0];
+}
+
+// STL's degenerate facets have (0, 0, 0) normals: the file's normals give way to computed ones.
+TEST(AssimpLoader, BadFileNormalsAreComputedInstead) {
+    const AssimpModel model = load_assimp(kModels + "STL/Spider_binary.stl");
+    EXPECT_FALSE(model.normals_from_file);
+    EXPECT_FALSE(model.warnings.empty());
+}
+
+TEST(AssimpLoader, MalformedFilesAreRefusedInOneLine) {
+    for (const char* file : {"invalid/empty.ply", "invalid/empty.off", "invalid/empty.3ds", "invalid/empty.x"}) {
+        SCOPED_TRACE(file);
+        try {
+            load_scene(kModels + file, small());
+            ADD_FAILURE() << "loaded";
+        } catch (const InputError& e) {
+            const std::string what = e.what();
+            EXPECT_EQ(what.rfind(kModels + file + ": cannot read mesh: ", 0), 0u) << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos);
+        }
+    }
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        load_scene(kModels + "invalid/OutOfMemory.off", small());
+        ADD_FAILURE() << "loaded";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), kModels + "invalid/OutOfMemory.off:2: cannot read mesh: its vertex count "
+                                                   "353535235358 does not fit in a file of 309 bytes");
+    }
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+}
+
+// As an object of a scene file, with the file's own materials or the object's.
+TEST(AssimpLoader, AsASceneObject) {
+    const std::string dir = test::scratch_dir();
+    const std::string scene_file = test::write_file(dir, "duck.toml",
+                                                    "[[object]]\nmesh = \"" + kModels + "Collada/duck.dae\"\nscale = 0.01\n"
+                                                    "[[object]]\nmesh = \"" + kModels + "PLY/cube_binary.ply\"\n"
+                                                    "material = \"red\"\ntranslate = [3, 0, 0]\n"
+                                                    "[[material]]\nname = \"red\"\ndiffuse = [1, 0, 0]\n");
+    const Scene scene = load_scene(scene_file, small());
+    EXPECT_GT(scene.mesh.triangle_count(), 4000u);
+    EXPECT_GE(scene.materials.size(), 2u);
+    EXPECT_EQ(scene.materials[0].name, "red");
+}
+
+// An OBJ made on Windows names its maps ".\SpiderTex.jpg": found, so the spider is textured.
+TEST(AssimpLoader, WindowsSeparatorsInAnObjsMaps) {
+    const Scene scene = load_scene(kModels + "OBJ/spider.obj", small());
+    int textured = 0;
+    for (const Material& m : scene.materials) textured += bool(m.textures.diffuse);
+    EXPECT_EQ(textured, 5);
+    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+}
+
+TEST(AssimpLoader, CommandRendersAPly) {
+    const std::string out = test::scratch_dir() + "/wuson.png";
+    const test::CommandResult r = test::run_senca("render " + kModels + "PLY/Wuson.ply -o " + out + " --size 64x48 --quiet");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(test::file_exists(out));
+}
+
+}  // namespace
+}  // namespace senca
