@@ -569,12 +569,20 @@ TEST(ReadImage, AbsurdSizesAndUnknownFormatsAreRejected) {
             EXPECT_NE(std::string(e.what()).find("its header says 70000 x 70000 pixels, which would take 256 GiB of memory decoded"), std::string::npos) << e.what();
         }
     }
+    test::write_file(dir, "image.gif", "not read");
+    try {
+        read_image(dir + "/image.gif", OutputEncoding::Linear);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown image format '.gif'"), std::string::npos) << e.what();
+    }
+    // TGA is read (models' textures are often TGA); a broken one is a one-line error.
     test::write_file(dir, "image.tga", "not read");
     try {
         read_image(dir + "/image.tga", OutputEncoding::Linear);
         ADD_FAILURE() << "no error";
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("unknown image format '.tga'"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()), dir + "/image.tga: cannot read image: unknown image type");
     }
 }
 
