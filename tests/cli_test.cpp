@@ -368,7 +368,7 @@ TEST(CliErrors, UnknownOutputExtension) {
     std::string out = test::scratch_dir();
     std::string jpg = out + "/x.jpg";
     expect_failure("render " + quote(scene_path("demo.toml")) + " -o " + quote(jpg), 2, out, "senca: " + jpg + ": ",
-                   "unknown output format '.jpg' (use .png, .ppm or .exr)");
+                   "unknown output format '.jpg' (use .png, .ppm, .exr or .hdr)");
     expect_failure("compare " + quote(scene_path("compare.toml")) + " -o " + quote(jpg), 2, out, "senca: " + jpg + ": ",
                    "unknown output format '.jpg'");
     std::string bare = out + "/noextension";

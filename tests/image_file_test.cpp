@@ -150,7 +150,7 @@ TEST(ImageFormat, UnknownExtensionsAreInputErrors) {
         } catch (const InputError& e) {
             EXPECT_EQ(e.file(), c.path);
             EXPECT_EQ(e.line(), 0);
-            EXPECT_EQ(e.message(), "unknown output format '" + c.ext + "' (use .png, .ppm or .exr)");
+            EXPECT_EQ(e.message(), "unknown output format '" + c.ext + "' (use .png, .ppm, .exr or .hdr)");
             EXPECT_EQ(std::string(e.what()), c.path + ": " + e.message());
         }
     }
@@ -641,3 +641,31 @@ TEST(ReadImage, CorruptBytesInMemoryAreOneLineErrorsNamingThem) {
         }
     }
 }
+
+namespace senca {
+namespace {
+
+// Radiance HDR output: linear radiance in RGBE, read back within its 8-bit mantissa (a relative
+// error below 2^-7 of the largest channel), negative values as 0, never tone mapped.
+TEST(WriteImage, RadianceHdrRoundTrips) {
+    const std::string path = test::scratch_dir() + "/out.hdr";
+    Image image(5, 3);
+    for (int i = 0; i < 15; ++i) image.pixels[size_t(i)] = Color(0.01f * float(i + 1), 3.5f * float(i), 1000.0f / float(i + 1));
+    image.pixels[7] = Color(-1.0f, 0.5f, 2.0f);
+    write_image(path, image, OutputEncoding::Srgb);
+    const Image back = read_image(path, OutputEncoding::Srgb);
+    ASSERT_EQ(back.width, 5);
+    ASSERT_EQ(back.height, 3);
+    for (size_t i = 0; i < 15; ++i) {
+        const Color& a = image.pixels[i];
+        const float largest = std::max({a.x, a.y, a.z});
+        for (int c = 0; c < 3; ++c) {
+            const float want = std::max(0.0f, (&a.x)[c]);
+            EXPECT_NEAR((&back.pixels[i].x)[c], want, largest / 128.0f) << i << " " << c;
+        }
+    }
+    EXPECT_EQ(back.pixels[7].x, 0.0f);
+}
+
+}  // namespace
+}  // namespace senca

@@ -62,7 +62,7 @@ struct RenderFlags {
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
     command.add_option("input", flags.input, "scene file (.toml), mesh (.obj) or glTF model (.gltf, .glb)")->required();
-    command.add_option("-o,--output", flags.output, "output image: .png, .ppm or .exr")->required();
+    command.add_option("-o,--output", flags.output, "output image: .png, .ppm, .exr or .hdr")->required();
     command.add_option("--size", flags.size, "image size WxH, e.g. 1920x1080");
     if (with_shading)
         command.add_option("--shading", flags.shading, "surface rendering method")
@@ -107,9 +107,9 @@ SceneOverrides overrides_of(const RenderFlags& flags) {
 }
 
 // An image as an 8-bit file shows it: exposure and tone map applied (identity: unchanged).
-// EXR files keep linear radiance.
+// EXR and HDR files keep linear radiance.
 Image displayed(const Image& image, const Scene& scene, ImageFormat format) {
-    return format == ImageFormat::Exr ? image : apply_tone_mapping(image, scene.output.tone_mapping);
+    return is_linear_format(format) ? image : apply_tone_mapping(image, scene.output.tone_mapping);
 }
 
 // Writes a render: tone mapped for PNG and PPM, linear for EXR.

@@ -58,6 +58,19 @@ void write_ppm(const std::string& path, const Image& image, OutputEncoding encod
     if (!out) throw RenderError("cannot write PPM data");
 }
 
+// Radiance RGBE (stb_image_write's run-length encoded .hdr), linear radiance; negative and
+// non-finite values are written as 0 (RGBE has no sign).
+void write_hdr(const std::string& path, const Image& image) {
+    std::vector<float> rgb(image.pixels.size() * 3);
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const float v = (&image.pixels[i].x)[c];
+            rgb[3 * i + size_t(c)] = std::isfinite(v) && v > 0 ? v : 0.0f;
+        }
+    if (!stbi_write_hdr(path.c_str(), image.width, image.height, 3, rgb.data()))
+        throw RenderError(path + ": cannot write file");
+}
+
 void write_exr(const std::string& path, const Image& image, const ImageMetadata& metadata) {
     try {
         Imf::Header header(image.width, image.height);
@@ -274,7 +287,8 @@ ImageFormat image_format_for(const std::string& path) {
     if (ext == ".png") return ImageFormat::Png;
     if (ext == ".ppm") return ImageFormat::Ppm;
     if (ext == ".exr") return ImageFormat::Exr;
-    throw InputError(path, 0, "unknown output format '" + ext + "' (use .png, .ppm or .exr)");
+    if (ext == ".hdr") return ImageFormat::Hdr;
+    throw InputError(path, 0, "unknown output format '" + ext + "' (use .png, .ppm, .exr or .hdr)");
 }
 
 ImageFormat check_output_path(const std::string& path) {
@@ -298,6 +312,7 @@ void write_image(const std::string& path, const Image& image, OutputEncoding enc
             case ImageFormat::Png: write_png(temporary, image, encoding); break;
             case ImageFormat::Ppm: write_ppm(temporary, image, encoding); break;
             case ImageFormat::Exr: write_exr(temporary, image, metadata); break;
+            case ImageFormat::Hdr: write_hdr(temporary, image); break;
         }
         std::error_code ec;
         std::filesystem::rename(temporary, path, ec);

@@ -1,4 +1,5 @@
-// Image files: PNG (8-bit), PPM (binary P6, 8-bit) and EXR (32-bit float, linear), written atomically;
+// Image files: PNG (8-bit), PPM (binary P6, 8-bit), EXR (32-bit float, linear) and Radiance HDR (RGBE:
+// an 8-bit mantissa per channel and a shared exponent, linear), written atomically;
 // read also JPEG and Radiance HDR (environment maps, textures).
 #pragma once
 
@@ -11,7 +12,9 @@
 
 namespace senca {
 
-enum class ImageFormat { Png, Ppm, Exr };
+enum class ImageFormat { Png, Ppm, Exr, Hdr };
+// Whether a format keeps linear radiance as floats (EXR, Radiance HDR): never tone mapped.
+inline bool is_linear_format(ImageFormat format) { return format == ImageFormat::Exr || format == ImageFormat::Hdr; }
 
 // The format named by a path's extension (.png, .ppm, .exr; any case); InputError otherwise.
 ImageFormat image_format_for(const std::string& path);
