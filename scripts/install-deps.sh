@@ -25,6 +25,7 @@ packages=(
   libimgui-dev           # the viewer's panels: Dear ImGui with its GLFW and OpenGL 3 backends
   libgl1 libglx-mesa0    # GLX: the window's OpenGL through Mesa where no GPU driver is
   xvfb xauth             # an X server without a screen: the tests open the viewer's real window there
+  xdotool                # the tests' mouse: X events that drag across the viewer's picture
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "core/image_file.h"
+#include "scene/scene_loader.h"
 #include "test_support.h"
 
 namespace senca {
@@ -388,6 +389,49 @@ TEST(Viewer, TextureNodeParametersEditLive) {
     const CommandResult bad = view(scene, "--size 120x68", "set material[\"floor\"].diffuse.scale = \"big\"\nquit\n");
     EXPECT_EQ(bad.exit_code, 2);
     EXPECT_NE(bad.output.find("script.txt:1: "), std::string::npos) << bad.output;
+}
+
+// The mouse, for real: X events (xdotool's XTEST) drag across the picture; the camera orbits
+// about look_at by 0.3 degrees per pixel, and the picture after the drag (drawn again at the
+// scene's samples once the button is up) is what `senca render` draws from the saved camera.
+TEST(Viewer, MouseDragOrbits) {
+    REQUIRE_DISPLAY();
+    if (test::run_command("command -v xdotool").exit_code != 0) {
+        if (std::getenv("CI")) FAIL() << "xdotool is not installed (scripts/install-deps.sh installs it)";
+        GTEST_SKIP() << "no xdotool";
+    }
+    const std::string dir = test::scratch_dir();
+    const std::string script = test::write_file(dir, "script.txt",
+                                                "screenshot " + dir + "/before.png\nsleep 9000\nscreenshot " + dir +
+                                                    "/after.png\nsave " + dir + "/after.toml\nquit\n");
+    CommandResult r;
+    std::thread viewer([&] {
+        r = test::run_senca_on_gl("view " + quoted(demo()) + " --size 320x180 --script " + quoted(script));
+    });
+    const auto start = std::chrono::steady_clock::now();
+    while (!fs::exists(dir + "/before.png") && std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // The picture is at x 390..710, y 28..208 of the window (at the screen's top-left corner).
+    const CommandResult drag = test::run_command(
+        "xdotool mousemove 550 120 sleep 0.5 mousedown 1 sleep 1 mousemove 600 120 sleep 1 mousemove 650 120 sleep 1 "
+        "mouseup 1");
+    viewer.join();
+    ASSERT_EQ(drag.exit_code, 0) << drag.output;
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    LoadOptions small;
+    small.width = 32;
+    small.height = 18;
+    const Scene original = load_scene(demo(), small), moved = load_scene(dir + "/after.toml", small);
+    const Vec3 a = original.camera.position - original.camera.look_at, b = moved.camera.position - moved.camera.look_at;
+    EXPECT_NEAR(length(b), length(a), 1e-3f * length(a));  // an orbit keeps the distance
+    const float yaw = degrees(std::atan2(b.x, b.z) - std::atan2(a.x, a.z));
+    EXPECT_NEAR(std::abs(yaw), 30.0f, 0.5f);  // 100 pixels at 0.3 degrees each, whatever the frames
+    EXPECT_NEAR(b.y, a.y, 1e-3f * length(a));  // no vertical motion, no pitch
+    const CommandResult render =
+        test::run_senca_on_gl("render " + dir + "/after.toml --backend gl --quiet -o " + dir + "/render.png");
+    ASSERT_EQ(render.exit_code, 0) << render.output;
+    EXPECT_LE(difference(codes(dir + "/after.png"), codes(dir + "/render.png")).largest, 2);
+    EXPECT_GT(difference(codes(dir + "/after.png"), codes(dir + "/before.png")).pixels, size_t(320 * 180 / 4));
 }
 
 }  // namespace

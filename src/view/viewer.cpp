@@ -337,23 +337,31 @@ void Viewer::handle_input() {
     last_y_ = y;
     Camera& camera = scene->camera;
     const float view_pixels = pictures_.empty() ? 500.0f : std::max(1.0f, pictures_[0].h);
-    const bool dragging = !io.WantCaptureMouse && (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS ||
-                                                   glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
-                                                   glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS);
-    interacting_ = dragging || ImGui::IsAnyItemActive();
-    if (!io.WantCaptureMouse) {
-        if ((dx != 0 || dy != 0)) {
-            if (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
-                orbit(camera, -dx * 0.3f, dy * 0.3f);
-                dirty = true;
-            } else if (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) {
-                pan(camera, -dx / view_pixels, dy / view_pixels);
-                dirty = true;
-            } else if (glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
-                dolly(camera, std::exp(dy * 0.01f));
-                dirty = true;
-            }
+    const bool left = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    const bool right = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+    const bool middle = glfwGetMouseButton(window_, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS;
+    // A drag moves the camera by the pointer's motion since the last frame only while the same
+    // button was down then too: motion before the press (frames are slow on a CPU GPU) is not a drag.
+    const bool left_drag = left && dragged_button_ == GLFW_MOUSE_BUTTON_LEFT;
+    const bool right_drag = right && dragged_button_ == GLFW_MOUSE_BUTTON_RIGHT;
+    const bool middle_drag = middle && dragged_button_ == GLFW_MOUSE_BUTTON_MIDDLE;
+    if (!left && !right && !middle) dragged_button_ = -1;
+    else if (dragged_button_ < 0 && !io.WantCaptureMouse)
+        dragged_button_ = left ? GLFW_MOUSE_BUTTON_LEFT : right ? GLFW_MOUSE_BUTTON_RIGHT : GLFW_MOUSE_BUTTON_MIDDLE;
+    interacting_ = dragged_button_ >= 0 || ImGui::IsAnyItemActive();
+    if (dragged_button_ >= 0 && (dx != 0 || dy != 0)) {
+        if (left_drag) {
+            orbit(camera, -dx * 0.3f, dy * 0.3f);
+            dirty = true;
+        } else if (right_drag) {
+            pan(camera, -dx / view_pixels, dy / view_pixels);
+            dirty = true;
+        } else if (middle_drag) {
+            dolly(camera, std::exp(dy * 0.01f));
+            dirty = true;
         }
+    }
+    if (!io.WantCaptureMouse) {
         if (io.MouseWheel != 0) {
             dolly(camera, std::pow(0.9f, io.MouseWheel));
             dirty = true;
@@ -583,9 +591,10 @@ bool Viewer::run_script_command() {
 
 int Viewer::run() {
     while (!quit_ && !glfwWindowShouldClose(window_)) {
-        const bool busy = dirty || trace_picture_ >= 0 || script_next_ < script_.size();
-        if (busy) glfwPollEvents();
-        else glfwWaitEventsTimeout(0.25);  // wakes to look at the files
+        // Drawing, converging or scripted: a frame as soon as it can; otherwise wait for input
+        // (10 ms while a script waits, so its sleep does not spin the processor).
+        if (dirty || (trace_picture_ >= 0 && trace_.samples() < trace_samples)) glfwPollEvents();
+        else glfwWaitEventsTimeout(script_next_ < script_.size() ? 0.01 : 0.25);  // wakes to look at the files
         poll_files();
         if (script_next_ < script_.size()) run_script_command();
         if (quit_) break;

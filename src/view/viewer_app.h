@@ -130,6 +130,7 @@ private:
     bool preview_shown_ = false;
     int exit_status_ = 0;
     double last_x_ = 0, last_y_ = 0;
+    int dragged_button_ = -1;  // the GLFW mouse button of the drag under way, -1: none
     std::chrono::steady_clock::time_point last_frame_ = std::chrono::steady_clock::now();
     static constexpr float kPanelWidth = 380;
 };
