@@ -23,8 +23,10 @@
 #include "core/text.h"
 #include "core/tone_map.h"
 #include "gl/gl_renderer.h"
+#include "render/interruption.h"
 #include "render/renderer.h"
 #include "render/sample_parts.h"
+#include "render/sample_passes.h"
 #include "render/scene_overrides.h"
 #include "render/timed_render.h"
 #include "scene/key_suggestion.h"
@@ -37,6 +39,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// A path trace's sample passes last about this long, so a SIGTERM (a scheduler's, which kills
+// after a grace period of tens of seconds) waits at most about that for the pass in flight.
+constexpr double kStopWithinSeconds = 1.0;
 
 // Options shared by `render` and `compare`; empty ones leave the scene's value.
 struct RenderFlags {
@@ -190,10 +196,12 @@ int run_render(const RenderFlags& flags) {
         settings.trace.sample_begin = range->begin;
         settings.trace.sample_end = range->end;
     }
-    std::unique_ptr<trace::PathTracer> timed_tracer;
+    // A single trace renders in passes and stops between two on SIGINT or SIGTERM, keeping its samples.
+    const bool in_passes = trace && !timed && flags.repeat <= 1;
+    std::unique_ptr<trace::PathTracer> tracer;
     std::unique_ptr<Renderer> renderer;
-    if (timed)
-        timed_tracer = std::make_unique<trace::PathTracer>(scene, settings.trace);
+    if (timed || in_passes)
+        tracer = std::make_unique<trace::PathTracer>(scene, settings.trace);
     else
         renderer = make_renderer(flags.backend, scene, settings);
     double load_ms = ms_since(load_start);
@@ -207,17 +215,47 @@ int run_render(const RenderFlags& flags) {
 
     RenderOutput frame;
     ImageMetadata metadata;
+    std::optional<StopOnSignals> stop_on_signals;
+    if (trace) stop_on_signals.emplace();
+    int exit_status = 0;
     if (timed) {
         ProgressBar bar("trace", !flags.quiet);
-        const TimedRender timed_render =
-            render_for_time(*timed_tracer, scene.output.width, scene.output.height, flags.time_budget, command_start,
-                            flags.threads, [&bar](float f, double paths) { bar.update(f, paths); });
+        const TimedRender timed_render = render_for_time(
+            *tracer, scene.output.width, scene.output.height, flags.time_budget, command_start, flags.threads,
+            [&bar](float f, double paths) { bar.update(f, paths); }, &StopOnSignals::requested);
         frame.color = timed_render.color;
         const int n = timed_render.samples;
-        std::fprintf(stderr, "senca: --time %g: %d samples per pixel in %.2f s\n", flags.time_budget, n,
-                     timed_render.seconds);
+        std::fprintf(stderr, "senca: --time %g: %d samples per pixel in %.2f s%s\n", flags.time_budget, n,
+                     timed_render.seconds, StopOnSignals::requested() ? " (stopped by a signal)" : "");
+        if (StopOnSignals::requested()) exit_status = StopOnSignals::exit_status();
         // The header of an --spp n render's whole part: it merges like one.
         if (format == ImageFormat::Exr) metadata = sample_part_metadata({{0, n}}, n, flags.seed, flags.max_depth);
+    } else if (in_passes) {
+        const SampleRange whole = range ? *range : SampleRange{0, flags.spp};
+        PassedRender passed;
+        {
+            ProgressBar bar("trace", !flags.quiet, double(scene.output.width) * scene.output.height * whole.count());
+            passed = render_in_passes(*tracer, scene.output.width, scene.output.height, whole, flags.threads,
+                                      kStopWithinSeconds, &StopOnSignals::requested,
+                                      [&bar](float f) { bar.update(f); });
+        }
+        frame.color = std::move(passed.color);
+        if (passed.stopped) {
+            const SampleRange kept{whole.begin, whole.begin + passed.samples};
+            const std::string what = std::string("senca: ") + StopOnSignals::signal_name() + ": stopped after " +
+                                     std::to_string(passed.samples) + " of samples " + format_sample_ranges({whole});
+            if (passed.samples == 0 || format != ImageFormat::Exr) {
+                std::fprintf(stderr, "%s; nothing written (%s)\n", what.c_str(),
+                             passed.samples == 0 ? "no sample pass had ended"
+                                                 : "only an .exr output keeps the samples of a stopped render");
+                return StopOnSignals::exit_status();
+            }
+            metadata = sample_part_metadata({kept}, flags.spp, flags.seed, flags.max_depth);
+            write_output(flags.output, frame.color, scene, metadata);
+            std::fprintf(stderr, "%s; %s holds samples %s, a part for senca merge\n", what.c_str(),
+                         flags.output.c_str(), format_sample_ranges({kept}).c_str());
+            return StopOnSignals::exit_status();
+        }
     } else {
         const double total_paths =
             trace ? double(scene.output.width) * scene.output.height * (range ? range->count() : flags.spp) : 0.0;
@@ -245,7 +283,7 @@ int run_render(const RenderFlags& flags) {
         write_output(pass_path(flags.output, "reflection"), frame.reflection, scene);
         write_output(pass_path(flags.output, "background"), frame.background, scene);
     }
-    return 0;
+    return exit_status;
 }
 
 // A labelled panel of a comparison sheet.
@@ -326,6 +364,7 @@ int run_compare(const RenderFlags& flags) {
 struct MergeFlags {
     std::vector<std::string> parts;
     std::string output;
+    bool complete = false;  // an incomplete set is an error, not a note
 };
 
 // `senca merge`: the sample-count-weighted mean of parts rendered with --sample-range.
@@ -334,6 +373,15 @@ int run_merge(const MergeFlags& flags) {
         throw InputError(flags.output, 0, "senca merge writes an .exr file (the parts' linear mean)");
     ImageMetadata metadata;
     const Image merged = merge_sample_parts(flags.parts, metadata);
+    const int spp = metadata.ints[kSppKey];
+    const std::vector<SampleRange> missing =
+        missing_samples(*parse_sample_ranges(metadata.strings[kSampleRangeKey]), spp);
+    if (!missing.empty()) {
+        const std::string line = "samples " + format_sample_ranges(missing) + " of " + std::to_string(spp) +
+                                 " are missing (render them with --sample-range A:B and merge again)";
+        if (flags.complete) throw InputError("senca merge --complete: " + line);
+        std::fprintf(stderr, "senca: note: %s\n", line.c_str());
+    }
     write_image(flags.output, merged, OutputEncoding::Linear, metadata);
     return 0;
 }
@@ -420,6 +468,8 @@ int run(int argc, char** argv) {
     CLI::App* merge = app.add_subcommand("merge", "the sample-count-weighted mean of --sample-range parts (.exr)");
     merge->add_option("parts", merge_flags.parts, "parts rendered with --sample-range (.exr)")->required();
     merge->add_option("-o,--output", merge_flags.output, "output image: .exr")->required();
+    merge->add_flag("--complete", merge_flags.complete,
+                    "fail, writing nothing, unless the parts hold every sample 0..spp-1 (it names the missing ranges)");
 
     TextureCommandFlags texture_flags;
     CLI::App* texture = add_texture_command(app, texture_flags);

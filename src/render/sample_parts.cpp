@@ -34,6 +34,19 @@ std::string format_sample_ranges(const std::vector<SampleRange>& ranges) {
     return s;
 }
 
+std::vector<SampleRange> missing_samples(std::vector<SampleRange> held, int spp) {
+    std::sort(held.begin(), held.end(), [](const SampleRange& a, const SampleRange& b) { return a.begin < b.begin; });
+    std::vector<SampleRange> missing;
+    int next = 0;  // the first sample not known to be held
+    for (const SampleRange& r : held) {
+        if (r.begin > next) missing.push_back({next, std::min(r.begin, spp)});
+        next = std::max(next, r.end);
+        if (next >= spp) break;
+    }
+    if (next < spp) missing.push_back({next, spp});
+    return missing;
+}
+
 SampleRange parse_sample_range_flag(const std::string& text, int spp) {
     const std::regex pattern(R"((\d{1,9}):(\d{1,9}))");
     std::smatch m;

@@ -29,6 +29,9 @@ inline constexpr const char* kMaxDepthKey = "senca.maxDepth";        // int: the
 std::optional<std::vector<SampleRange>> parse_sample_ranges(const std::string& text);
 std::string format_sample_ranges(const std::vector<SampleRange>& ranges);
 
+// The samples of 0..spp-1 that none of `held` covers, in order, adjacent ones joined.
+std::vector<SampleRange> missing_samples(std::vector<SampleRange> held, int spp);
+
 // --sample-range A:B for a render of `spp` samples per pixel: 0 <= A < B <= spp, else InputError.
 SampleRange parse_sample_range_flag(const std::string& text, int spp);
 

@@ -13,7 +13,8 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 }  // namespace
 
 TimedRender render_for_time(const trace::PathTracer& tracer, int width, int height, double budget,
-                            Clock::time_point start, int threads, const std::function<void(float, double)>& progress) {
+                            Clock::time_point start, int threads, const std::function<void(float, double)>& progress,
+                            const std::function<bool()>& stop) {
     const double pixels = double(width) * height;
     Image sums(width, height);
     RenderOptions options;
@@ -32,6 +33,7 @@ TimedRender render_for_time(const trace::PathTracer& tracer, int width, int heig
         const double left = budget - seconds_since(start);
         const double fit = std::floor(left / seconds_per_sample);
         pass = int(std::min({double(done), fit, double(kMaxSamplesPerPixel - done)}));
+        if (stop && stop()) pass = 0;
     }
     TimedRender result;
     result.seconds = seconds_since(start);

@@ -29,9 +29,11 @@ struct TimedRender {
     double seconds = 0;
 };
 
-// progress(share of the budget used, paths traced so far), from worker threads.
+// progress(share of the budget used, paths traced so far), from worker threads; stop() asked
+// after every pass ends the render early (a signal, render/interruption.h), with what it has.
 TimedRender render_for_time(const trace::PathTracer& tracer, int width, int height, double budget_seconds,
                             std::chrono::steady_clock::time_point start, int threads,
-                            const std::function<void(float, double)>& progress = {});
+                            const std::function<void(float, double)>& progress = {},
+                            const std::function<bool()>& stop = {});
 
 }  // namespace senca
