@@ -23,6 +23,7 @@
 #include "core/text.h"
 #include "core/tone_map.h"
 #include "gl/gl_renderer.h"
+#include "render/frame_pattern.h"
 #include "render/interruption.h"
 #include "render/renderer.h"
 #include "render/sample_parts.h"
@@ -63,6 +64,8 @@ struct RenderFlags {
     std::string filter = "box";  // the path tracer's pixel filter: box or gaussian
     int gpu = -1;                // --gpu N: the EGL device of --backend gl (-1: the first that works)
     bool gpu_given = false;
+    std::optional<int> frame;    // --frame N of an animated scene
+    std::string frames;          // --frames A:B, one output per frame (a %04d pattern in -o)
 };
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
@@ -160,7 +163,34 @@ double median(std::vector<double> values) {
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+int run_render(const RenderFlags& flags);
+
+// --frames A:B: each frame rendered as --frame N to its name of the output pattern, in order; a
+// signal ends the sequence after the frame it stopped.
+int run_render_frames(const RenderFlags& flags) {
+    if (flags.frame) throw InputError("--frame and --frames exclude each other");
+    const FrameRange range = parse_frame_range(flags.frames);
+    if (range.count() > 1 && !has_frame_pattern(flags.output))
+        throw InputError(flags.output, 0, "--frames " + flags.frames + " renders " + std::to_string(range.count()) +
+                                              " frames: the output name needs a frame-number pattern, e.g. out-%04d.png");
+    check_frames_in_animation(flags.input, range);  // before the first frame is written
+    for (int frame = range.first; frame <= range.last; ++frame) {
+        RenderFlags one = flags;
+        one.frames.clear();
+        one.frame = frame;
+        if (const int status = run_render(one); status != 0) return status;
+    }
+    return 0;
+}
+
 int run_render(const RenderFlags& flags) {
+    if (!flags.frames.empty()) return run_render_frames(flags);
+    if (has_frame_pattern(flags.output)) {
+        if (!flags.frame) throw InputError(flags.output, 0, "the output name has a frame-number pattern: give --frame N or --frames A:B");
+        RenderFlags one = flags;
+        one.output = frame_path(flags.output, *flags.frame);
+        return run_render(one);
+    }
     const Clock::time_point command_start = Clock::now();
     const ImageFormat format = check_output_path(flags.output);  // a bad output name fails before the work
     const bool trace = flags.backend == "trace";
@@ -185,6 +215,7 @@ int run_render(const RenderFlags& flags) {
     const SceneOverrides overrides = overrides_of(flags);
     LoadOptions load = load_options(overrides);
     load.passes = flags.passes;
+    load.frame = flags.frame;
     Scene scene = load_scene(flags.input, load);
     apply_overrides(scene, overrides);
     check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
@@ -420,6 +451,7 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
         std::printf("bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
     std::printf("image:      %dx%d, %d sample%s per pixel\n", scene.output.width, scene.output.height,
                 scene.output.samples, scene.output.samples == 1 ? "" : "s");
+    if (scene.animation) std::fputs(describe_animation(*scene.animation).c_str(), stdout);
     return 0;
 }
 
@@ -443,6 +475,8 @@ int run(int argc, char** argv) {
     add_trace_flags(*render, render_flags);
     render->add_option("--sample-range", render_flags.sample_range,
                        "trace: render only samples A..B-1 of every pixel (A:B), an .exr part for senca merge");
+    render->add_option("--frame", render_flags.frame, "the frame N of an animated scene (default: its first)");
+    render->add_option("--frames", render_flags.frames, "frames A:B of an animated scene, each to -o's name with %04d as its number");
     render->add_option("--time", render_flags.time_budget,
                        "trace: render passes of samples for SECONDS (instead of --spp), report the spp reached")
         ->check(CLI::Range(1e-3, 1e7));

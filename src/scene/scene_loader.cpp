@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/image_file.h"
 #include "core/memory_budget.h"
+#include "scene/animation_reader.h"
 #include "scene/cube_map.h"
 #include "scene/displacement.h"
 #include "scene/gltf_loader.h"
@@ -38,8 +39,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::string_view kTopKeys[] = {"output", "camera",   "shading", "fog",
-                                         "light",  "material", "object",  "environment", "shadows"};
+constexpr std::string_view kTopKeys[] = {"output", "camera",   "shading", "fog",         "light",
+                                         "material", "object", "environment", "shadows", "animation"};
 constexpr std::string_view kOutputKeys[] = {"width", "height", "background", "encoding", "samples", "exposure",
                                             "tone_map"};
 constexpr std::string_view kCameraKeys[] = {"projection", "position", "look_at", "up", "fov_y", "height", "near", "far"};
@@ -970,15 +971,47 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     throw InputError(path, 0, "unsupported input type '" + ext + "' (expected a .toml scene, an .obj mesh or a .gltf/.glb model)");
 }
 
-Scene load_scene_file(const std::string& path, const LoadOptions& options) {
+namespace {
+toml::table parse_scene_file(const std::string& path) {
     std::string text = read_text(path);
-    toml::table root;
     try {
-        root = toml::parse(text, std::string_view(path));
+        return toml::parse(text, std::string_view(path));
     } catch (const toml::parse_error& e) {
         throw InputError(path, static_cast<int>(e.source().begin.line), "TOML syntax error: " + std::string(e.description()));
     }
-    return SceneReader(path, root, options).read();
+}
+}  // namespace
+
+std::optional<Animation> read_scene_animation(const std::string& path) {
+    if (lowercase_extension(path) != ".toml") return std::nullopt;
+    return read_animation(parse_scene_file(path), path);
+}
+
+Scene load_scene_file(const std::string& path, const LoadOptions& options) {
+    toml::table root = parse_scene_file(path);
+    std::optional<Animation> animation = read_animation(root, path);
+    if (!animation) {
+        if (options.frame) throw InputError(path, 0, "--frame " + std::to_string(*options.frame) + ": the scene has no [animation]");
+        return SceneReader(path, root, options).read();
+    }
+    const int frame = options.frame.value_or(animation->start);
+    if (frame < animation->start || frame > animation->end)
+        throw InputError(path, 0, "--frame " + std::to_string(frame) + " is outside the scene's animation (frames " +
+                                      std::to_string(animation->start) + ".." + std::to_string(animation->end) + ")");
+    apply_animation(root, *animation, frame, path);
+    Scene scene;
+    try {
+        scene = SceneReader(path, root, options).read();
+    } catch (const InputError& e) {
+        // A value the animation made: say which frame made it.
+        bool animated = animation->orbit && e.line() == animation->orbit->line;
+        for (const AnimationTrack& track : animation->tracks) animated = animated || e.line() == track.line;
+        if (!animated || e.file() != path) throw;
+        throw InputError(path, e.line(), e.message() + " (at frame " + std::to_string(frame) + ")");
+    }
+    scene.animation = std::move(animation);
+    scene.frame = frame;
+    return scene;
 }
 
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {

@@ -19,10 +19,16 @@ namespace senca {
 struct LoadOptions {
     std::optional<int> width, height;
     bool passes = false;  // the render writes the four passes too (the output's memory check)
+    // The frame of an animated scene (scene/animation.h): its first frame when not given; an
+    // InputError for a frame outside the animation or a scene without one.
+    std::optional<int> frame;
 };
 Scene load_scene(const std::string& path, const LoadOptions& options = {});
 
 Scene load_scene_file(const std::string& path, const LoadOptions& options = {});
+// The [animation] of a scene file alone (without loading its meshes and textures); nullopt for
+// a file without one and for meshes and models.
+std::optional<Animation> read_scene_animation(const std::string& path);
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options = {});
 Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options = {});
 
