@@ -100,6 +100,13 @@ if(SENCA_TESTS)
     add_dependencies(${test_name} senca bunny)
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
   endforeach()
+  # senca submit against a real one-node Slurm cluster (tests/slurm/); skipped (77) where
+  # slurm-wlm and munge are not installed. It runs alone: its tasks use every core.
+  add_executable(exr_agree tests/slurm/exr_agree.cpp)
+  target_link_libraries(exr_agree PRIVATE senca_lib)
+  add_test(NAME slurm_cluster
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run-cluster-tests.sh $<TARGET_FILE:senca> $<TARGET_FILE:exr_agree>)
+  set_tests_properties(slurm_cluster PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_RETURN_CODE 77)
 endif()
 
 if(SENCA_BENCH)

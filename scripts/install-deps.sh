@@ -20,6 +20,7 @@ packages=(
   libepoxy-dev           # OpenGL and EGL entry points: the GL backend, src/gl/
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # EGL, and Mesa's llvmpipe behind it where no GPU driver is
   glslang-tools          # glslangValidator: the tests validate every generated shader (gl, texture nodes)
+  slurm-wlm munge        # a one-node Slurm cluster for the tests of senca submit (tests/slurm/)
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/progress_bar.h"
+#include "cli/submit_command.h"
 #include "cli/texture_command.h"
 #include "core/error.h"
 #include "core/image_file.h"
@@ -58,6 +59,7 @@ struct RenderFlags {
     bool spp_given = false;  // --spp on the command line (it excludes --time)
     uint32_t seed = 0;
     std::string sample_range;  // "A:B": only samples A..B-1 of every pixel, an EXR part for `merge`
+    std::string part;          // "I/K": task I's sample range of K (render/sample_parts.h)
     double time_budget = 0;    // --time SECONDS: trace passes of samples until the budget is used
     std::string backends;      // `compare --backends raster,trace`
     bool backends_given = false;
@@ -204,12 +206,18 @@ int run_render(const RenderFlags& flags) {
     }
     if (flags.gpu_given && flags.backend != "gl") throw InputError("--gpu: chooses the device of --backend gl only");
     std::optional<SampleRange> range;
-    if (!flags.sample_range.empty()) {
+    if (!flags.part.empty()) {
+        if (!flags.sample_range.empty()) throw InputError("--part and --sample-range exclude each other");
+        if (timed) throw InputError("--time and --part exclude each other");
+        if (!trace) throw InputError("--part: splits the samples of --backend trace only");
+        range = parse_part_flag(flags.part, flags.spp);
+    }
+    if (!flags.sample_range.empty() || range) {
         if (!trace) throw InputError("--sample-range: splits the samples of --backend trace only");
-        range = parse_sample_range_flag(flags.sample_range, flags.spp);
+        if (!range) range = parse_sample_range_flag(flags.sample_range, flags.spp);
         if (format != ImageFormat::Exr)
-            throw InputError(flags.output, 0,
-                             "--sample-range writes a part for senca merge, which must be .exr (linear floats)");
+            throw InputError(flags.output, 0, std::string(flags.part.empty() ? "--sample-range" : "--part") +
+                                                  " writes a part for senca merge, which must be .exr (linear floats)");
     }
     auto load_start = Clock::now();
     const SceneOverrides overrides = overrides_of(flags);
@@ -475,6 +483,8 @@ int run(int argc, char** argv) {
     add_trace_flags(*render, render_flags);
     render->add_option("--sample-range", render_flags.sample_range,
                        "trace: render only samples A..B-1 of every pixel (A:B), an .exr part for senca merge");
+    render->add_option("--part", render_flags.part,
+                       "trace: task I's samples of a render split in K parts (I/K, I from 0), an .exr part for senca merge");
     render->add_option("--frame", render_flags.frame, "the frame N of an animated scene (default: its first)");
     render->add_option("--frames", render_flags.frames, "frames A:B of an animated scene, each to -o's name with %04d as its number");
     render->add_option("--time", render_flags.time_budget,
@@ -507,11 +517,14 @@ int run(int argc, char** argv) {
 
     TextureCommandFlags texture_flags;
     CLI::App* texture = add_texture_command(app, texture_flags);
+    SubmitCommandFlags submit_flags;
+    CLI::App* submit = add_submit_command(app, submit_flags);
 
     if (argc > 1 && argv[1][0] != '-') {
         std::string command = argv[1];
-        if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture") {
-            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare, info or merge; see senca --help)\n",
+        if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture" &&
+            command != "submit") {
+            std::fprintf(stderr, "senca: unknown command '%s' (use render, compare, info, merge or submit; see senca --help)\n",
                          command.c_str());
             return 2;
         }
@@ -538,6 +551,7 @@ int run(int argc, char** argv) {
     if (*compare) return run_compare(compare_flags);
     if (*merge) return run_merge(merge_flags);
     if (*texture) return run_texture_command(texture_flags);
+    if (*submit) return run_submit_command(submit_flags, *submit);
     return run_info(info_input, info_gl, info_gpu);
 }
 

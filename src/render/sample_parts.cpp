@@ -59,6 +59,23 @@ SampleRange parse_sample_range_flag(const std::string& text, int spp) {
     return r;
 }
 
+SampleRange part_sample_range(int index, int count, int spp) {
+    return {int(int64_t(index) * spp / count), int(int64_t(index + 1) * spp / count)};
+}
+
+SampleRange parse_part_flag(const std::string& text, int spp) {
+    const std::regex pattern(R"((\d{1,9})/(\d{1,9}))");
+    std::smatch m;
+    if (!std::regex_match(text, m, pattern))
+        throw InputError("--part: expected I/K (task I of K, from 0), e.g. 3/8, got '" + text + "'");
+    const int index = std::stoi(m[1]), count = std::stoi(m[2]);
+    if (count < 1 || index >= count)
+        throw InputError("--part: " + text + " is out of range (need 0 <= I < K)");
+    if (count > spp)
+        throw InputError("--part: " + text + " splits --spp " + std::to_string(spp) + " into more parts than samples");
+    return part_sample_range(index, count, spp);
+}
+
 ImageMetadata sample_part_metadata(const std::vector<SampleRange>& ranges, int spp, uint32_t seed, int max_depth) {
     ImageMetadata metadata;
     int samples = 0;

@@ -35,6 +35,12 @@ std::vector<SampleRange> missing_samples(std::vector<SampleRange> held, int spp)
 // --sample-range A:B for a render of `spp` samples per pixel: 0 <= A < B <= spp, else InputError.
 SampleRange parse_sample_range_flag(const std::string& text, int spp);
 
+// Task I's share of a render split into K parts: samples [floor(I spp / K), floor((I + 1) spp / K)),
+// so the K parts cover 0..spp-1 once, their sizes within one sample of each other.
+SampleRange part_sample_range(int index, int count, int spp);
+// --part I/K (0 <= I < K <= spp), else InputError.
+SampleRange parse_part_flag(const std::string& text, int spp);
+
 // The header of a part holding `ranges` of a render of spp samples per pixel.
 ImageMetadata sample_part_metadata(const std::vector<SampleRange>& ranges, int spp, uint32_t seed, int max_depth);
 
