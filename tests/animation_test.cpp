@@ -67,9 +67,11 @@ TEST(AnimationScene, FramesOfTheTurntable) {
     EXPECT_NEAR(s.camera.position.y, 5, 1e-5);
     EXPECT_NEAR(s.camera.position.z, 0, 1e-5);
     EXPECT_NEAR(s.camera.look_at.y, 1.3, 1e-6);
-    ASSERT_TRUE(s.animation);
-    EXPECT_EQ(s.frame, 3);
-    EXPECT_EQ(s.animation->frame_count(), 12);
+    const std::optional<Animation> animation = read_scene_animation(turntable());
+    ASSERT_TRUE(animation);
+    EXPECT_EQ(animation->frame_count(), 12);
+    EXPECT_EQ(animation->tracks.size(), 3u);
+    EXPECT_TRUE(animation->orbit);
     // light[0].diffuse from [1, 1, 1] at 0 to [1, 0.7, 0.4] at 11, linearly.
     EXPECT_NEAR(s.lights[0].diffuse.y, 1 - 0.3 * 3 / 11, 1e-6);
     EXPECT_NEAR(s.lights[0].diffuse.z, 1 - 0.6 * 3 / 11, 1e-6);
@@ -77,7 +79,6 @@ TEST(AnimationScene, FramesOfTheTurntable) {
     EXPECT_NEAR(s.materials[0].shininess, 60 - 50.0 * 3 / 11, 1e-4);
     // Without --frame: the first frame, the file's camera.
     const Scene first = load_scene(turntable());
-    EXPECT_EQ(first.frame, 0);
     EXPECT_NEAR(first.camera.position.z, 11, 1e-6);
     EXPECT_NEAR(first.camera.position.x, 0, 1e-6);
     EXPECT_FLOAT_EQ(first.materials[0].shininess, 60);

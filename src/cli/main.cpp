@@ -459,7 +459,8 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
         std::printf("bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
     std::printf("image:      %dx%d, %d sample%s per pixel\n", scene.output.width, scene.output.height,
                 scene.output.samples, scene.output.samples == 1 ? "" : "s");
-    if (scene.animation) std::fputs(describe_animation(*scene.animation).c_str(), stdout);
+    if (const std::optional<Animation> animation = read_scene_animation(input))
+        std::fputs(describe_animation(*animation).c_str(), stdout);
     return 0;
 }
 

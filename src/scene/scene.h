@@ -10,7 +10,6 @@
 #include "core/color.h"
 #include "core/image.h"
 #include "core/tone_map.h"
-#include "scene/animation.h"
 #include "scene/camera.h"
 #include "scene/environment.h"
 #include "scene/light.h"
@@ -105,9 +104,6 @@ struct Scene {
     Mesh mesh;                        // every object, in world space
     bool camera_framed = false;       // the camera was placed by frame_camera (the file gave none)
     std::vector<std::string> warnings;  // things the loaders let pass, e.g. a missing MTL file
-    // The file's [animation] (scene/animation.h) and the frame this scene is of.
-    std::optional<Animation> animation;
-    int frame = 0;
 };
 
 }  // namespace senca

@@ -999,9 +999,8 @@ Scene load_scene_file(const std::string& path, const LoadOptions& options) {
         throw InputError(path, 0, "--frame " + std::to_string(frame) + " is outside the scene's animation (frames " +
                                       std::to_string(animation->start) + ".." + std::to_string(animation->end) + ")");
     apply_animation(root, *animation, frame, path);
-    Scene scene;
     try {
-        scene = SceneReader(path, root, options).read();
+        return SceneReader(path, root, options).read();
     } catch (const InputError& e) {
         // A value the animation made: say which frame made it.
         bool animated = animation->orbit && e.line() == animation->orbit->line;
@@ -1009,9 +1008,6 @@ Scene load_scene_file(const std::string& path, const LoadOptions& options) {
         if (!animated || e.file() != path) throw;
         throw InputError(path, e.line(), e.message() + " (at frame " + std::to_string(frame) + ")");
     }
-    scene.animation = std::move(animation);
-    scene.frame = frame;
-    return scene;
 }
 
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "scene/animation.h"
 #include "scene/scene.h"
 
 namespace senca {
