@@ -254,8 +254,8 @@ int run_render(const RenderFlags& flags) {
 
     RenderOutput frame;
     ImageMetadata metadata;
-    std::optional<StopOnSignals> stop_on_signals;
-    if (trace) stop_on_signals.emplace();
+    std::optional<StopOnSignals> stop_on_signals;  // only where the render polls it: a signal ends the others at once
+    if (timed || in_passes) stop_on_signals.emplace();
     int exit_status = 0;
     if (timed) {
         ProgressBar bar("trace", !flags.quiet);
