@@ -131,6 +131,15 @@ TEST(Interruption, APngOutputStoppedWritesNothing) {
     EXPECT_TRUE(test::files_in(dir).empty());
 }
 
+TEST(Interruption, ARenderThatDoesNotPollEndsAtOnce) {
+    // --repeat renders whole frames: SIGTERM ends it at once (the default action), nothing written.
+    const std::string dir = test::scratch_dir();
+    const test::CommandResult r = render_and_signal(trace_args(dir + "/x.exr", "100000", "--repeat 2"), "TERM", 1.0);
+    EXPECT_EQ(status_of(r), 143) << r.output;
+    EXPECT_EQ(r.output.find("stopped after"), std::string::npos) << r.output;
+    EXPECT_TRUE(test::files_in(dir).empty());
+}
+
 Scene small_scene() {
     Scene scene;
     scene.output.width = 8;
