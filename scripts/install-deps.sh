@@ -26,6 +26,7 @@ packages=(
   libgl1 libglx-mesa0    # GLX: the window's OpenGL through Mesa where no GPU driver is
   xvfb xauth             # an X server without a screen: the tests open the viewer's real window there
   xdotool                # the tests' mouse: X events that drag across the viewer's picture
+  slurm-wlm munge        # a one-node Slurm cluster for the tests of senca submit (tests/slurm/)
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

@@ -296,26 +296,7 @@ TEST(SceneLoader, EmptyFileIsAnEmptyScene) {
     EXPECT_FALSE(s.materials.empty());
 }
 
-TEST(SceneLoader, TheDocumentedExampleLoads) {
-    // docs/scene-format.md's complete example, with a small stand-in for the bunny it names.
-    std::ifstream in(test::source_dir() + "/docs/scene-format.md");
-    std::stringstream doc;
-    doc << in.rdbuf();
-    std::string text = doc.str();
-    size_t begin = text.rfind("```toml\n");
-    ASSERT_NE(begin, std::string::npos);
-    begin += 8;
-    size_t end = text.find("```", begin);
-    ASSERT_NE(end, std::string::npos);
-    std::string d = test::scratch_dir();
-    test::write_file(d, "meshes/bunny.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
-    Scene s = load_scene(test::write_file(d, "example.toml", text.substr(begin, end - begin)));
-    expect_well_formed(s);
-    EXPECT_EQ(s.output.width, 800);
-    EXPECT_EQ(s.lights.size(), 2u);
-    EXPECT_EQ(s.materials.size(), 4u);  // three [[material]] and the bunny's default grey
-    EXPECT_EQ(s.fog.mode, FogMode::Linear);
-}
+// docs/scene-format.md's complete example: tests/docs_examples_test.cpp loads and draws it.
 
 // ---- Objects and transforms ----
 

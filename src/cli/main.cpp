@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/progress_bar.h"
+#include "cli/submit_command.h"
 #include "cli/texture_command.h"
 #include "cli/view_command.h"
 #include "core/error.h"
@@ -24,8 +25,11 @@
 #include "core/text.h"
 #include "core/tone_map.h"
 #include "gl/gl_renderer.h"
+#include "render/frame_pattern.h"
+#include "render/interruption.h"
 #include "render/renderer.h"
 #include "render/sample_parts.h"
+#include "render/sample_passes.h"
 #include "render/scene_overrides.h"
 #include "render/timed_render.h"
 #include "scene/key_suggestion.h"
@@ -38,6 +42,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// A path trace's sample passes last about this long, so a SIGTERM (a scheduler's, which kills
+// after a grace period of tens of seconds) waits at most about that for the pass in flight.
+constexpr double kStopWithinSeconds = 1.0;
 
 // Options shared by `render` and `compare`; empty ones leave the scene's value.
 struct RenderFlags {
@@ -52,12 +60,15 @@ struct RenderFlags {
     bool spp_given = false;  // --spp on the command line (it excludes --time)
     uint32_t seed = 0;
     std::string sample_range;  // "A:B": only samples A..B-1 of every pixel, an EXR part for `merge`
+    std::string part;          // "I/K": task I's sample range of K (render/sample_parts.h)
     double time_budget = 0;    // --time SECONDS: trace passes of samples until the budget is used
     std::string backends;      // `compare --backends raster,trace`
     bool backends_given = false;
     std::string filter = "box";  // the path tracer's pixel filter: box or gaussian
     int gpu = -1;                // --gpu N: the EGL device of --backend gl (-1: the first that works)
     bool gpu_given = false;
+    std::optional<int> frame;    // --frame N of an animated scene
+    std::string frames;          // --frames A:B, one output per frame (a %04d pattern in -o)
 };
 
 void add_common_flags(CLI::App& command, RenderFlags& flags, bool with_shading) {
@@ -155,7 +166,34 @@ double median(std::vector<double> values) {
     return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+int run_render(const RenderFlags& flags);
+
+// --frames A:B: each frame rendered as --frame N to its name of the output pattern, in order; a
+// signal ends the sequence after the frame it stopped.
+int run_render_frames(const RenderFlags& flags) {
+    if (flags.frame) throw InputError("--frame and --frames exclude each other");
+    const FrameRange range = parse_frame_range(flags.frames);
+    if (range.count() > 1 && !has_frame_pattern(flags.output))
+        throw InputError(flags.output, 0, "--frames " + flags.frames + " renders " + std::to_string(range.count()) +
+                                              " frames: the output name needs a frame-number pattern, e.g. out-%04d.png");
+    check_frames_in_animation(flags.input, range);  // before the first frame is written
+    for (int frame = range.first; frame <= range.last; ++frame) {
+        RenderFlags one = flags;
+        one.frames.clear();
+        one.frame = frame;
+        if (const int status = run_render(one); status != 0) return status;
+    }
+    return 0;
+}
+
 int run_render(const RenderFlags& flags) {
+    if (!flags.frames.empty()) return run_render_frames(flags);
+    if (has_frame_pattern(flags.output)) {
+        if (!flags.frame) throw InputError(flags.output, 0, "the output name has a frame-number pattern: give --frame N or --frames A:B");
+        RenderFlags one = flags;
+        one.output = frame_path(flags.output, *flags.frame);
+        return run_render(one);
+    }
     const Clock::time_point command_start = Clock::now();
     const ImageFormat format = check_output_path(flags.output);  // a bad output name fails before the work
     const bool trace = flags.backend == "trace";
@@ -169,17 +207,24 @@ int run_render(const RenderFlags& flags) {
     }
     if (flags.gpu_given && flags.backend != "gl") throw InputError("--gpu: chooses the device of --backend gl only");
     std::optional<SampleRange> range;
-    if (!flags.sample_range.empty()) {
+    if (!flags.part.empty()) {
+        if (!flags.sample_range.empty()) throw InputError("--part and --sample-range exclude each other");
+        if (timed) throw InputError("--time and --part exclude each other");
+        if (!trace) throw InputError("--part: splits the samples of --backend trace only");
+        range = parse_part_flag(flags.part, flags.spp);
+    }
+    if (!flags.sample_range.empty() || range) {
         if (!trace) throw InputError("--sample-range: splits the samples of --backend trace only");
-        range = parse_sample_range_flag(flags.sample_range, flags.spp);
+        if (!range) range = parse_sample_range_flag(flags.sample_range, flags.spp);
         if (format != ImageFormat::Exr)
-            throw InputError(flags.output, 0,
-                             "--sample-range writes a part for senca merge, which must be .exr (linear floats)");
+            throw InputError(flags.output, 0, std::string(flags.part.empty() ? "--sample-range" : "--part") +
+                                                  " writes a part for senca merge, which must be .exr (linear floats)");
     }
     auto load_start = Clock::now();
     const SceneOverrides overrides = overrides_of(flags);
     LoadOptions load = load_options(overrides);
     load.passes = flags.passes;
+    load.frame = flags.frame;
     Scene scene = load_scene(flags.input, load);
     apply_overrides(scene, overrides);
     check_output_memory(scene, flags.passes);  // the size and --passes against the memory budget
@@ -191,10 +236,12 @@ int run_render(const RenderFlags& flags) {
         settings.trace.sample_begin = range->begin;
         settings.trace.sample_end = range->end;
     }
-    std::unique_ptr<trace::PathTracer> timed_tracer;
+    // A single trace renders in passes and stops between two on SIGINT or SIGTERM, keeping its samples.
+    const bool in_passes = trace && !timed && flags.repeat <= 1;
+    std::unique_ptr<trace::PathTracer> tracer;
     std::unique_ptr<Renderer> renderer;
-    if (timed)
-        timed_tracer = std::make_unique<trace::PathTracer>(scene, settings.trace);
+    if (timed || in_passes)
+        tracer = std::make_unique<trace::PathTracer>(scene, settings.trace);
     else
         renderer = make_renderer(flags.backend, scene, settings);
     double load_ms = ms_since(load_start);
@@ -208,17 +255,47 @@ int run_render(const RenderFlags& flags) {
 
     RenderOutput frame;
     ImageMetadata metadata;
+    std::optional<StopOnSignals> stop_on_signals;  // only where the render polls it: a signal ends the others at once
+    if (timed || in_passes) stop_on_signals.emplace();
+    int exit_status = 0;
     if (timed) {
         ProgressBar bar("trace", !flags.quiet);
-        const TimedRender timed_render =
-            render_for_time(*timed_tracer, scene.output.width, scene.output.height, flags.time_budget, command_start,
-                            flags.threads, [&bar](float f, double paths) { bar.update(f, paths); });
+        const TimedRender timed_render = render_for_time(
+            *tracer, scene.output.width, scene.output.height, flags.time_budget, command_start, flags.threads,
+            [&bar](float f, double paths) { bar.update(f, paths); }, &StopOnSignals::requested);
         frame.color = timed_render.color;
         const int n = timed_render.samples;
-        std::fprintf(stderr, "senca: --time %g: %d samples per pixel in %.2f s\n", flags.time_budget, n,
-                     timed_render.seconds);
+        std::fprintf(stderr, "senca: --time %g: %d samples per pixel in %.2f s%s\n", flags.time_budget, n,
+                     timed_render.seconds, StopOnSignals::requested() ? " (stopped by a signal)" : "");
+        if (StopOnSignals::requested()) exit_status = StopOnSignals::exit_status();
         // The header of an --spp n render's whole part: it merges like one.
         if (format == ImageFormat::Exr) metadata = sample_part_metadata({{0, n}}, n, flags.seed, flags.max_depth);
+    } else if (in_passes) {
+        const SampleRange whole = range ? *range : SampleRange{0, flags.spp};
+        PassedRender passed;
+        {
+            ProgressBar bar("trace", !flags.quiet, double(scene.output.width) * scene.output.height * whole.count());
+            passed = render_in_passes(*tracer, scene.output.width, scene.output.height, whole, flags.threads,
+                                      kStopWithinSeconds, &StopOnSignals::requested,
+                                      [&bar](float f) { bar.update(f); });
+        }
+        frame.color = std::move(passed.color);
+        if (passed.stopped) {
+            const SampleRange kept{whole.begin, whole.begin + passed.samples};
+            const std::string what = std::string("senca: ") + StopOnSignals::signal_name() + ": stopped after " +
+                                     std::to_string(passed.samples) + " of samples " + format_sample_ranges({whole});
+            if (passed.samples == 0 || format != ImageFormat::Exr) {
+                std::fprintf(stderr, "%s; nothing written (%s)\n", what.c_str(),
+                             passed.samples == 0 ? "no sample pass had ended"
+                                                 : "only an .exr output keeps the samples of a stopped render");
+                return StopOnSignals::exit_status();
+            }
+            metadata = sample_part_metadata({kept}, flags.spp, flags.seed, flags.max_depth);
+            write_output(flags.output, frame.color, scene, metadata);
+            std::fprintf(stderr, "%s; %s holds samples %s, a part for senca merge\n", what.c_str(),
+                         flags.output.c_str(), format_sample_ranges({kept}).c_str());
+            return StopOnSignals::exit_status();
+        }
     } else {
         const double total_paths =
             trace ? double(scene.output.width) * scene.output.height * (range ? range->count() : flags.spp) : 0.0;
@@ -246,7 +323,7 @@ int run_render(const RenderFlags& flags) {
         write_output(pass_path(flags.output, "reflection"), frame.reflection, scene);
         write_output(pass_path(flags.output, "background"), frame.background, scene);
     }
-    return 0;
+    return exit_status;
 }
 
 // A labelled panel of a comparison sheet.
@@ -327,6 +404,7 @@ int run_compare(const RenderFlags& flags) {
 struct MergeFlags {
     std::vector<std::string> parts;
     std::string output;
+    bool complete = false;  // an incomplete set is an error, not a note
 };
 
 // `senca merge`: the sample-count-weighted mean of parts rendered with --sample-range.
@@ -335,6 +413,15 @@ int run_merge(const MergeFlags& flags) {
         throw InputError(flags.output, 0, "senca merge writes an .exr file (the parts' linear mean)");
     ImageMetadata metadata;
     const Image merged = merge_sample_parts(flags.parts, metadata);
+    const int spp = metadata.ints[kSppKey];
+    const std::vector<SampleRange> missing =
+        missing_samples(*parse_sample_ranges(metadata.strings[kSampleRangeKey]), spp);
+    if (!missing.empty()) {
+        const std::string line = "samples " + format_sample_ranges(missing) + " of " + std::to_string(spp) +
+                                 " are missing (render them with --sample-range A:B and merge again)";
+        if (flags.complete) throw InputError("senca merge --complete: " + line);
+        std::fprintf(stderr, "senca: note: %s\n", line.c_str());
+    }
     write_image(flags.output, merged, OutputEncoding::Linear, metadata);
     return 0;
 }
@@ -373,6 +460,8 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
         std::printf("bounds:     [%g, %g, %g] .. [%g, %g, %g]\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
     std::printf("image:      %dx%d, %d sample%s per pixel\n", scene.output.width, scene.output.height,
                 scene.output.samples, scene.output.samples == 1 ? "" : "s");
+    if (const std::optional<Animation> animation = read_scene_animation(input))
+        std::fputs(describe_animation(*animation).c_str(), stdout);
     return 0;
 }
 
@@ -396,6 +485,10 @@ int run(int argc, char** argv) {
     add_trace_flags(*render, render_flags);
     render->add_option("--sample-range", render_flags.sample_range,
                        "trace: render only samples A..B-1 of every pixel (A:B), an .exr part for senca merge");
+    render->add_option("--part", render_flags.part,
+                       "trace: task I's samples of a render split in K parts (I/K, I from 0), an .exr part for senca merge");
+    render->add_option("--frame", render_flags.frame, "the frame N of an animated scene (default: its first)");
+    render->add_option("--frames", render_flags.frames, "frames A:B of an animated scene, each to -o's name with %04d as its number");
     render->add_option("--time", render_flags.time_budget,
                        "trace: render passes of samples for SECONDS (instead of --spp), report the spp reached")
         ->check(CLI::Range(1e-3, 1e7));
@@ -421,18 +514,23 @@ int run(int argc, char** argv) {
     CLI::App* merge = app.add_subcommand("merge", "the sample-count-weighted mean of --sample-range parts (.exr)");
     merge->add_option("parts", merge_flags.parts, "parts rendered with --sample-range (.exr)")->required();
     merge->add_option("-o,--output", merge_flags.output, "output image: .exr")->required();
+    merge->add_flag("--complete", merge_flags.complete,
+                    "fail, writing nothing, unless the parts hold every sample 0..spp-1 (it names the missing ranges)");
 
     TextureCommandFlags texture_flags;
     CLI::App* texture = add_texture_command(app, texture_flags);
     ViewCommandFlags view_flags;
     CLI::App* view = add_view_command(app, view_flags);
+    SubmitCommandFlags submit_flags;
+    CLI::App* submit = add_submit_command(app, submit_flags);
 
     if (argc > 1 && argv[1][0] != '-') {
         std::string command = argv[1];
         if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture" &&
-            command != "view") {
+            command != "view" && command != "submit") {
             std::fprintf(stderr,
-                         "senca: unknown command '%s' (use render, compare, info, merge, texture or view; see senca --help)\n",
+                         "senca: unknown command '%s' (use render, compare, info, merge, texture, submit or view; see "
+                         "senca --help)\n",
                          command.c_str());
             return 2;
         }
@@ -460,6 +558,7 @@ int run(int argc, char** argv) {
     if (*merge) return run_merge(merge_flags);
     if (*texture) return run_texture_command(texture_flags);
     if (*view) return run_view_command(view_flags);
+    if (*submit) return run_submit_command(submit_flags, *submit);
     return run_info(info_input, info_gl, info_gpu);
 }
 
