@@ -13,6 +13,20 @@ option(SENCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(SENCA_TESTS "Build the tests" ON)
 option(SENCA_BENCH "Build the benchmarks" ON)
 option(SENCA_NATIVE "Compile for this machine's processor (-march=native): wider SIMD lanes" ON)
+# libFuzzer targets (fuzz/*_fuzz.cpp, clang only): the library instrumented for coverage, with
+# AddressSanitizer and UndefinedBehaviorSanitizer; nothing else is built (scripts/fuzz.sh).
+option(SENCA_FUZZ "Build the libFuzzer targets and the library only (clang)" OFF)
+if(SENCA_FUZZ)
+  set(SENCA_TESTS OFF CACHE BOOL "" FORCE)
+  set(SENCA_BENCH OFF CACHE BOOL "" FORCE)
+endif()
+# ThreadSanitizer: the library and the tests that run threads (rasterizer tiles, the path
+# tracer, the progressive --time passes) and nothing else (scripts/test.sh runs them).
+option(SENCA_TSAN "Build the threaded tests only, with ThreadSanitizer" OFF)
+set(SENCA_THREADED_TESTS rasterizer_test path_tracer_test timed_render_test)
+if(SENCA_TSAN)
+  set(SENCA_BENCH OFF CACHE BOOL "" FORCE)
+endif()
 
 add_compile_options(-Wall -Wextra)
 # senca never reads errno, and without it the compiler may vectorise sqrt and friends.
@@ -28,6 +42,15 @@ if(SENCA_NATIVE)
 endif()
 if(SENCA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SENCA_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+if(SENCA_FUZZ)
+  # Coverage instrumentation everywhere; libFuzzer's main() only in the fuzz targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -91,6 +114,9 @@ if(SENCA_TESTS)
   file(GLOB SENCA_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   foreach(test_source ${SENCA_TEST_SOURCES})
     get_filename_component(test_name ${test_source} NAME_WE)
+    if(SENCA_TSAN AND NOT test_name IN_LIST SENCA_THREADED_TESTS)
+      continue()
+    endif()
     add_executable(${test_name} ${test_source} tests/test_support.cpp)
     target_link_libraries(${test_name} PRIVATE senca_lib GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
@@ -99,6 +125,34 @@ if(SENCA_TESTS)
     # Tests run the built `senca` and read the bunny converted at build time.
     add_dependencies(${test_name} senca bunny)
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+# The fuzz targets (fuzz/<target>_fuzz.cpp, one per input format and the whole render path).
+# SENCA_FUZZ builds them with libFuzzer (scripts/fuzz.sh runs them); the normal build links
+# each with a main() of its own (tests/fuzz_replay.cpp) that feeds it every file of its
+# regression corpus (tests/corpus/<target>/) and its seed corpus (fuzz/seeds/<target>/), a
+# test that replays in seconds.
+file(GLOB SENCA_FUZZ_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
+if(SENCA_FUZZ)
+  add_custom_target(fuzzers)
+  foreach(fuzz_source ${SENCA_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${fuzz_source} NAME_WE)
+    add_executable(${fuzz_name} ${fuzz_source})
+    target_include_directories(${fuzz_name} PRIVATE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${fuzz_name} PRIVATE senca_lib)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzzers ${fuzz_name})
+  endforeach()
+elseif(SENCA_TESTS AND NOT SENCA_TSAN)
+  foreach(fuzz_source ${SENCA_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${fuzz_source} NAME_WE)
+    string(REGEX REPLACE "_fuzz$" "" fuzz_target ${fuzz_name})
+    add_executable(${fuzz_target}_replay ${fuzz_source} tests/fuzz_replay.cpp)
+    target_include_directories(${fuzz_target}_replay PRIVATE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${fuzz_target}_replay PRIVATE senca_lib)
+    add_test(NAME fuzz_corpus.${fuzz_target}
+             COMMAND ${fuzz_target}_replay ${CMAKE_SOURCE_DIR}/tests/corpus/${fuzz_target} ${CMAKE_SOURCE_DIR}/fuzz/seeds/${fuzz_target})
   endforeach()
 endif()
 

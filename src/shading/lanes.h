@@ -165,6 +165,20 @@ inline const InterleaveMasks& interleave_masks() {
     }();
     return masks;
 }
+// Lane i of the result is lane mask[i] of a and b's concatenation: GCC's __builtin_shuffle;
+// clang (the fuzz build) has no shuffle by run-time indices, so there a loop does it.
+inline FloatLanes shuffle_lanes(FloatLanes a, FloatLanes b, MaskLanes mask) {
+#if defined(__clang__)
+    FloatLanes r;
+    for (int i = 0; i < kLanes; ++i) {
+        const int j = mask[i] & (2 * kLanes - 1);
+        r[i] = j < kLanes ? a[j] : b[j - kLanes];
+    }
+    return r;
+#else
+    return __builtin_shuffle(a, b, mask);
+#endif
+}
 // Records from at (3 kLanes floats) as x, y, z lanes.
 inline Vec3Of<FloatLanes> load_interleaved3(const float* at) {
     FloatLanes v[3];
@@ -173,7 +187,7 @@ inline Vec3Of<FloatLanes> load_interleaved3(const float* at) {
     Vec3Of<FloatLanes> r;
     FloatLanes* out[3] = {&r.x, &r.y, &r.z};
     for (int c = 0; c < 3; ++c)
-        *out[c] = __builtin_shuffle(__builtin_shuffle(v[0], v[1], m.from3_first[c]), v[2], m.from3_second[c]);
+        *out[c] = shuffle_lanes(shuffle_lanes(v[0], v[1], m.from3_first[c]), v[2], m.from3_second[c]);
     return r;
 }
 // x, y, z lanes as kLanes records of 3 floats at at.
@@ -181,7 +195,7 @@ inline void store_interleaved3(const Vec3Of<FloatLanes>& r, float* at) {
     const InterleaveMasks& m = interleave_masks();
     FloatLanes v[3];
     for (int k = 0; k < 3; ++k)
-        v[k] = __builtin_shuffle(__builtin_shuffle(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
+        v[k] = shuffle_lanes(shuffle_lanes(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
     __builtin_memcpy(at, v, sizeof v);
 }
 // x, y, z, w lanes as kLanes records of 4 floats (or float-sized values) at at.
@@ -189,7 +203,7 @@ inline void store_interleaved4(FloatLanes x, FloatLanes y, FloatLanes z, FloatLa
     const InterleaveMasks& m = interleave_masks();
     FloatLanes v[4];
     for (int k = 0; k < 4; ++k)
-        v[k] = __builtin_shuffle(__builtin_shuffle(x, y, m.to4_low[k]), __builtin_shuffle(z, w, m.to4_high[k]),
+        v[k] = shuffle_lanes(shuffle_lanes(x, y, m.to4_low[k]), shuffle_lanes(z, w, m.to4_high[k]),
                                  m.to4_pick[k]);
     __builtin_memcpy(at, v, sizeof v);
 }

@@ -1,0 +1,7 @@
+// The JPEG decoder (fuzz/image_decoder.h).
+#include "fuzz/image_decoder.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    senca::fuzz::decode_image(data, size, "jpg");
+    return 0;
+}
