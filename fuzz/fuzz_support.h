@@ -19,11 +19,16 @@
 
 namespace senca::fuzz {
 
-// This process's own folder for input files (loaders that read paths get the bytes there).
+// This process's own folder for input files (loaders that read paths get the bytes there),
+// removed when the process exits.
 inline const std::filesystem::path& input_folder() {
     static const std::filesystem::path folder = [] {
         std::filesystem::path p = std::filesystem::temp_directory_path() / ("senca-fuzz-" + std::to_string(getpid()));
         std::filesystem::create_directories(p);
+        std::atexit([] {
+            std::error_code ec;
+            std::filesystem::remove_all(input_folder(), ec);
+        });
         return p;
     }();
     return folder;

@@ -14,7 +14,7 @@ namespace {
 
 void check_finite(const senca::Image& image) {
     for (const senca::Color& c : image.pixels)
-        if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b)) __builtin_trap();
+        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) __builtin_trap();
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             point.object_position = {t, -0.7f * t, 0.3f + t};
             point.object_footprint = 0.01f;
             const Color c = node->evaluate(point);
-            if (!std::isfinite(c.r) || !std::isfinite(c.g) || !std::isfinite(c.b)) __builtin_trap();
+            if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) __builtin_trap();
         }
         emit_texture_glsl(*node);
     });

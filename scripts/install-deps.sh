@@ -20,6 +20,7 @@ packages=(
   libepoxy-dev           # OpenGL and EGL entry points: the GL backend, src/gl/
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # EGL, and Mesa's llvmpipe behind it where no GPU driver is
   glslang-tools          # glslangValidator: the tests validate every generated shader (gl, texture nodes)
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the fuzz targets: clang's libFuzzer and sanitizers (scripts/fuzz.sh)
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

@@ -1,13 +1,35 @@
 #!/usr/bin/env bash
 # Quick start 2: install, build, and run every test; then again under AddressSanitizer
-# and UndefinedBehaviorSanitizer (skip that second pass with SENCA_NO_SANITIZE=1).
+# and UndefinedBehaviorSanitizer (skip that second pass with SENCA_NO_SANITIZE=1); then every
+# fuzz target for a short while (SENCA_FUZZ_SECONDS each, default 15; skip with SENCA_NO_FUZZ=1);
+# then the threaded tests under ThreadSanitizer (skip with SENCA_NO_TSAN=1). Each step's time
+# is printed at its end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+step_start=$SECONDS
+step_done() {
+  echo "scripts/test.sh: $1 took $((SECONDS - step_start)) s"
+  step_start=$SECONDS
+}
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)"
+step_done "the Release build and tests"
 if [ "${SENCA_NO_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_SANITIZE=ON -DSENCA_BENCH=OFF >/dev/null
   cmake --build build-sanitize --parallel "$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)"
+  step_done "the sanitizer build and tests"
+fi
+if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then
+  SENCA_FUZZ_JOBS="$(nproc)" bash scripts/fuzz.sh all "${SENCA_FUZZ_SECONDS:-15}"
+  step_done "the fuzz build and runs"
+fi
+if [ "${SENCA_NO_TSAN:-0}" != 1 ]; then
+  threaded_tests=(rasterizer_test path_tracer_test timed_render_test)  # SENCA_THREADED_TESTS in CMakeLists.txt
+  cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_TSAN=ON >/dev/null
+  cmake --build build-tsan --parallel "$(nproc)" --target "${threaded_tests[@]}"
+  TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp halt_on_error=1" \
+    ctest --test-dir build-tsan --output-on-failure --parallel "$(nproc)"
+  step_done "the ThreadSanitizer build and tests"
 fi

@@ -430,6 +430,30 @@ TEST(ReadImage, RadianceHdrKeepsFloatsToRgbePrecision) {
     EXPECT_THROW(read_image(dir + "/flat.hdr", OutputEncoding::Linear), InputError);
 }
 
+// stb_image loops forever on a run-length count of 0, which a truncated file gives (it reads
+// zeros past the end): refused, from a file and from memory, while whole run-length files read.
+TEST(ReadImage, RadianceRunLengthCountOfZeroIsRefused) {
+    std::string dir = test::scratch_dir();
+    const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 9\n";
+    std::string row = std::string("\x02\x02\x00\x09", 4);
+    for (char component : {'d', '2', '\x19', '\x82'}) row += std::string(1, char(128 + 9)) + component;
+    test::write_file(dir, "whole.hdr", header + row + row);
+    const Image whole = read_image(dir + "/whole.hdr", OutputEncoding::Linear);
+    ASSERT_EQ(whole.width, 9);
+    EXPECT_EQ(whole.pixels[17].x, 100.0f / 64);  // mantissa 100 times 2^(130 - 128 - 8)
+    for (const std::string& data : {header + row + row.substr(0, 7), header + row + std::string("\x02\x02\x00\x09\x00", 5)}) {
+        test::write_file(dir, "cut.hdr", data);
+        try {
+            read_image(dir + "/cut.hdr", OutputEncoding::Linear);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), dir + "/cut.hdr: cannot read image: scanline 1: a run-length count of 0 (truncated or corrupt data)");
+        }
+        const std::vector<unsigned char> bytes(data.begin(), data.end());
+        EXPECT_THROW(read_image_with_alpha_from_memory(bytes, "embedded", OutputEncoding::Linear), InputError);
+    }
+}
+
 TEST(ReadImage, JpegDecodesToLinear) {
     std::string dir = test::scratch_dir();
     // A flat 16 x 16 JPEG at quality 100: the DCT keeps a flat block within 1 code value.

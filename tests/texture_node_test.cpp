@@ -290,9 +290,51 @@ TEST(TextureNodes, EveryErrorNamesItsLine) {
         {"diffuse = true", "1: 'diffuse' must be a number, [R, G, B] or a texture table, not a boolean"},
         // A nested node in standard tables: the line of the nested key.
         {"[diffuse]\ntexture = \"checker\"\n\n[diffuse.b]\ntexture = \"marble\"\nfrequency = -1\n",
-         "6: 'frequency' in the 'marble' texture 'b' of 'checker' must be > 0 (got -1)"},
+         "6: 'frequency' in the 'marble' texture 'b' of 'checker' must be in (0, 10000] (got -1)"},
     };
     for (const Case& c : cases) EXPECT_EQ(error_of(c.text), "scene.toml:" + c.expected) << c.text;
+}
+
+// Parameters no float picture can hold are refused at their line; within the caps every node
+// gives finite colours over the whole coordinate range, however far the octaves go.
+TEST(TextureNodes, AbsurdParametersAreRefused) {
+    const std::pair<std::string, std::string> cases[] = {
+        {"diffuse = { texture = \"checker\", scale = 1e7 }",
+         "'scale' in the 'checker' texture 'diffuse' must be within 1e-06 and 1e+06 in magnitude (got 1e+07)"},
+        {"diffuse = { texture = \"noise\", scale = [1, 1e-9, 1] }",
+         "'scale' in the 'noise' texture 'diffuse' must be within 1e-06 and 1e+06 in magnitude (got 1e-09)"},
+        {"diffuse = { texture = \"noise\", offset = [0, 2e18, 0] }",
+         "'offset' in the 'noise' texture 'diffuse' must be within 1e+18 in magnitude (got 2e+18)"},
+        {"diffuse = { texture = \"grid\", rotation = 1e9 }",
+         "'rotation' in the 'grid' texture 'diffuse' must be in [-1e+06, 1e+06] (got 1e+09)"},
+        {"diffuse = { texture = \"fbm\", lacunarity = 1e30 }",
+         "'lacunarity' in the 'fbm' texture 'diffuse' must be in (1, 16] (got 1e+30)"},
+        {"diffuse = { texture = \"wood\", rings = 1e5 }", "'rings' in the 'wood' texture 'diffuse' must be in (0, 10000] (got 100000)"},
+        {"diffuse = { texture = \"marble\", amount = 1e38 }",
+         "'amount' in the 'marble' texture 'diffuse' must be in [0, 10000] (got 1e+38)"},
+        {"diffuse = { texture = \"bricks\", size = [3e6, 1] }",
+         "'size' in the 'bricks' texture 'diffuse' must be within 1e-06 and 1e+06 in magnitude (got 3e+06)"},
+        {"diffuse = { texture = \"constant\", value = -2e6 }",
+         "'value' in the 'constant' texture 'diffuse' must be within 1e+06 in magnitude (got -2e+06)"},
+        {"diffuse = 3e38", "'diffuse' must be within 1e+06 in magnitude (got 3e+38)"},
+        {"diffuse = [0, 1e7, 0]", "'diffuse': element 2 must be within 1e+06 in magnitude (got 1e+07)"},
+        {"diffuse = { texture = \"ramp\", input = 0.5, stops = [{ at = 0, color = [0, 0, 1e20] }] }",
+         "'color' in a stop of the 'ramp' texture 'diffuse' must be within 1e+06 in magnitude (got 1e+20)"},
+    };
+    for (const auto& [text, expected] : cases) EXPECT_EQ(error_of(text), "scene.toml:1: " + expected) << text;
+
+    TextureCache cache;
+    for (const char* kind : {"fbm", "turbulence", "marble", "wood", "granite"}) {
+        const std::string text = std::string("diffuse = { texture = \"") + kind +
+                                 "\", scale = 1e6, octaves = 16, lacunarity = 16, a = 1e6, b = -1e6 }";
+        const TextureNodePtr node = parse(text, cache);
+        for (float at : {0.0f, 0.37f, 1e6f, -3e12f, 1e18f}) {
+            for (float footprint : {0.0f, 1e-3f, 10.0f}) {
+                const Color c = node->evaluate(shading_point({at, at}, {at, -at, 0.5f * at}, footprint));
+                EXPECT_TRUE(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z)) << kind << " at " << at;
+            }
+        }
+    }
 }
 
 TEST(TextureNodes, NodeFilesAndTheCommand) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <optional>
 #include <span>
 #include <vector>
@@ -26,6 +27,7 @@
 
 #include "core/error.h"
 #include "core/memory_budget.h"
+#include "core/radiance_check.h"
 
 namespace senca {
 
@@ -185,6 +187,12 @@ public:
     stbi_uc* load_8(int* w, int* h, int* channels) const {
         return path_ ? stbi_load(path_->c_str(), w, h, channels, 4) : stbi_load_from_memory(data(), size(), w, h, channels, 4);
     }
+    // The whole encoded data (a file read into memory).
+    std::vector<unsigned char> contents() const {
+        if (!path_) return {bytes_.begin(), bytes_.end()};
+        std::ifstream in(*path_, std::ios::binary);
+        return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    }
 
     // The width and height in a PNG's IHDR chunk (PNG spec 11.2.2: big-endian, right after the
     // 8-byte signature and the chunk's length and type), false when it is not a PNG.
@@ -232,6 +240,9 @@ Image read_with_stb(const StbSource& source, const std::string& name, std::optio
     if (format == ReadFormat::Hdr && !hdr) throw InputError(name, 0, "cannot read image: not a Radiance HDR (RGBE) file");
     if (format && format != ReadFormat::Hdr && hdr)
         throw InputError(name, 0, "cannot read image: a Radiance HDR file needs the .hdr extension");
+    if (hdr)
+        if (auto error = radiance_run_length_error(source.contents()))
+            throw InputError(name, 0, "cannot read image: " + *error);
     Image image(w, h);
     if (alpha) alpha->assign(image.pixels.size(), 1.0f);
     const size_t n = image.pixels.size();

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "scene/key_suggestion.h"
+#include "scene/scene_check.h"
 #include "scene/toml_text.h"
 
 namespace senca {
@@ -51,6 +52,17 @@ constexpr TextureColorSpace kColorSpaceValues[] = {TextureColorSpace::Srgb, Text
 constexpr std::string_view kDirections[] = {"u", "v"};
 
 TextureNodePtr parse_value(const toml::node& value, const std::string& label, const TextureParseContext& context);
+
+// The caps on node parameters (docs/textures.md, "Limits"): values beyond them make no picture
+// a float can hold, and together with the coordinate range (scene/scene_check.h) they keep
+// every product of a coordinate, a scale, a frequency and lacunarity^15 finite.
+constexpr float kMaxScale = 1e6f;          // |scale| in [1 / kMaxScale, kMaxScale], per component
+constexpr float kMaxOffset = kMaxCoordinate;
+constexpr float kMaxRotationDegrees = 1e6f;
+constexpr float kMaxFrequency = 1e4f;      // marble and granite frequency, wood rings
+constexpr float kMaxAmount = 1e4f;         // marble and wood turbulence amount
+constexpr float kMaxLacunarity = 16.0f;
+constexpr float kMaxValue = kMaxColour;    // constants and ramp colours, in magnitude
 
 // Reads one node table; every failure names the file and the offending value's line.
 class NodeReader {
@@ -125,8 +137,10 @@ public:
     }
 
     // `count` numbers from a number (all components the same) or an array of exactly `count`.
+    // Each component within +-limit; scales (nonzero) at least 1 / limit in magnitude too.
     template <size_t Count>
-    std::array<float, Count> components(std::string_view key, std::array<float, Count> fallback, bool nonzero) const {
+    std::array<float, Count> components(std::string_view key, std::array<float, Count> fallback, bool nonzero,
+                                        float limit) const {
         const toml::node* n = node(key);
         if (!n) return fallback;
         std::array<float, Count> v;
@@ -147,9 +161,12 @@ public:
         } else {
             fail(line_of(*n), label(key) + " must be " + expected + ", not " + type_text(n->type()));
         }
-        if (nonzero)
-            for (float c : v)
-                if (c == 0.0f) fail(line_of(*n), label(key) + " must not be 0 (it would collapse the texture to a point)");
+        for (float c : v) {
+            if (nonzero && c == 0.0f) fail(line_of(*n), label(key) + " must not be 0 (it would collapse the texture to a point)");
+            if (std::abs(c) > limit || (nonzero && std::abs(c) < 1.0f / limit))
+                fail(line_of(*n), label(key) + " must be within " + (nonzero ? number_text(1.0f / limit) + " and " : "") +
+                                      number_text(limit) + " in magnitude (got " + number_text(c) + ")");
+        }
         return v;
     }
 
@@ -178,30 +195,28 @@ private:
 
 // uv' = T(offset) R(rotation) S(scale) uv, `rotation` in degrees counter-clockwise (node.h).
 UvTransform uv_transform(const NodeReader& r) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
     UvTransform t;
-    auto s = r.components<2>("scale", {1.0f, 1.0f}, true);
-    auto o = r.components<2>("offset", {0.0f, 0.0f}, false);
+    auto s = r.components<2>("scale", {1.0f, 1.0f}, true, kMaxScale);
+    auto o = r.components<2>("offset", {0.0f, 0.0f}, false, kMaxOffset);
     t.scale = {s[0], s[1]};
     t.offset = {o[0], o[1]};
-    t.rotation_degrees = r.number("rotation", 0.0f, -kInf, kInf);
+    t.rotation_degrees = r.number("rotation", 0.0f, -kMaxRotationDegrees, kMaxRotationDegrees);
     return t;
 }
 
 SolidTransform solid_transform(const NodeReader& r) {
     SolidTransform t;
-    auto s = r.components<3>("scale", {1.0f, 1.0f, 1.0f}, true);
-    auto o = r.components<3>("offset", {0.0f, 0.0f, 0.0f}, false);
+    auto s = r.components<3>("scale", {1.0f, 1.0f, 1.0f}, true, kMaxScale);
+    auto o = r.components<3>("offset", {0.0f, 0.0f, 0.0f}, false, kMaxOffset);
     t.scale = {s[0], s[1], s[2]};
     t.offset = {o[0], o[1], o[2]};
     return t;
 }
 
 OctaveParameters octave_parameters(const NodeReader& r, OctaveParameters fallback) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
     OctaveParameters o;
     o.octaves = r.integer("octaves", fallback.octaves, 1, 16);
-    o.lacunarity = r.number("lacunarity", fallback.lacunarity, 1.0f, kInf, true);
+    o.lacunarity = r.number("lacunarity", fallback.lacunarity, 1.0f, kMaxLacunarity, true);
     o.gain = r.number("gain", fallback.gain, 0.0f, 1.0f, true);
     return o;
 }
@@ -234,7 +249,7 @@ TextureNodePtr parse_pattern_2d(const NodeReader& r, PatternKind2D kind) {
     }
     if (kind == PatternKind2D::Grid) p.width = r.number("width", 0.05f, 0.0f, 1.0f);
     if (kind == PatternKind2D::Bricks) {
-        auto size = r.components<2>("size", {1.0f, 0.5f}, true);
+        auto size = r.components<2>("size", {1.0f, 0.5f}, true, kMaxScale);
         if (size[0] < 0.0f || size[1] < 0.0f) r.fail(line_of(*r.node("size")), r.label("size") + " must be positive");
         p.bricks.brick_size = {size[0], size[1]};
         p.bricks.mortar = r.number("mortar", 0.05f, 0.0f, std::min(size[0], size[1]));
@@ -244,7 +259,6 @@ TextureNodePtr parse_pattern_2d(const NodeReader& r, PatternKind2D kind) {
 }
 
 TextureNodePtr parse_solid(const NodeReader& r, SolidKind kind) {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
     SolidNode::Parameters p;
     p.kind = kind;
     p.transform = solid_transform(r);
@@ -254,21 +268,21 @@ TextureNodePtr parse_solid(const NodeReader& r, SolidKind kind) {
         case SolidKind::Fbm:
         case SolidKind::Turbulence: p.octaves = octave_parameters(r, p.octaves); break;
         case SolidKind::Marble:
-            p.marble.frequency = r.number("frequency", p.marble.frequency, 0.0f, kInf, true);
-            p.marble.amount = r.number("amount", p.marble.amount, 0.0f, kInf);
+            p.marble.frequency = r.number("frequency", p.marble.frequency, 0.0f, kMaxFrequency, true);
+            p.marble.amount = r.number("amount", p.marble.amount, 0.0f, kMaxAmount);
             p.marble.octaves = octave_parameters(r, p.marble.octaves);
             a = {0.92f, 0.9f, 0.86f};
             b = {0.2f, 0.2f, 0.25f};
             break;
         case SolidKind::Wood:
-            p.wood.rings = r.number("rings", p.wood.rings, 0.0f, kInf, true);
-            p.wood.amount = r.number("amount", p.wood.amount, 0.0f, kInf);
+            p.wood.rings = r.number("rings", p.wood.rings, 0.0f, kMaxFrequency, true);
+            p.wood.amount = r.number("amount", p.wood.amount, 0.0f, kMaxAmount);
             p.wood.octaves = octave_parameters(r, p.wood.octaves);
             a = {0.45f, 0.24f, 0.1f};
             b = {0.78f, 0.55f, 0.32f};
             break;
         case SolidKind::Granite:
-            p.granite.frequency = r.number("frequency", p.granite.frequency, 0.0f, kInf, true);
+            p.granite.frequency = r.number("frequency", p.granite.frequency, 0.0f, kMaxFrequency, true);
             p.granite.threshold = r.number("threshold", p.granite.threshold, 0.0f, 1.0f);
             p.granite.softness = r.number("softness", p.granite.softness, 0.0f, 1.0f);
             p.granite.octaves = octave_parameters(r, p.granite.octaves);
@@ -295,7 +309,7 @@ TextureNodePtr parse_ramp(const NodeReader& r) {
         if (!t->contains("at")) stop.fail(line_of(e), "a stop of " + r.where() + " needs 'at'");
         if (!t->contains("color")) stop.fail(line_of(e), "a stop of " + r.where() + " needs 'color'");
         const float at = stop.number("at", 0.0f, -std::numeric_limits<float>::max(), std::numeric_limits<float>::max());
-        const auto c = stop.components<3>("color", {}, false);
+        const auto c = stop.components<3>("color", {}, false, kMaxValue);
         if (!stops.empty() && at < stops.back().position)
             stop.fail(line_of(e), "the stops of " + r.where() + " must be in increasing order of 'at' (" +
                                       number_text(at) + " after " + number_text(stops.back().position) + ")");
@@ -318,7 +332,7 @@ TextureNodePtr parse_table(const toml::table& table, const std::string& where, c
     };
     if (is("constant", kConstantKeys)) {
         if (!table.contains("value")) k.fail(k.line(), k.where() + " needs 'value' (a number or [R, G, B])");
-        auto v = k.components<3>("value", {}, false);
+        auto v = k.components<3>("value", {}, false, kMaxValue);
         return std::make_shared<ConstantNode>(Color(v[0], v[1], v[2]));
     }
     if (is("image", kImageKeys)) return parse_image(k);
@@ -384,6 +398,9 @@ TextureNodePtr parse_value(const toml::node& value, const std::string& label, co
     if (value.is_number()) {
         const toml::table empty;
         const float v = NodeReader(empty, label, context).to_float("value", value);
+        if (std::abs(v) > kMaxValue)
+            throw InputError(context.file, line_of(value),
+                             label + " must be within " + number_text(kMaxValue) + " in magnitude (got " + number_text(v) + ")");
         return std::make_shared<ConstantNode>(Color(v));
     }
     if (const toml::array* array = value.as_array()) {
@@ -399,6 +416,10 @@ TextureNodePtr parse_value(const toml::node& value, const std::string& label, co
                 throw InputError(context.file, line_of(e),
                                  label + ": element " + std::to_string(i + 1) + " must be a finite number, not " +
                                      (e.is_number() ? "a non-finite one" : type_text(e.type())));
+            if (std::abs(v) > kMaxValue)
+                throw InputError(context.file, line_of(e),
+                                 label + ": element " + std::to_string(i + 1) + " must be within " + number_text(kMaxValue) +
+                                     " in magnitude (got " + number_text(float(v)) + ")");
             c[int(i)] = float(v);
         }
         return std::make_shared<ConstantNode>(c);

@@ -29,6 +29,13 @@ constexpr float kGradients[16][3] = {{1, 1, 0},  {-1, 1, 0}, {1, -1, 0}, {-1, -1
 
 int perm(int i) { return kPermutation[size_t(i & 255)]; }
 
+// The lattice repeats every 256 cells: a cell's index mod 256, from the floor of a coordinate.
+// Exact for every finite float (where int(floor) would overflow, beyond 2^31, the floor is a
+// multiple of 256 and the index 0).
+int lattice_index(float floor_of_coordinate) {
+    return int(floor_of_coordinate - 256.0f * std::floor(floor_of_coordinate / 256.0f)) & 255;
+}
+
 // The quintic fade and its derivative.
 float fade(float t) { return t * t * t * (t * (t * 6.0f - 15.0f) + 10.0f); }
 float fade_derivative(float t) { return 30.0f * t * t * (t * (t - 2.0f) + 1.0f); }
@@ -36,8 +43,11 @@ float fade_derivative(float t) { return 30.0f * t * t * (t * (t - 2.0f) + 1.0f);
 }  // namespace
 
 NoiseSample perlin_noise_gradient(const Vec3& p) {
+    // A point beyond float range (an octave's frequency times a far coordinate): noise there
+    // averages out over any pixel, so it is the mean, 0.
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return {};
     const float fx = std::floor(p.x), fy = std::floor(p.y), fz = std::floor(p.z);
-    const int X = int(fx) & 255, Y = int(fy) & 255, Z = int(fz) & 255;
+    const int X = lattice_index(fx), Y = lattice_index(fy), Z = lattice_index(fz);
     const float d[3] = {p.x - fx, p.y - fy, p.z - fz};  // the point within its cell
     const float s[3] = {fade(d[0]), fade(d[1]), fade(d[2])};
     const float ds[3] = {fade_derivative(d[0]), fade_derivative(d[1]), fade_derivative(d[2])};
