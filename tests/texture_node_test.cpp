@@ -309,7 +309,7 @@ TEST(TextureNodes, AbsurdParametersAreRefused) {
          "'rotation' in the 'grid' texture 'diffuse' must be in [-1e+06, 1e+06] (got 1e+09)"},
         {"diffuse = { texture = \"fbm\", lacunarity = 1e30 }",
          "'lacunarity' in the 'fbm' texture 'diffuse' must be in (1, 16] (got 1e+30)"},
-        {"diffuse = { texture = \"wood\", rings = 1e5 }", "'rings' in the 'wood' texture 'diffuse' must be in (0, 10000] (got 100000)"},
+        {"diffuse = { texture = \"wood\", rings = 1e5 }", "'rings' in the 'wood' texture 'diffuse' must be in (0, 10000] (got 1e+05)"},
         {"diffuse = { texture = \"marble\", amount = 1e38 }",
          "'amount' in the 'marble' texture 'diffuse' must be in [0, 10000] (got 1e+38)"},
         {"diffuse = { texture = \"bricks\", size = [3e6, 1] }",
