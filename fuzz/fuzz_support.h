@@ -72,6 +72,6 @@ void refuse_bad_input(F&& f) {
 
 // Loaders check what an input would cost against the memory budget before they allocate; a
 // small one here, so an input over it is refused by senca rather than by libFuzzer's RSS limit.
-inline void limit_memory_budget() { setenv("SENCA_MEMORY_BUDGET_MIB", "256", 1); }
+inline void limit_memory_budget() { setenv("SENCA_MEMORY_BUDGET_MIB", "64", 1); }
 
 }  // namespace senca::fuzz

@@ -47,7 +47,7 @@ run_target() {
   [ -f "fuzz/dict/$t.dict" ] && dict=(-dict="fuzz/dict/$t.dict")
   [ "${SENCA_FUZZ_KEEP_GOING:-0}" = 1 ] && keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   # -timeout: seconds one input may take (a hang); -rss_limit_mb: the memory it may reach (the
-  # targets set a memory budget of 256 MiB, so senca refuses larger inputs long before).
+  # targets set a memory budget of 64 MiB, so senca refuses larger inputs long before).
   if "$build/${t}_fuzz" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 \
       "${dict[@]}" "${keep_going[@]}" -artifact_prefix="$build/findings/$t/" \
       "$build/corpus/$t" "fuzz/seeds/$t" $( [ -d "tests/corpus/$t" ] && echo "tests/corpus/$t" ) \
