@@ -3,8 +3,8 @@
 default): senca's scenes and assets, the TOML and OBJ examples of the README and docs/,
 assimp-testmodels' OBJ and glTF files (external buffers and images inlined as data URIs, so
 each seed is one file), small images of each format, and EXR parts written by `senca render`
-when a senca executable is given. scripts/fuzz.sh minimises the result with libFuzzer's
--merge=1 before it is committed."""
+when a senca executable is given. The committed seeds are what is left of that after
+libFuzzer's -merge=1 (README, "Fuzzing")."""
 
 import argparse
 import base64
@@ -196,9 +196,9 @@ def main():
     for path in small_files(os.path.join(ASSIMP, "glTF2", "**", "*.gltf"), 12000):
         name = os.path.relpath(path, os.path.join(ASSIMP, "glTF2")).replace("/", "-")
         data = gltf_inlined(path)
-        if data and len(data) <= 24000:
+        if data and len(data) <= 10000:
             seeds["gltf"][name] = data
-            if len(data) <= 6000:
+            if len(data) <= 3000:
                 seeds["render"][name] = b"gltf\n" + data
         glb = glb_from_gltf(path)
         if glb:
@@ -206,7 +206,7 @@ def main():
     for path in small_files(os.path.join(ASSIMP, "glTF2", "**", "*.glb"), 40000):
         name = os.path.relpath(path, os.path.join(ASSIMP, "glTF2")).replace("/", "-")
         seeds["glb"][name] = read(path)
-        if os.path.getsize(path) <= 4000:
+        if os.path.getsize(path) <= 3000:
             seeds["render"][name] = b"glb\n" + read(path)
     for path in sorted(glob.glob(os.path.join(ROOT, "scenes", "assets", "room", "*.png"))) + \
             small_files(os.path.join(ASSIMP, "glTF2", "**", "*.png"), 3000):

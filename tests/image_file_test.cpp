@@ -524,6 +524,17 @@ TEST(ReadImage, DecompressionBombsAreRefusedFromTheirHeader) {
                   bomb + ": cannot read image: its header says 65535 x 65535 pixels, which would take 224 GiB of memory "
                          "decoded (at most 65536 on a side and 134217728 pixels); use a smaller image");
     }
+    // Sides of 2^32 - 1 (found by the image_png fuzz target: their bytes overflowed 64 bits).
+    const std::string widest = png_claiming(dir, "widest.png", 0xffffffffu, 0xffffffffu);
+    try {
+        read_image(widest, OutputEncoding::Srgb);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind(widest + ": cannot read image: its header says 4294967295 x 4294967295 pixels, which would "
+                                      "take over ", 0), 0u) << what;
+        EXPECT_NE(what.find(" EiB of memory decoded (at most 65536 on a side"), std::string::npos) << what;
+    }
     // Within the size limits but over the memory budget: 2000 x 2000 x 56 bytes = 214 MiB.
     const std::string big = png_claiming(dir, "big.png", 2000, 2000);
     setenv("SENCA_MEMORY_BUDGET_MIB", "100", 1);

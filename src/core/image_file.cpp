@@ -84,10 +84,15 @@ void write_exr(const std::string& path, const Image& image, const ImageMetadata&
 // header, before anything is allocated for them (a small file may claim 65535 x 65535 pixels).
 void check_read_size(const std::string& path, long long w, long long h) {
     const std::string size = std::to_string(w) + " x " + std::to_string(h);
-    const int64_t bytes = w > 0 && h > 0 ? int64_t(w) * int64_t(h) * kBytesPerTexel : 0;
+    // In double: a PNG header's sides go up to 2^32 - 1 each, and their product times the bytes
+    // a texel takes needs more than 64 bits (the double is exact below 2^53 bytes, 8 PiB).
+    const double decoded = w > 0 && h > 0 ? double(w) * double(h) * double(kBytesPerTexel) : 0.0;
+    constexpr double kLargest = 9e18;  // within int64_t
+    const int64_t bytes = int64_t(std::min(decoded, kLargest));
+    const std::string bytes_said = (decoded > kLargest ? "over " : "") + bytes_text(bytes);
     if (w <= 0 || h <= 0 || w > kMaxReadSide || h > kMaxReadSide || w * h > kMaxReadPixels)
         throw InputError(path, 0, "cannot read image: its header says " + size + " pixels" +
-                                      (bytes > 0 ? ", which would take " + bytes_text(bytes) + " of memory decoded" : "") +
+                                      (bytes > 0 ? ", which would take " + bytes_said + " of memory decoded" : "") +
                                       " (at most " + std::to_string(kMaxReadSide) + " on a side and " +
                                       std::to_string(kMaxReadPixels) + " pixels); use a smaller image");
     if (auto over = over_memory_budget(bytes, "its " + size + " pixels decoded", "use a smaller image"))
