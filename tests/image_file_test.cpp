@@ -454,6 +454,25 @@ TEST(ReadImage, RadianceRunLengthCountOfZeroIsRefused) {
     }
 }
 
+// OpenEXR allocates a header attribute at the size the file claims before reading it: a 38-byte
+// file claiming a 1 GiB attribute (the image_exr fuzz target's kind of finding, which took
+// seconds and gigabytes) is refused from the header, and whole files still read.
+TEST(ReadImage, ExrAttributeLargerThanTheFileIsRefused) {
+    const std::string dir = test::scratch_dir();
+    std::string exr("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    exr += std::string("channels\0chlist\0", 16) + std::string("\x00\x00\x00\x40", 4) + "RGB";
+    test::write_file(dir, "bomb.exr", exr);
+    try {
+        read_image(dir + "/bomb.exr", OutputEncoding::Linear);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), dir + "/bomb.exr: cannot read image: attribute 'channels' of header 0 claims "
+                                                 "1073741824 bytes, more than the 3 left in the file");
+    }
+    write_image(dir + "/whole.exr", code_image(), OutputEncoding::Linear);
+    EXPECT_EQ(read_image(dir + "/whole.exr", OutputEncoding::Linear).width, code_image().width);
+}
+
 TEST(ReadImage, JpegDecodesToLinear) {
     std::string dir = test::scratch_dir();
     // A flat 16 x 16 JPEG at quality 100: the DCT keeps a flat block within 1 code value.

@@ -26,6 +26,7 @@
 #include <stb/stb_image_write.h>
 
 #include "core/error.h"
+#include "core/exr_header_check.h"
 #include "core/memory_budget.h"
 #include "core/radiance_check.h"
 
@@ -119,6 +120,18 @@ void check_finite_pixels(const std::string& path, const Image& image, const std:
 
 // An EXR's R, G, B (and with alpha, A; 1 where absent) channels as floats.
 Image read_exr(const std::string& path, ImageMetadata* metadata, std::vector<float>* alpha) {
+    {
+        // The headers come first; 16 MiB holds them unless an attribute is that big, and a
+        // larger one is only checked for its size against the file's.
+        std::error_code ec;
+        const uint64_t size = std::filesystem::file_size(path, ec);
+        std::vector<unsigned char> head(ec ? 0 : std::min<uint64_t>(size, 16u << 20));
+        std::ifstream in(path, std::ios::binary);
+        in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+        head.resize(size_t(in.gcount()));
+        if (auto error = exr_header_error(head, ec ? head.size() : size))
+            throw InputError(path, 0, "cannot read image: " + *error);
+    }
     try {
         Imf::InputFile file(path.c_str());
         if (metadata) {
