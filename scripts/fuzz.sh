@@ -42,6 +42,8 @@ cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/%/_fuzz}"
 
 run_target() {
   local t=$1 seconds=$2
+  # findings/TARGET holds this run's (keep an older one in tests/corpus/TARGET before a rerun).
+  rm -rf "$build/findings/$t"
   mkdir -p "$build/corpus/$t" "$build/findings/$t" "$build/logs"
   local dict=() keep_going=()
   [ -f "fuzz/dict/$t.dict" ] && dict=(-dict="fuzz/dict/$t.dict")
