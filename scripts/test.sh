@@ -29,7 +29,10 @@ if [ "${SENCA_NO_TSAN:-0}" != 1 ]; then
   threaded_tests=(rasterizer_test path_tracer_test timed_render_test)  # SENCA_THREADED_TESTS in CMakeLists.txt
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_TSAN=ON >/dev/null
   cmake --build build-tsan --parallel "$(nproc)" --target "${threaded_tests[@]}"
-  TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp halt_on_error=1" \
-    ctest --test-dir build-tsan --output-on-failure --parallel "$(nproc)"
+  # The tests that run threads against each other (the rest of these files run single-threaded
+  # code, minutes each under TSan). ignore_noninstrumented_modules: libtbb and libembree's own
+  # allocations are not checked (tests/tsan.supp says why).
+  TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp ignore_noninstrumented_modules=1 halt_on_error=1" \
+    ctest --test-dir build-tsan --output-on-failure --parallel "$(nproc)" -R 'Rasterizer\.SameImageForAnyThreadCount|SameImageForOneAndTwoThreads|ConcurrentFramesOnOneRasterizer|TimedRender'
   step_done "the ThreadSanitizer build and tests"
 fi
