@@ -27,6 +27,7 @@ packages=(
   xvfb xauth             # an X server without a screen: the tests open the viewer's real window there
   xdotool                # the tests' mouse: X events that drag across the viewer's picture
   slurm-wlm munge        # a one-node Slurm cluster for the tests of senca submit (tests/slurm/)
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the fuzz targets: clang's libFuzzer and sanitizers (scripts/fuzz.sh)
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

@@ -430,6 +430,49 @@ TEST(ReadImage, RadianceHdrKeepsFloatsToRgbePrecision) {
     EXPECT_THROW(read_image(dir + "/flat.hdr", OutputEncoding::Linear), InputError);
 }
 
+// stb_image loops forever on a run-length count of 0, which a truncated file gives (it reads
+// zeros past the end): refused, from a file and from memory, while whole run-length files read.
+TEST(ReadImage, RadianceRunLengthCountOfZeroIsRefused) {
+    std::string dir = test::scratch_dir();
+    const std::string header = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 9\n";
+    std::string row = std::string("\x02\x02\x00\x09", 4);
+    for (char component : {'d', '2', '\x19', '\x82'}) row += std::string(1, char(128 + 9)) + component;
+    test::write_file(dir, "whole.hdr", header + row + row);
+    const Image whole = read_image(dir + "/whole.hdr", OutputEncoding::Linear);
+    ASSERT_EQ(whole.width, 9);
+    EXPECT_EQ(whole.pixels[17].x, 100.0f / 64);  // mantissa 100 times 2^(130 - 128 - 8)
+    for (const std::string& data : {header + row + row.substr(0, 7), header + row + std::string("\x02\x02\x00\x09\x00", 5)}) {
+        test::write_file(dir, "cut.hdr", data);
+        try {
+            read_image(dir + "/cut.hdr", OutputEncoding::Linear);
+            ADD_FAILURE() << "no error";
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), dir + "/cut.hdr: cannot read image: scanline 1: a run-length count of 0 (truncated or corrupt data)");
+        }
+        const std::vector<unsigned char> bytes(data.begin(), data.end());
+        EXPECT_THROW(read_image_with_alpha_from_memory(bytes, "embedded", OutputEncoding::Linear), InputError);
+    }
+}
+
+// OpenEXR allocates a header attribute at the size the file claims before reading it: a 38-byte
+// file claiming a 1 GiB attribute (the image_exr fuzz target's kind of finding, which took
+// seconds and gigabytes) is refused from the header, and whole files still read.
+TEST(ReadImage, ExrAttributeLargerThanTheFileIsRefused) {
+    const std::string dir = test::scratch_dir();
+    std::string exr("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);
+    exr += std::string("channels\0chlist\0", 16) + std::string("\x00\x00\x00\x40", 4) + "RGB";
+    test::write_file(dir, "bomb.exr", exr);
+    try {
+        read_image(dir + "/bomb.exr", OutputEncoding::Linear);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), dir + "/bomb.exr: cannot read image: attribute 'channels' of header 0 claims "
+                                                 "1073741824 bytes, more than the 3 left in the file");
+    }
+    write_image(dir + "/whole.exr", code_image(), OutputEncoding::Linear);
+    EXPECT_EQ(read_image(dir + "/whole.exr", OutputEncoding::Linear).width, code_image().width);
+}
+
 TEST(ReadImage, JpegDecodesToLinear) {
     std::string dir = test::scratch_dir();
     // A flat 16 x 16 JPEG at quality 100: the DCT keeps a flat block within 1 code value.
@@ -499,6 +542,17 @@ TEST(ReadImage, DecompressionBombsAreRefusedFromTheirHeader) {
         EXPECT_EQ(std::string(e.what()),
                   bomb + ": cannot read image: its header says 65535 x 65535 pixels, which would take 224 GiB of memory "
                          "decoded (at most 65536 on a side and 134217728 pixels); use a smaller image");
+    }
+    // Sides of 2^32 - 1 (found by the image_png fuzz target: their bytes overflowed 64 bits).
+    const std::string widest = png_claiming(dir, "widest.png", 0xffffffffu, 0xffffffffu);
+    try {
+        read_image(widest, OutputEncoding::Srgb);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_EQ(what.rfind(widest + ": cannot read image: its header says 4294967295 x 4294967295 pixels, which would "
+                                      "take over ", 0), 0u) << what;
+        EXPECT_NE(what.find(" EiB of memory decoded (at most 65536 on a side"), std::string::npos) << what;
     }
     // Within the size limits but over the memory budget: 2000 x 2000 x 56 bytes = 214 MiB.
     const std::string big = png_claiming(dir, "big.png", 2000, 2000);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <iterator>
 #include <optional>
 #include <span>
 #include <vector>
@@ -25,7 +26,9 @@
 #include <stb/stb_image_write.h>
 
 #include "core/error.h"
+#include "core/exr_header_check.h"
 #include "core/memory_budget.h"
+#include "core/radiance_check.h"
 
 namespace senca {
 
@@ -95,10 +98,15 @@ void write_exr(const std::string& path, const Image& image, const ImageMetadata&
 // header, before anything is allocated for them (a small file may claim 65535 x 65535 pixels).
 void check_read_size(const std::string& path, long long w, long long h) {
     const std::string size = std::to_string(w) + " x " + std::to_string(h);
-    const int64_t bytes = w > 0 && h > 0 ? int64_t(w) * int64_t(h) * kBytesPerTexel : 0;
+    // In double: a PNG header's sides go up to 2^32 - 1 each, and their product times the bytes
+    // a texel takes needs more than 64 bits (the double is exact below 2^53 bytes, 8 PiB).
+    const double decoded = w > 0 && h > 0 ? double(w) * double(h) * double(kBytesPerTexel) : 0.0;
+    constexpr double kLargest = 9e18;  // within int64_t
+    const int64_t bytes = int64_t(std::min(decoded, kLargest));
+    const std::string bytes_said = (decoded > kLargest ? "over " : "") + bytes_text(bytes);
     if (w <= 0 || h <= 0 || w > kMaxReadSide || h > kMaxReadSide || w * h > kMaxReadPixels)
         throw InputError(path, 0, "cannot read image: its header says " + size + " pixels" +
-                                      (bytes > 0 ? ", which would take " + bytes_text(bytes) + " of memory decoded" : "") +
+                                      (bytes > 0 ? ", which would take " + bytes_said + " of memory decoded" : "") +
                                       " (at most " + std::to_string(kMaxReadSide) + " on a side and " +
                                       std::to_string(kMaxReadPixels) + " pixels); use a smaller image");
     if (auto over = over_memory_budget(bytes, "its " + size + " pixels decoded", "use a smaller image"))
@@ -125,6 +133,18 @@ void check_finite_pixels(const std::string& path, const Image& image, const std:
 
 // An EXR's R, G, B (and with alpha, A; 1 where absent) channels as floats.
 Image read_exr(const std::string& path, ImageMetadata* metadata, std::vector<float>* alpha) {
+    {
+        // The headers come first; 16 MiB holds them unless an attribute is that big, and a
+        // larger one is only checked for its size against the file's.
+        std::error_code ec;
+        const uint64_t size = std::filesystem::file_size(path, ec);
+        std::vector<unsigned char> head(ec ? 0 : std::min<uint64_t>(size, 16u << 20));
+        std::ifstream in(path, std::ios::binary);
+        in.read(reinterpret_cast<char*>(head.data()), std::streamsize(head.size()));
+        head.resize(size_t(in.gcount()));
+        if (auto error = exr_header_error(head, ec ? head.size() : size))
+            throw InputError(path, 0, "cannot read image: " + *error);
+    }
     try {
         Imf::InputFile file(path.c_str());
         if (metadata) {
@@ -198,6 +218,12 @@ public:
     stbi_uc* load_8(int* w, int* h, int* channels) const {
         return path_ ? stbi_load(path_->c_str(), w, h, channels, 4) : stbi_load_from_memory(data(), size(), w, h, channels, 4);
     }
+    // The whole encoded data (a file read into memory).
+    std::vector<unsigned char> contents() const {
+        if (!path_) return {bytes_.begin(), bytes_.end()};
+        std::ifstream in(*path_, std::ios::binary);
+        return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    }
 
     // The width and height in a PNG's IHDR chunk (PNG spec 11.2.2: big-endian, right after the
     // 8-byte signature and the chunk's length and type), false when it is not a PNG.
@@ -245,6 +271,9 @@ Image read_with_stb(const StbSource& source, const std::string& name, std::optio
     if (format == ReadFormat::Hdr && !hdr) throw InputError(name, 0, "cannot read image: not a Radiance HDR (RGBE) file");
     if (format && format != ReadFormat::Hdr && hdr)
         throw InputError(name, 0, "cannot read image: a Radiance HDR file needs the .hdr extension");
+    if (hdr)
+        if (auto error = radiance_run_length_error(source.contents()))
+            throw InputError(name, 0, "cannot read image: " + *error);
     Image image(w, h);
     if (alpha) alpha->assign(image.pixels.size(), 1.0f);
     const size_t n = image.pixels.size();
