@@ -2,8 +2,9 @@
 # Quick start 2: install, build, and run every test; then again under AddressSanitizer
 # and UndefinedBehaviorSanitizer (skip that second pass with SENCA_NO_SANITIZE=1); then every
 # fuzz target for a short while (SENCA_FUZZ_SECONDS each, default 15; skip with SENCA_NO_FUZZ=1);
-# then the threaded tests under ThreadSanitizer (skip with SENCA_NO_TSAN=1). Each step's time
-# is printed at its end.
+# with SENCA_TSAN=1, the threaded tests under ThreadSanitizer too (not by default: Debian's
+# oneTBB and Embree are not instrumented, which gives false reports, and the rasterizer's
+# threaded tests take over six minutes each under it). Each step's time is printed at its end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step_start=$SECONDS
@@ -25,7 +26,7 @@ if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then
   SENCA_FUZZ_JOBS="$(nproc)" bash scripts/fuzz.sh all "${SENCA_FUZZ_SECONDS:-15}"
   step_done "the fuzz build and runs"
 fi
-if [ "${SENCA_NO_TSAN:-0}" != 1 ]; then
+if [ "${SENCA_TSAN:-0}" = 1 ]; then
   threaded_tests=(rasterizer_test path_tracer_test timed_render_test)  # SENCA_THREADED_TESTS in CMakeLists.txt
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_TSAN=ON >/dev/null
   cmake --build build-tsan --parallel "$(nproc)" --target "${threaded_tests[@]}"
