@@ -84,9 +84,10 @@ for f in $(seq 0 11); do
 done
 [ "$same" = 12 ] && echo "ok: 12 frames from the array equal their --frame N renders" || show_logs "$WORK/turntable-job"
 
-# 3. A task cancelled mid-render, then --resume. Each part is 1500 samples of 32x32 pixels
-#    (seconds of work); task 0 is cancelled once it has run 2 s.
-LONG=(--backend trace --spp 6000 --seed 5 --max-depth 4 --size 32x32)
+# 3. A task cancelled mid-render, then --resume. Each part is 1500 samples of 64x64 pixels
+#    (about 6 s of one CPU on a quiet machine, so that it is still running when cancelled: at
+#    32x32 a quiet machine finished it first); task 0 is cancelled once it has run 1 s.
+LONG=(--backend trace --spp 6000 --seed 5 --max-depth 4 --size 64x64)
 "$SENCA" submit "$SCENES/cornell-box.toml" "${LONG[@]}" --parts 4 -o "$WORK/long.exr" --cpus-per-task 1 \
     > "$WORK/submit-3.txt" || fail "senca submit (to cancel)"
 cat "$WORK/submit-3.txt"
@@ -97,7 +98,7 @@ until squeue -h -j "${long}_0" -o %T 2>/dev/null | grep -qx RUNNING; do
     [ "$SECONDS" -ge "$deadline" ] && { fail "task 0 did not start within 30 s"; break; }
     sleep 0.2
 done
-sleep 2
+sleep 1
 scancel "${long}_0"
 echo "cancelled task ${long}_0"
 wait_jobs 120 "$long" "$long_merge" || fail "the cancelled submission did not end within 120 s"
