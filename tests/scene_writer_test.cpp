@@ -40,8 +40,9 @@ float max_difference(const Image& a, const Image& b) {
     return d;
 }
 
-// Saved next to the original (the same folder, so relative paths stay) and in another folder
-// (so they are rewritten), each loads and draws what the original draws.
+// Saved in another folder (its relative file names rewritten for it), each loads and draws what
+// the original draws. (Saved next to the original, the names stay as they are: the text is
+// checked, never written into scenes/, which other tests read meanwhile.)
 TEST(SceneWriter, EveryProjectSceneRoundTrips) {
     const std::string elsewhere = test::scratch_dir();
     int scenes = 0;
@@ -50,27 +51,30 @@ TEST(SceneWriter, EveryProjectSceneRoundTrips) {
         SCOPED_TRACE(entry.path().string());
         const Scene original = load_scene(entry.path().string(), small());
         const Image expected = small_render(original);
-        for (const std::string& folder : {entry.path().parent_path().string(), elsewhere}) {
-            const std::string saved = folder + "/" + entry.path().stem().string() + "-roundtrip-test.toml";
-            const SceneText text = write_scene_file(original, saved);
-            Scene again;
-            try {
-                again = load_scene(saved, small());
-            } catch (const InputError& e) {
-                fs::remove(saved);
-                FAIL() << e.what() << "\n" << text.toml;
-            }
-            fs::remove(saved);
-            EXPECT_EQ(again.lights.size(), original.lights.size());
-            EXPECT_EQ(again.materials.size(), original.materials.size());
-            EXPECT_EQ(again.mesh.triangle_count(), original.mesh.triangle_count());
-            // The same floats everywhere but a light's direction, normalised once more on load
-            // (at most an ulp of each component), which moves no pixel by more than 1e-5.
-            EXPECT_LE(max_difference(small_render(again), expected), 1e-5f) << text.toml;
+        const std::string saved = elsewhere + "/" + entry.path().stem().string() + ".toml";
+        const SceneText text = write_scene_file(original, saved);
+        Scene again;
+        try {
+            again = load_scene(saved, small());
+        } catch (const InputError& e) {
+            FAIL() << e.what() << "\n" << text.toml;
         }
+        EXPECT_EQ(again.lights.size(), original.lights.size());
+        EXPECT_EQ(again.materials.size(), original.materials.size());
+        EXPECT_EQ(again.mesh.triangle_count(), original.mesh.triangle_count());
+        // The same floats everywhere but a light's direction, normalised once more on load
+        // (at most an ulp of each component), which moves no pixel by more than 1e-5.
+        EXPECT_LE(max_difference(small_render(again), expected), 1e-5f) << text.toml;
         ++scenes;
     }
     EXPECT_GE(scenes, 20);
+    // Next to the original, a relative name is written as the file wrote it.
+    const Scene gallery = load_scene(test::source_dir() + "/scenes/gallery.toml", small());
+    const std::string same_folder = scene_toml(gallery, test::source_dir() + "/scenes/gallery-saved.toml").toml;
+    EXPECT_NE(same_folder.find("image = \"assets/sky.hdr\""), std::string::npos) << same_folder;
+    EXPECT_NE(same_folder.find("file = \"../docs/images/demo.png\""), std::string::npos) << same_folder;
+    const std::string moved = test::read_bytes(elsewhere + "/gallery.toml");
+    EXPECT_EQ(moved.find("\"assets/sky.hdr\""), std::string::npos) << moved;
 }
 
 TEST(SceneWriter, EditsAreWrittenAndRenderAsEdited) {
