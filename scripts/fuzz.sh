@@ -12,7 +12,9 @@
 # targets at a time (default 1). SENCA_FUZZ_KEEP_GOING=1 (a long campaign) runs each target in
 # libFuzzer's fork mode, which saves every finding and goes on to the end of its time.
 # SENCA_FUZZ_BUILD_DIR: another build folder than build-fuzz (e.g. a campaign's, left alone
-# while build-fuzz is rebuilt).
+# while build-fuzz is rebuilt). SENCA_FUZZ_RUNS=N runs N inputs per target from the fixed seed
+# SENCA_FUZZ_SEED (default 1) instead of SECONDS: the same inputs on every machine, so a finding
+# of the test command's run is found again by the same command (scripts/test.sh runs it so).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target=${1:-all}
@@ -50,7 +52,9 @@ run_target() {
   [ "${SENCA_FUZZ_KEEP_GOING:-0}" = 1 ] && keep_going=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   # -timeout: seconds one input may take (a hang); -rss_limit_mb: the memory it may reach (the
   # targets set a memory budget of 64 MiB, so senca refuses larger inputs long before).
-  if "$build/${t}_fuzz" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 \
+  local budget=(-max_total_time="$seconds")
+  [ -n "${SENCA_FUZZ_RUNS:-}" ] && budget=(-runs="$SENCA_FUZZ_RUNS" -seed="${SENCA_FUZZ_SEED:-1}")
+  if "$build/${t}_fuzz" "${budget[@]}" -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 \
       "${dict[@]}" "${keep_going[@]}" -artifact_prefix="$build/findings/$t/" \
       "$build/corpus/$t" "fuzz/seeds/$t" $( [ -d "tests/corpus/$t" ] && echo "tests/corpus/$t" ) \
       >"$build/logs/$t.log" 2>&1; then

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Quick start 2: install, build, and run every test; then again under AddressSanitizer
 # and UndefinedBehaviorSanitizer (skip that second pass with SENCA_NO_SANITIZE=1); then every
-# fuzz target for a short while (SENCA_FUZZ_SECONDS each, default 15; skip with SENCA_NO_FUZZ=1);
+# fuzz target for a fixed number of inputs from a fixed seed (SENCA_FUZZ_RUNS each, default
+# 3000, about 15 s for the slowest target on 2 cores; the same inputs on every machine, so the step
+# passes or fails alike everywhere; skip with SENCA_NO_FUZZ=1);
 # with SENCA_TSAN=1, the threaded tests under ThreadSanitizer too (not by default: Debian's
 # oneTBB and Embree are not instrumented, which gives false reports, and the rasterizer's
 # threaded tests take over six minutes each under it). Each step's time is printed at its end.
@@ -23,7 +25,7 @@ if [ "${SENCA_NO_SANITIZE:-0}" != 1 ]; then
   step_done "the sanitizer build and tests"
 fi
 if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then
-  SENCA_FUZZ_JOBS="$(nproc)" bash scripts/fuzz.sh all "${SENCA_FUZZ_SECONDS:-15}"
+  SENCA_FUZZ_JOBS="$(nproc)" SENCA_FUZZ_RUNS="${SENCA_FUZZ_RUNS:-3000}" bash scripts/fuzz.sh all
   step_done "the fuzz build and runs"
 fi
 if [ "${SENCA_TSAN:-0}" = 1 ]; then

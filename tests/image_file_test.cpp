@@ -22,6 +22,11 @@
 
 #include <stb/stb_image_write.h>
 
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfOutputFile.h>
+
 using namespace senca;
 namespace fs = std::filesystem;
 
@@ -454,9 +459,68 @@ TEST(ReadImage, RadianceRunLengthCountOfZeroIsRefused) {
     }
 }
 
+// Flat Radiance data is 4 bytes a pixel, which stb reads as zeros past the end: a few bytes
+// claiming 2000 x 2000 pixels (the image_hdr fuzz target's timeout) are refused, and so is a
+// run-length file whose scanline falls back to flat data it does not have; whole flat files read.
+TEST(ReadImage, RadianceFlatDataShorterThanItsPixelsIsRefused) {
+    const std::string dir = test::scratch_dir();
+    const std::string pixel("\x40\x40\x40\x81", 4);  // RGBE: 0.5 each
+    std::string whole_data = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 3\n";
+    for (int i = 0; i < 6; ++i) whole_data += pixel;
+    test::write_file(dir, "whole.hdr", whole_data);
+    const Image whole = read_image(dir + "/whole.hdr", OutputEncoding::Linear);
+    ASSERT_EQ(whole.width, 3);
+    EXPECT_EQ(whole.pixels[5].x, 0.5f);
+    const std::string cases[][2] = {
+        {"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2000 +X 2000\n" + pixel + pixel, "2000 x 2000"},
+        {whole_data.substr(0, whole_data.size() - 4), "3 x 2"},
+        {"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100 +X 1000\n" + pixel, "1000 x 100"},  // RLE width; its first scanline is flat
+    };
+    for (const auto& [data, size] : cases) {
+        test::write_file(dir, "short.hdr", data);
+        try {
+            read_image(dir + "/short.hdr", OutputEncoding::Linear);
+            ADD_FAILURE() << "no error for " << size;
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()),
+                      dir + "/short.hdr: cannot read image: the file ends before its " + size + " pixels do (truncated data)");
+        }
+        const std::vector<unsigned char> bytes(data.begin(), data.end());
+        EXPECT_THROW(read_image_with_alpha_from_memory(bytes, "embedded", OutputEncoding::Linear), InputError);
+    }
+}
+
 // OpenEXR allocates a header attribute at the size the file claims before reading it: a 38-byte
 // file claiming a 1 GiB attribute (the image_exr fuzz target's kind of finding, which took
 // seconds and gigabytes) is refused from the header, and whole files still read.
+// An EXR's data window may lie anywhere, e.g. left of and above the display window (overscan;
+// the exr_parts fuzz target's finding: the reader moved a pointer by the window's origin, out of
+// the buffer, which the sanitizer build reports): its pixels read into an image of the window's
+// size, pixel (0, 0) its corner.
+TEST(ReadImage, ExrDataWindowAwayFromTheOriginReads) {
+    const std::string path = test::scratch_dir() + "/overscan.exr";
+    const int origin = -4000;
+    Imf::Header header(Imath::Box2i({0, 0}, {99, 99}), Imath::Box2i({origin, origin}, {origin + 2, origin + 1}));
+    for (const char* name : {"R", "G", "B"}) header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+    std::vector<float> values(3 * 2 * 3);
+    for (size_t i = 0; i < values.size(); ++i) values[i] = float(i);
+    {
+        Imf::OutputFile file(path.c_str(), header);
+        Imf::FrameBuffer frame;
+        const Imath::Box2i window = header.dataWindow();
+        for (int c = 0; c < 3; ++c)
+            frame.insert(std::string(1, "RGB"[c]),
+                         Imf::Slice::Make(Imf::FLOAT, &values[size_t(c)], window, 3 * sizeof(float), 9 * sizeof(float)));
+        file.setFrameBuffer(frame);
+        file.writePixels(2);
+    }
+    const Image image = read_image(path, OutputEncoding::Linear);
+    ASSERT_EQ(image.width, 3);
+    ASSERT_EQ(image.height, 2);
+    for (size_t i = 0; i < 6; ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(image.pixels[i][c], float(3 * i + size_t(c))) << i << " " << c;
+}
+
 TEST(ReadImage, ExrAttributeLargerThanTheFileIsRefused) {
     const std::string dir = test::scratch_dir();
     std::string exr("\x76\x2f\x31\x01\x02\x00\x00\x00", 8);

@@ -161,17 +161,17 @@ Image read_exr(const std::string& path, ImageMetadata* metadata, std::vector<flo
         check_read_size(path, w, h);
         Image image{int(w), int(h)};
         Imf::FrameBuffer frame;
-        // The slices address pixel (x, y) of the data window as base + x * xStride + y * yStride.
-        const size_t origin = size_t(window.min.x) + size_t(window.min.y) * size_t(w);
-        char* base = reinterpret_cast<char*>(image.pixels.data()) - origin * sizeof(Color);
+        // Slice::Make addresses pixel (x, y) of the data window from the buffer's first pixel
+        // (OpenEXR offsets by the window's origin itself: a pointer moved back by the origin here
+        // would leave the buffer, undefined behaviour for an origin far from zero).
         const char* names[3] = {"R", "G", "B"};
         for (int c = 0; c < 3; ++c)
-            frame.insert(names[c], Imf::Slice(Imf::FLOAT, base + c * sizeof(float), sizeof(Color),
-                                              sizeof(Color) * size_t(w)));
+            frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, &image.pixels[0][c], window, sizeof(Color),
+                                                    sizeof(Color) * size_t(w)));
         if (alpha) {
             alpha->assign(image.pixels.size(), 1.0f);
-            char* alpha_base = reinterpret_cast<char*>(alpha->data()) - origin * sizeof(float);
-            frame.insert("A", Imf::Slice(Imf::FLOAT, alpha_base, sizeof(float), sizeof(float) * size_t(w), 1, 1, 1.0));
+            frame.insert("A", Imf::Slice::Make(Imf::FLOAT, alpha->data(), window, sizeof(float),
+                                               sizeof(float) * size_t(w), 1, 1, 1.0));
         }
         file.setFrameBuffer(frame);
         file.readPixels(window.min.y, window.max.y);

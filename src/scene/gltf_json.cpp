@@ -2,8 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -338,6 +340,10 @@ std::string glb_json_chunk(const std::string& path) {
     if (std::memcmp(header, "glTF", 4) != 0 || u32(16) != 0x4E4F534Au) return {};  // magic, chunk type "JSON"
     const uint32_t length = u32(12);
     if (length > u32(8)) return {};  // longer than the whole file says it is
+    // ... or than the file is (its header may claim 4 GiB): nothing is allocated for bytes that are not there.
+    std::error_code ec;
+    const uintmax_t file_size = std::filesystem::file_size(path, ec);
+    if (ec || uintmax_t(length) > file_size - std::min<uintmax_t>(file_size, sizeof header)) return {};
     std::string text(length, '\0');
     if (!in.read(text.data(), std::streamsize(length))) return {};
     return text;
