@@ -70,12 +70,19 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # assimp (Debian libassimp-dev 5.2): PLY, STL, Collada, FBX, 3DS, OFF and more, src/scene/assimp_loader.cpp.
 pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
-# The library: every concept in its own file under src/<area>/.
+# The library: every concept in its own file under src/<area>/. Position-independent, so the
+# shared library and the Python module (below) are made of it too; -fno-semantic-interposition
+# keeps its calls as direct (and inlinable) as in an executable.
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp
   src/texture/*.cpp src/render/*.cpp src/gl/*.cpp)
 add_library(senca_lib STATIC ${SENCA_SOURCES})
-target_include_directories(senca_lib PUBLIC src)
+set_target_properties(senca_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(senca_lib PRIVATE -fno-semantic-interposition)
+# The public headers (include/senca/: the API and its errors, which senca's own code throws too)
+# and the version header made from project(VERSION) above, the one place the version is written.
+configure_file(include/senca/version.h.in ${CMAKE_BINARY_DIR}/include/senca/version.h @ONLY)
+target_include_directories(senca_lib PUBLIC src include ${CMAKE_BINARY_DIR}/include)
 target_link_libraries(senca_lib PUBLIC
   tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF PkgConfig::EPOXY PkgConfig::ASSIMP)
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
@@ -102,9 +109,72 @@ file(GLOB SENCA_VIEW_SOURCES CONFIGURE_DEPENDS src/view/*.cpp)
 add_library(senca_view STATIC ${SENCA_VIEW_SOURCES})
 target_link_libraries(senca_view PUBLIC senca_lib PkgConfig::GLFW PkgConfig::IMGUI ${CMAKE_DL_LIBS})
 
+# The public C++ API (include/senca/senca.h, src/api/): a static library for senca's own tests
+# and the Python module, and libsenca.so, what `cmake --install` installs for other programs;
+# only the API's symbols are exported from it (the static libraries inside stay hidden).
+add_library(senca_api STATIC src/api/library.cpp)
+set_target_properties(senca_api PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(senca_api PUBLIC senca_lib)
+add_library(senca_shared SHARED src/api/library.cpp)
+set_target_properties(senca_shared PROPERTIES OUTPUT_NAME senca VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_link_libraries(senca_shared PRIVATE senca_lib)
+target_link_options(senca_shared PRIVATE -Wl,--exclude-libs,ALL)
+target_include_directories(senca_shared INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
+
 file(GLOB SENCA_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(senca ${SENCA_CLI_SOURCES})
 target_link_libraries(senca PRIVATE senca_view CLI11::CLI11)
+
+# The Python module `senca` (python/): pybind11 and numpy from Debian (pybind11-dev,
+# python3-numpy). The package's Python file is copied beside the built module, so
+# PYTHONPATH=build/python imports it; setup.py (pip install .) installs the same two files.
+# Not in the sanitizer builds (an instrumented module cannot load into Python as it is).
+# Debian's interpreter, whose packages these are (not another python3 earlier on the PATH).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG)
+if(pybind11_FOUND AND Python3_FOUND AND NOT SENCA_FUZZ AND NOT SENCA_TSAN AND NOT SENCA_SANITIZE)
+  pybind11_add_module(_senca MODULE NO_EXTRAS python/senca_module.cpp)
+  target_link_libraries(_senca PRIVATE senca_api)
+  target_link_options(_senca PRIVATE -Wl,--exclude-libs,ALL)
+  set_target_properties(_senca PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/senca)
+  add_custom_command(TARGET _senca POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/python/senca/__init__.py ${CMAKE_BINARY_DIR}/python/senca/__init__.py)
+  add_custom_target(python_package ALL DEPENDS _senca
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_SOURCE_DIR}/python/senca/__init__.py ${CMAKE_BINARY_DIR}/python/senca/__init__.py)
+  if(SENCA_TESTS)
+    # pytest (Debian python3-pytest): python/tests/, the module as built, and installed into a
+    # fresh virtual environment by pip (test_install.py).
+    add_test(NAME python_tests COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+    set_tests_properties(python_tests PROPERTIES TIMEOUT 600 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SENCA_EXECUTABLE=$<TARGET_FILE:senca>;SENCA_SOURCE_DIR=${CMAKE_SOURCE_DIR};SENCA_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  endif()
+endif()
+
+# `cmake --install build --prefix PREFIX`: the command, libsenca.so, the public headers, a CMake
+# package (find_package(senca CONFIG) gives senca::senca) and a pkg-config file (senca.pc).
+# examples/cpp/ is a program built against such a prefix (tests/install/, run by ctest).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(senca_shared PROPERTIES EXPORT_NAME senca)
+install(TARGETS senca RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS senca_shared EXPORT sencaTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/senca/senca.h include/senca/error.h ${CMAKE_BINARY_DIR}/include/senca/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/senca)
+install(EXPORT sencaTargets NAMESPACE senca:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/senca)
+configure_package_config_file(cmake/sencaConfig.cmake.in ${CMAKE_BINARY_DIR}/sencaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/senca)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/sencaConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/sencaConfig.cmake ${CMAKE_BINARY_DIR}/sencaConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/senca)
+# Relocatable: the prefix is found from the .pc file's own folder, wherever --prefix put it.
+file(RELATIVE_PATH SENCA_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
+configure_file(cmake/senca.pc.in ${CMAKE_BINARY_DIR}/senca.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/senca.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 # The Stanford bunny, converted from the npm package `bunny` into an OBJ in the build tree.
 set(SENCA_BUNNY_OBJ ${CMAKE_BINARY_DIR}/assets/bunny.obj)
@@ -128,7 +198,7 @@ if(SENCA_TESTS)
       continue()
     endif()
     add_executable(${test_name} ${test_source} tests/test_support.cpp)
-    target_link_libraries(${test_name} PRIVATE senca_view GTest::gtest_main)
+    target_link_libraries(${test_name} PRIVATE senca_view senca_api GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
       SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}"
       SENCA_EXECUTABLE="$<TARGET_FILE:senca>")
@@ -143,6 +213,10 @@ if(SENCA_TESTS)
   add_test(NAME slurm_cluster
            COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run-cluster-tests.sh $<TARGET_FILE:senca> $<TARGET_FILE:exr_agree>)
   set_tests_properties(slurm_cluster PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_RETURN_CODE 77)
+  # cmake --install into a fresh prefix, and examples/cpp built against it (tests/install/).
+  add_test(NAME install_and_example
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run-install-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install_and_example PROPERTIES TIMEOUT 300)
 endif()
 
 # The fuzz targets (fuzz/<target>_fuzz.cpp, one per input format and the whole render path).

@@ -28,6 +28,8 @@ packages=(
   xdotool                # the tests' mouse: X events that drag across the viewer's picture
   slurm-wlm munge        # a one-node Slurm cluster for the tests of senca submit (tests/slurm/)
   clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the fuzz targets: clang's libFuzzer and sanitizers (scripts/fuzz.sh)
+  pybind11-dev python3-dev python3-numpy  # the Python module senca (python/): pybind11 over numpy arrays
+  python3-pytest python3-venv python3-pip python3-setuptools  # its tests, and pip install . into a virtual environment
 )
 # npm fetches the Stanford bunny (npm package `bunny`) for tests and benchmarks.
 # A machine that already has node and npm (from any source) keeps them.

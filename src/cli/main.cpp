@@ -25,6 +25,7 @@
 #include "core/text.h"
 #include "core/tone_map.h"
 #include "gl/gl_renderer.h"
+#include "render/comparison.h"
 #include "render/frame_pattern.h"
 #include "render/interruption.h"
 #include "render/renderer.h"
@@ -35,6 +36,7 @@
 #include "scene/key_suggestion.h"
 #include "scene/scene_check.h"
 #include "scene/scene_loader.h"
+#include "senca/version.h"
 #include "trace/path_tracer.h"
 
 namespace senca {
@@ -326,24 +328,6 @@ int run_render(const RenderFlags& flags) {
     return exit_status;
 }
 
-// A labelled panel of a comparison sheet.
-struct Panel {
-    Image image;
-    std::string label;
-};
-
-// The panels (each w x h) side by side, left to right, each labelled in its top-left corner.
-Image side_by_side(std::vector<Panel>& panels, int w, int h) {
-    Image sheet(int(panels.size()) * w, h);
-    for (size_t i = 0; i < panels.size(); ++i) {
-        Image& panel = panels[i].image;
-        draw_label(panel, std::max(4, h / 40), std::max(4, h / 40), panels[i].label, std::max(12.0f, h / 18.0f), {1, 1, 1});
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) sheet.at(int(i) * w + x, y) = panel.at(x, y);
-    }
-    return sheet;
-}
-
 // --backends raster,trace: the backends in the order given, at least one, none twice.
 std::vector<std::string> parse_backends(const std::string& list) {
     std::vector<std::string> backends;
@@ -372,32 +356,13 @@ int run_compare(const RenderFlags& flags) {
     apply_overrides(scene, overrides);
     check_output_memory(scene, false);
     print_warnings(scene, flags);
-    const int w = scene.output.width, h = scene.output.height;
-    const int count = backends.empty() ? 3 : int(backends.size());
-    if (double(w) * count > 16384)
-        throw InputError("--size: " + std::to_string(count) + " panels of width " + std::to_string(w) + " are too wide");
-    std::vector<Panel> panels;
-    const RendererSettings settings = renderer_settings(flags);
-    if (backends.empty()) {
-        // The surface rendering methods: flat | Gouraud | Phong.
-        for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
-            scene.shading.method = method;
-            std::unique_ptr<Renderer> rasterizer = make_renderer("raster", scene, settings);
-            RenderOutput frame;
-            render_frame(*rasterizer, flags, false, method_name(method), frame);
-            panels.push_back({displayed(frame.color, scene, format), method_name(method)});
-        }
-    } else {
-        // The backends: raster and gl with the scene's method, trace with the trace flags.
-        for (const std::string& backend : backends) {
-            std::unique_ptr<Renderer> renderer = make_renderer(backend, scene, settings);
-            RenderOutput frame;
-            const bool trace = backend == "trace";
-            render_frame(*renderer, flags, false, backend, frame, trace ? double(w) * h * flags.spp : 0.0);
-            panels.push_back({displayed(frame.color, scene, format), renderer->label()});
-        }
-    }
-    write_image(flags.output, side_by_side(panels, w, h), scene.output.encoding);
+    const double paths = double(scene.output.width) * scene.output.height * flags.spp;  // a trace panel's, for its rate
+    std::vector<ComparisonPanel> panels =
+        comparison_panels(scene, backends, renderer_settings(flags), [&](Renderer& renderer, const std::string& label, RenderOutput& frame) {
+            render_frame(renderer, flags, false, label, frame, renderer.name() == "trace" ? paths : 0.0);
+        });
+    for (ComparisonPanel& panel : panels) panel.image = displayed(panel.image, scene, format);
+    write_image(flags.output, side_by_side(std::move(panels)), scene.output.encoding);
     return 0;
 }
 
@@ -468,7 +433,7 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
 int run(int argc, char** argv) {
     CLI::App app{"senca: the classic lighting and shading models, by scan conversion"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", "senca 0.1.0");
+    app.set_version_flag("--version", std::string("senca ") + SENCA_VERSION);
 
     RenderFlags render_flags;
     CLI::App* render = app.add_subcommand("render", "render a scene or a mesh to an image");

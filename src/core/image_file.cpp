@@ -53,6 +53,22 @@ void write_png(const std::string& path, const Image& image, OutputEncoding encod
         throw RenderError("cannot write PNG data");
 }
 
+}  // namespace
+
+std::vector<uint8_t> png_file_bytes(int width, int height, std::span<const uint8_t> rgb) {
+    std::vector<uint8_t> file;
+    const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<uint8_t>*>(context);
+        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+    };
+    if (width <= 0 || height <= 0 || rgb.size() != size_t(width) * size_t(height) * 3 ||
+        !stbi_write_png_to_func(append, &file, width, height, 3, rgb.data(), width * 3))
+        throw RenderError("cannot encode PNG data");
+    return file;
+}
+
+namespace {
+
 void write_ppm(const std::string& path, const Image& image, OutputEncoding encoding) {
     std::vector<uint8_t> bytes = encode_rgb8(image, encoding);
     std::ofstream out(path, std::ios::binary);

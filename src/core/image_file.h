@@ -3,6 +3,7 @@
 // read also JPEG and Radiance HDR (environment maps, textures).
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <span>
 #include <string>
@@ -36,6 +37,10 @@ struct ImageMetadata {
 // The file appears whole or not at all (a temporary file renamed into place); RenderError on failure.
 void write_image(const std::string& path, const Image& image, OutputEncoding encoding,
                  const ImageMetadata& metadata = {});
+
+// A PNG file's bytes in memory of 8-bit RGB code values (3 a pixel, row 0 at the top), for a
+// picture shown without a file (the Python module's notebook images).
+std::vector<uint8_t> png_file_bytes(int width, int height, std::span<const uint8_t> rgb);
 
 // Reads an image by its extension (any case): 8-bit PNG, JPEG (.jpg, .jpeg) or binary PPM,
 // decoded with the given encoding back to linear; Radiance RGBE (.hdr) and EXR as the floats

@@ -782,7 +782,10 @@ private:
         auto mesh_name = s.string("mesh");
         if (!mesh_name) s.fail(s.line(), "[[object]] needs a 'mesh': a built-in primitive (" + keys_text(kPrimitives) +
                                              ") or the path of an .obj file");
-        const bool primitive = std::find(std::begin(kPrimitives), std::end(kPrimitives), *mesh_name) != std::end(kPrimitives);
+        const Mesh* given = nullptr;
+        if (options_.meshes)
+            if (auto it = options_.meshes->find(*mesh_name); it != options_.meshes->end()) given = &it->second;
+        const bool primitive = !given && std::find(std::begin(kPrimitives), std::end(kPrimitives), *mesh_name) != std::end(kPrimitives);
 
         // Keys of another primitive (or of any primitive, for a file) are mistakes.
         Keys own = primitive_keys(*mesh_name);
@@ -828,7 +831,10 @@ private:
         std::optional<Vec2> uv_scale = texcoord_scale(s);
 
         Mesh mesh;
-        if (primitive) {
+        if (given) {
+            mesh = *given;
+            mesh.material_ids.assign(mesh.triangle_count(), material ? *material : default_material_id());
+        } else if (primitive) {
             mesh = make_primitive(s, *mesh_name);
             uint32_t id = material ? *material : default_material_id();
             mesh.material_ids.assign(mesh.triangle_count(), id);
@@ -981,16 +987,15 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
                                   "other formats assimp reads) or a .gltf/.glb model)");
 }
 
-namespace {
-toml::table parse_scene_file(const std::string& path) {
-    std::string text = read_text(path);
+toml::table parse_scene_text(std::string_view text, const std::string& path) {
     try {
         return toml::parse(text, std::string_view(path));
     } catch (const toml::parse_error& e) {
         throw InputError(path, static_cast<int>(e.source().begin.line), "TOML syntax error: " + std::string(e.description()));
     }
 }
-}  // namespace
+
+toml::table parse_scene_file(const std::string& path) { return parse_scene_text(read_text(path), path); }
 
 std::optional<Animation> read_scene_animation(const std::string& path) {
     if (lowercase_extension(path) != ".toml") return std::nullopt;
@@ -1018,6 +1023,12 @@ Scene load_scene_file(const std::string& path, const LoadOptions& options) {
         if (!animated || e.file() != path) throw;
         throw InputError(path, e.line(), e.message() + " (at frame " + std::to_string(frame) + ")");
     }
+}
+
+Scene load_scene_document(const toml::table& document, const std::string& path, const LoadOptions& options) {
+    if (read_animation(document, path))
+        throw InputError(path, 0, "an [animation] is for scene files rendered frame by frame (senca render --frame)");
+    return SceneReader(path, document, options).read();
 }
 
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {

@@ -1,8 +1,12 @@
 // Loading a Scene from a file: a TOML scene file, or a bare mesh with sensible defaults.
 #pragma once
 
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
+
+#include <toml++/toml.h>
 
 #include "scene/animation.h"
 #include "scene/scene.h"
@@ -23,8 +27,22 @@ struct LoadOptions {
     // The frame of an animated scene (scene/animation.h): its first frame when not given; an
     // InputError for a frame outside the animation or a scene without one.
     std::optional<int> frame;
+    // Meshes given in memory (the library's Scene::add_mesh), by name: `[[object]] mesh = NAME`
+    // takes one of these before a built-in primitive or a file of that name. Their vertices are
+    // in object space; their material ids are replaced by the object's material.
+    const std::map<std::string, Mesh, std::less<>>* meshes = nullptr;
 };
 Scene load_scene(const std::string& path, const LoadOptions& options = {});
+
+// A scene file's document, parsed: from the file, or from text that errors call `path`
+// (InputError "FILE:LINE: TOML syntax error: ..." for a file that is not TOML).
+toml::table parse_scene_file(const std::string& path);
+toml::table parse_scene_text(std::string_view text, const std::string& path);
+
+// A scene file's document already parsed (the library builds one in code): `path` is where its
+// errors point and what its relative file names are resolved against (a scene file's path, or
+// a file name in the folder they are relative to).
+Scene load_scene_document(const toml::table& document, const std::string& path, const LoadOptions& options = {});
 
 Scene load_scene_file(const std::string& path, const LoadOptions& options = {});
 // The [animation] of a scene file alone (without loading its meshes and textures); nullopt for
