@@ -33,7 +33,7 @@ namespace {
 TextureNodePtr parse(const std::string& text, TextureCache& cache, const std::string& file = "scene.toml") {
     const toml::table root = toml::parse(text, std::string_view(file));
     const TextureParseContext context{file, fs::path(file).parent_path(), &cache};
-    return parse_texture_node(*root.get("diffuse"), "diffuse", context);
+    return parse_texture_node(*root.get("diffuse"), "'diffuse'", context);
 }
 
 std::vector<fs::path> files_with_extension(const std::string& dir, const std::string& extension) {

@@ -23,7 +23,7 @@ TextureNodePtr parse(const std::string& text, TextureCache& cache, const std::st
     const toml::node* node = root.get("diffuse");
     if (!node) throw std::logic_error("no diffuse in test text");
     const TextureParseContext context{file, std::filesystem::path(file).parent_path(), &cache};
-    return parse_texture_node(*node, "diffuse", context);
+    return parse_texture_node(*node, "'diffuse'", context);
 }
 
 // The one-line message of the InputError the text raises, or "" when it parses.
@@ -383,9 +383,7 @@ TEST(TextureNodes, NodeFilesAndTheCommand) {
     const std::string bad = test::write_file(dir, "bad.toml", "texture = \"marble\"\nfrequncy = 3\n");
     r = test::run_senca("texture " + bad + " -o " + dir + "/bad.png");
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_NE(r.output.find(bad + ":2: unknown key 'frequncy' in the 'marble' texture of " + bad + "; did you mean 'frequency'?"),
-              std::string::npos)
-        << r.output;
+    EXPECT_EQ(r.output, "senca: " + bad + ":2: unknown key 'frequncy' in the 'marble' texture; did you mean 'frequency'?\n");
     EXPECT_FALSE(test::file_exists(dir + "/bad.png"));
 
     const std::string syntax = test::write_file(dir, "syntax.toml", "texture = \"noise\"\nscale = [1, 2\n");
@@ -469,3 +467,35 @@ factor = { texture = "ramp", input = { texture = "fbm", gain = 0.4 }, stops = [{
     EXPECT_EQ(Elsewhere().description().kind, TextureNodeKind::Custom);
     EXPECT_TRUE(Elsewhere().description().inputs.empty());
 }
+
+namespace senca {
+namespace {
+
+// The label of a node names it once, quotes as written: a material parameter by its key and
+// its material, a node file's root by the file alone (the "FILE:LINE:" of the message).
+TEST(TextureNodes, MessagesNameTheNodeOnceWithItsQuotes) {
+    const std::string dir = test::scratch_dir();
+    const std::string scene = test::write_file(dir, "te1.toml",
+                                               "[[material]]\nname = \"red\"\ndiffuse = { texture = \"chekcer\" }\n"
+                                               "[[object]]\nmesh = \"sphere\"\nmaterial = \"red\"\n");
+    test::CommandResult r = test::run_senca("render " + scene + " -o " + dir + "/x.png --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: " + scene + ":3: unknown texture 'chekcer' in 'diffuse' in [[material]] 'red'; did you mean 'checker'?\n");
+
+    const std::string nested = test::write_file(dir, "te2.toml",
+                                                "[[material]]\nname = \"red\"\n[material.diffuse]\ntexture = \"checker\"\n"
+                                                "scael = 2\n[[object]]\nmesh = \"sphere\"\nmaterial = \"red\"\n");
+    r = test::run_senca("render " + nested + " -o " + dir + "/x.png --quiet");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: " + nested +
+                            ":5: unknown key 'scael' in the 'checker' texture 'diffuse' in [[material]] 'red'; did you mean 'scale'?\n");
+
+    const std::string file = test::write_file(dir, "node.toml", "texture = \"chekcer\"\n");
+    r = test::run_senca("texture " + file + " -o " + dir + "/x.png");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: " + file + ":1: unknown texture 'chekcer'; did you mean 'checker'?\n");
+    EXPECT_FALSE(test::file_exists(dir + "/x.png"));
+}
+
+}  // namespace
+}  // namespace senca

@@ -652,7 +652,7 @@ private:
             const toml::node* n = s.node(key);
             if (!n || !n->is_table()) return nullptr;
             const TextureParseContext context{path_, fs::path(path_).parent_path(), &texture_cache_};
-            return parse_texture_node(*n, s.label(key), context);
+            return parse_texture_node(*n, in_quotes(key) + " in [[material]] " + in_quotes(m.name), context);
         };
         MaterialTextures& t = m.textures;
         if (!(t.ambient = textured("ambient"))) m.ambient = s.colour("ambient", m.ambient);

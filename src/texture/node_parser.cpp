@@ -324,7 +324,8 @@ TextureNodePtr parse_table(const toml::table& table, const std::string& where, c
     if (!kind_node)
         r.fail(r.line(), where + " needs 'texture', the kind of node: " + choices_text(kKinds));
     const std::string kind = *r.string("texture");
-    const NodeReader k(table, "the '" + kind + "' texture " + where, context, kind);
+    // `where` is empty for a node file's root table: the message's "FILE:LINE:" names it.
+    const NodeReader k(table, "the '" + kind + "' texture" + (where.empty() ? "" : " " + where), context, kind);
     const auto is = [&](std::string_view name, Keys keys) {
         if (kind != name) return false;
         k.allow_only(keys);
@@ -350,7 +351,7 @@ TextureNodePtr parse_table(const toml::table& table, const std::string& where, c
     if (is("mix", kMixKeys))
         return std::make_shared<MixNode>(k.required_input("a"), k.required_input("b"), k.required_input("factor"));
     if (is("ramp", kRampKeys)) return parse_ramp(k);
-    std::string message = "unknown texture " + in_quotes(kind) + " in " + where;
+    std::string message = "unknown texture " + in_quotes(kind) + (where.empty() ? "" : " in " + where);
     if (auto suggestion = nearest_key(kind, kKinds))
         message += "; did you mean " + in_quotes(*suggestion) + "?";
     else
@@ -362,9 +363,9 @@ TextureNodePtr parse_table(const toml::table& table, const std::string& where, c
 
 std::span<const std::string_view> texture_node_kinds() { return kKinds; }
 
-TextureNodePtr parse_texture_node(const toml::node& value, const std::string& key, const TextureParseContext& context) {
+TextureNodePtr parse_texture_node(const toml::node& value, const std::string& label, const TextureParseContext& context) {
     if (!context.cache) throw std::logic_error("parse_texture_node needs a TextureCache");
-    return parse_value(value, in_quotes(key), context);
+    return parse_value(value, label, context);
 }
 
 std::shared_ptr<const MipPyramid> TextureCache::get(const fs::path& path, TextureColorSpace space,
@@ -446,7 +447,7 @@ TextureNodePtr load_texture_node_file(const std::string& path, TextureCache& cac
     }
     TextureParseContext context{path, fs::path(path).parent_path(), &cache};
     if (!root.contains("texture")) throw InputError(path, 1, "a node file needs 'texture', the kind of node: " + choices_text(kKinds));
-    return parse_table(root, "of " + path, context);
+    return parse_table(root, "", context);
 }
 
 }  // namespace senca

@@ -42,8 +42,9 @@ struct TextureParseContext {
     TextureCache* cache = nullptr;    // required
 };
 
-// The node a TOML value describes; `key` names it in messages ("'diffuse' in [[material]]").
-TextureNodePtr parse_texture_node(const toml::node& value, const std::string& key, const TextureParseContext& context);
+// The node a TOML value describes; `label` names it in messages as it is, quotes included
+// ("'diffuse' in [[material]] 'red'"), e.g. "unknown texture 'chekcer' in 'diffuse' in ...".
+TextureNodePtr parse_texture_node(const toml::node& value, const std::string& label, const TextureParseContext& context);
 
 // A node file: the whole file is one node table (`texture = "marble"`, ...).
 TextureNodePtr load_texture_node_file(const std::string& path, TextureCache& cache);
