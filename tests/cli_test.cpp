@@ -396,9 +396,106 @@ TEST(CliErrors, MissingArgumentsAndSubcommand) {
     std::string out = test::scratch_dir();
     expect_failure("render " + quote(scene_path("demo.toml")), 2, out, "senca: ", "--output");
     expect_failure("frobnicate", 2, out, "senca: ", "unknown command 'frobnicate'");
-    test::CommandResult none = test::run_senca("");
-    EXPECT_EQ(none.exit_code, 2) << none.output;
-    EXPECT_NE(none.output.find("subcommand"), std::string::npos) << none.output;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The command line itself: usage, misspelt options, options the backend ignores, exit statuses
+
+TEST(CliUsage, NoArgumentsPrintsTheCommandsAndExitsWithStatus2) {
+    const test::CommandResult r = test::run_senca("");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output.rfind("usage: senca COMMAND INPUT [OPTIONS]\n\ncommands:\n", 0), 0u) << r.output;
+    for (const char* command : {"render", "compare", "info", "merge", "texture", "view", "submit"})
+        EXPECT_NE(r.output.find("\n  " + std::string(command) + " "), std::string::npos) << command << " in\n" << r.output;
+    EXPECT_NE(r.output.find("  render    render a scene or a mesh to an image\n"), std::string::npos) << r.output;
+    const std::string last = "\nsenca COMMAND --help lists a command's options; senca --version prints the version.\n";
+    ASSERT_GE(r.output.size(), last.size());
+    EXPECT_EQ(r.output.substr(r.output.size() - last.size()), last) << r.output;
+    // --help itself is no error.
+    EXPECT_EQ(test::run_senca("--help").exit_code, 0);
+    EXPECT_EQ(test::run_senca("render --help").exit_code, 0);
+}
+
+TEST(CliUsage, AMisspeltOptionGetsTheNearestOneSuggested) {
+    const std::string out = test::scratch_dir();
+    const std::string demo = quote(scene_path("demo.toml")), png = quote(out + "/x.png");
+    const auto expect_line = [&](const std::string& args, const std::string& line) {
+        SCOPED_TRACE("senca " + args);
+        const test::CommandResult r = test::run_senca(args);
+        EXPECT_EQ(r.exit_code, 2);
+        EXPECT_EQ(r.output, line);
+        EXPECT_EQ(files_in(out), std::vector<std::string>{});
+    };
+    expect_line("render " + demo + " -o " + png + " --sampels 4", "senca: unknown option --sampels; did you mean --samples?\n");
+    // Without -o too: the misspelling, not the missing --output, is what to fix first.
+    expect_line("render " + demo + " --sampels 4", "senca: unknown option --sampels; did you mean --samples?\n");
+    expect_line("render " + demo + " -o " + png + " --backend trace --ssp=4", "senca: unknown option --ssp; did you mean --spp?\n");
+    expect_line("render " + demo + " -o " + png + " --exposure -1 --tonemap aces",
+                "senca: unknown option --tonemap; did you mean --tone-map?\n");
+    expect_line("compare " + demo + " -o " + png + " --backend trace", "senca: unknown option --backend; did you mean --backends?\n");
+    expect_line("texture " + quote(test::source_dir() + "/docs/images/textures/checker.toml") + " -o " + png + " --sise 64",
+                "senca: unknown option --sise; did you mean --size?\n");
+    expect_line("merge a.exr -o " + quote(out + "/m.exr") + " --compelte", "senca: unknown option --compelte; did you mean --complete?\n");
+    expect_line("--verison", "senca: unknown option --verison; did you mean --version?\n");
+    expect_line("render " + demo + " -o " + png + " --bogus", "senca: unknown option --bogus (see senca render --help)\n");
+    // A negative value is a value: --exposure -1 renders.
+    const test::CommandResult r = test::run_senca("render " + demo + " -o " + png + " --exposure -1 --size 16x9 --quiet");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(CliUsage, OptionsTheBackendIgnoresAreRefused) {
+    const std::string out = test::scratch_dir();
+    const std::string demo = quote(scene_path("demo.toml")), png = quote(out + "/x.png");
+    const auto expect_line = [&](const std::string& args, const std::string& line) {
+        SCOPED_TRACE("senca " + args);
+        const test::CommandResult r = test::run_senca(args + " --size 16x9 --quiet");
+        EXPECT_EQ(r.exit_code, 2);
+        EXPECT_EQ(r.output, line);
+        EXPECT_EQ(files_in(out), std::vector<std::string>{});
+    };
+    const std::string render = "render " + demo + " -o " + png + " ";
+    expect_line(render + "--spp 4",
+                "senca: --spp: sets the samples per pixel of --backend trace only (this render is --backend raster)\n");
+    expect_line(render + "--backend gl --seed 3",
+                "senca: --seed: seeds the random numbers of --backend trace only (this render is --backend gl)\n");
+    expect_line(render + "--max-depth 2", "senca: --max-depth: sets the most bounces of --backend trace only (this render is --backend raster)\n");
+    expect_line(render + "--filter gaussian",
+                "senca: --filter: picks the pixel filter of --backend trace only (this render is --backend raster)\n");
+    expect_line(render + "--backend trace --gpu 0",
+                "senca: --gpu: chooses the device of --backend gl only (this render is --backend trace)\n");
+    expect_line(render + "--backend trace --samples 4",
+                "senca: --samples: sets the supersamples of --backend raster and gl only; --backend trace takes --spp (this "
+                "render is --backend trace)\n");
+    expect_line(render + "--backend trace --shading flat",
+                "senca: --shading: picks the surface method of --backend raster and gl only (this render is --backend trace)\n");
+    expect_line(render + "--backend trace --specular blinn",
+                "senca: --specular: picks the specular term of --backend raster and gl only (this render is --backend trace)\n");
+    const std::string compare = "compare " + demo + " -o " + png + " ";
+    expect_line(compare + "--spp 4",
+                "senca: --spp: sets the samples per pixel of --backend trace only (compare without --backends draws the "
+                "rasterizer's three methods)\n");
+    expect_line(compare + "--backends raster,gl --seed 1",
+                "senca: --seed: seeds the random numbers of --backend trace only (this comparison is --backends raster,gl)\n");
+    expect_line(compare + "--backends trace --samples 4",
+                "senca: --samples: sets the supersamples of --backend raster and gl only; --backend trace takes --spp (this "
+                "comparison is --backends trace)\n");
+    const test::CommandResult submit =
+        test::run_senca("submit " + demo + " -o " + quote(out + "/f-%04d.png") + " --frames 0:1 --dry-run --spp 8");
+    EXPECT_EQ(submit.exit_code, 2);
+    EXPECT_EQ(submit.output,
+              "senca: --spp: sets the samples per pixel of --backend trace only (this submission is --backend raster)\n");
+    // --time on raster keeps its own line.
+    expect_line(render + "--time 1", "senca: --time: renders passes of samples of --backend trace only\n");
+    // What each backend does use is taken.
+    EXPECT_EQ(test::run_senca(render + "--backend trace --spp 1 --seed 2 --max-depth 1 --filter gaussian --size 8x8 --quiet").exit_code, 0);
+    EXPECT_EQ(test::run_senca(render + "--shading flat --samples 4 --specular blinn --size 8x8 --quiet").exit_code, 0);
+}
+
+TEST(CliUsage, AFileInPlaceOfTheCommandSaysHowToRenderIt) {
+    const std::string demo = scene_path("demo.toml");
+    const test::CommandResult r = test::run_senca(quote(demo));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "senca: unknown command '" + demo + "' (to render it: senca render " + demo + " -o OUT.png)\n");
 }
 
 TEST(CliErrors, UnsupportedInputType) {
@@ -410,37 +507,45 @@ TEST(CliErrors, UnsupportedInputType) {
     expect_failure("info " + quote(txt), 2, out, "senca: " + txt + ": ", "unsupported input type '.txt'");
 }
 
-TEST(CliErrors, OutputIntoAMissingFolderFailsWithStatus1) {
+// Exit status 2: an output senca cannot name is bad input, found before the render (README, "Exit status").
+TEST(CliErrors, OutputIntoAMissingFolderFailsWithStatus2) {
     std::string dir = test::scratch_dir();
     std::string scene = test::write_file(dir, "glow.toml", glow_scene("linear", 8, 4));
     for (const char* ext : {".png", ".ppm", ".exr"}) {
         std::string out = dir + "/missing/out" + ext;
         SCOPED_TRACE(out);
         test::CommandResult r = test::run_senca("render " + quote(scene) + " -o " + quote(out) + " --quiet");
-        EXPECT_EQ(r.exit_code, 1) << r.output;
-        EXPECT_EQ(r.output.rfind("senca: ", 0), 0u) << r.output;
-        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-        EXPECT_NE(r.output.find("cannot write"), std::string::npos) << r.output;
+        EXPECT_EQ(r.exit_code, 2) << r.output;
+        EXPECT_EQ(r.output, "senca: " + out + ": cannot write file: folder " + dir + "/missing does not exist\n");
         EXPECT_FALSE(fs::exists(dir + "/missing"));
         EXPECT_EQ(files_in(dir), std::vector<std::string>{"glow.toml"});
     }
     std::string out = dir + "/missing/sheet.png";
     test::CommandResult r =
         test::run_senca("compare " + quote(scene) + " -o " + quote(out) + " --quiet --size 8x4");
-    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    r = test::run_senca("merge " + quote(dir + "/a.exr") + " -o " + quote(dir + "/missing/m.exr"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output, "senca: " + dir + "/missing/m.exr: cannot write file: folder " + dir + "/missing does not exist\n");
     EXPECT_EQ(files_in(dir), std::vector<std::string>{"glow.toml"});
 }
 
-TEST(CliErrors, FailedWriteNamesTheOutputNotItsTemporaryFile) {
+// Exit status 1: the render was made but could not be written (here the output's name is a
+// folder); the message names the output, not the temporary file it was written to.
+TEST(CliErrors, FailedWriteNamesTheOutputNotItsTemporaryFileWithStatus1) {
     std::string dir = test::scratch_dir();
     std::string scene = test::write_file(dir, "glow.toml", glow_scene("linear", 8, 4));
     for (const char* ext : {".png", ".ppm", ".exr"}) {
-        std::string out = dir + "/missing/out" + ext;
+        std::string out = dir + "/out" + ext;
+        fs::create_directory(out);
         test::CommandResult r = test::run_senca("render " + quote(scene) + " -o " + quote(out) + " --quiet");
         EXPECT_EQ(r.exit_code, 1) << r.output;
         EXPECT_EQ(r.output.rfind("senca: " + out + ": cannot write", 0), 0u) << r.output;
         EXPECT_EQ(r.output.find(".tmp-"), std::string::npos) << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
     }
+    const std::vector<std::string> left = files_in(dir);
+    EXPECT_EQ(left, (std::vector<std::string>{"glow.toml", "out.exr", "out.png", "out.ppm"})) << "a temporary file left behind";
 }
 
 // ---------------------------------------------------------------------------------------------

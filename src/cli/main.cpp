@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/option_checks.h"
 #include "cli/progress_bar.h"
 #include "cli/submit_command.h"
 #include "cli/texture_command.h"
@@ -66,7 +67,6 @@ struct RenderFlags {
     bool backends_given = false;
     std::string filter = "box";  // the path tracer's pixel filter: box or gaussian
     int gpu = -1;                // --gpu N: the EGL device of --backend gl (-1: the first that works)
-    bool gpu_given = false;
     std::optional<int> frame;    // --frame N of an animated scene
     std::string frames;          // --frames A:B, one output per frame (a %04d pattern in -o)
 };
@@ -205,7 +205,6 @@ int run_render(const RenderFlags& flags) {
         if (!flags.sample_range.empty()) throw InputError("--time and --sample-range exclude each other");
         if (flags.repeat > 1) throw InputError("--time and --repeat exclude each other");
     }
-    if (flags.gpu_given && flags.backend != "gl") throw InputError("--gpu: chooses the device of --backend gl only");
     std::optional<SampleRange> range;
     if (!flags.part.empty()) {
         if (!flags.sample_range.empty()) throw InputError("--part and --sample-range exclude each other");
@@ -465,6 +464,18 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
     return 0;
 }
 
+// `senca` alone: the commands and where their options are listed (on stderr: exit status 2).
+void print_usage(const CLI::App& app) {
+    std::string usage = "usage: senca COMMAND INPUT [OPTIONS]\n\ncommands:\n";
+    for (const CLI::App* command : app.get_subcommands({})) {
+        std::string name = command->get_name();
+        name.resize(std::max<size_t>(name.size(), 8), ' ');
+        usage += "  " + name + "  " + command->get_description() + "\n";
+    }
+    usage += "\nsenca COMMAND --help lists a command's options; senca --version prints the version.\n";
+    std::fputs(usage.c_str(), stderr);
+}
+
 int run(int argc, char** argv) {
     CLI::App app{"senca: the classic lighting and shading models, by scan conversion"};
     app.require_subcommand(1);
@@ -524,16 +535,28 @@ int run(int argc, char** argv) {
     SubmitCommandFlags submit_flags;
     CLI::App* submit = add_submit_command(app, submit_flags);
 
-    if (argc > 1 && argv[1][0] != '-') {
+    if (argc <= 1) {
+        print_usage(app);
+        return 2;
+    }
+    CLI::App* chosen = &app;  // the command whose options the words after it are
+    if (argv[1][0] != '-') {
         std::string command = argv[1];
         if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture" &&
             command != "view" && command != "submit") {
-            std::fprintf(stderr,
-                         "senca: unknown command '%s' (use render, compare, info, merge, texture, submit or view; see "
-                         "senca --help)\n",
-                         command.c_str());
+            // `senca scene.toml`: there is no default command; say how to render it.
+            const bool file_like = command.find_first_of("./") != std::string::npos || std::filesystem::exists(command);
+            if (file_like)
+                std::fprintf(stderr, "senca: unknown command '%s' (to render it: senca render %s -o OUT.png)\n",
+                             command.c_str(), command.c_str());
+            else
+                std::fprintf(stderr,
+                             "senca: unknown command '%s' (use render, compare, info, merge, texture, submit or view; see "
+                             "senca --help)\n",
+                             command.c_str());
             return 2;
         }
+        chosen = app.get_subcommand(command);
     }
     try {
         app.parse(argc, argv);
@@ -547,14 +570,30 @@ int run(int argc, char** argv) {
         std::fprintf(stderr, "senca: %s is not a valid value (see senca --help)\n", e.what());
         return 2;
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "senca: %s\n", e.what());
+        // A misspelt option is the likelier cause of any parse error it comes with (a required
+        // option "missing", a value taken as a positional argument): name it first.
+        const std::vector<std::string> words(argv + (chosen == &app ? 1 : 2), argv + argc);
+        if (const std::optional<std::string> unknown = unknown_option_message(*chosen, words))
+            std::fprintf(stderr, "senca: %s\n", unknown->c_str());
+        else
+            std::fprintf(stderr, "senca: %s\n", e.what());
         return 2;
     }
     render_flags.spp_given = render->get_option("--spp")->count() > 0;
     compare_flags.backends_given = compare->get_option("--backends")->count() > 0;
-    render_flags.gpu_given = render->get_option("--gpu")->count() > 0;
-    if (*render) return run_render(render_flags);
-    if (*compare) return run_compare(compare_flags);
+    // Exit status 2 for an option the render would ignore, before anything is loaded.
+    if (*render) {
+        refuse_ignored_options(*render, {render_flags.backend}, "this render is --backend " + render_flags.backend);
+        return run_render(render_flags);
+    }
+    if (*compare) {
+        if (compare_flags.backends_given)
+            refuse_ignored_options(*compare, parse_backends(compare_flags.backends),
+                                   "this comparison is --backends " + compare_flags.backends);
+        else
+            refuse_ignored_options(*compare, {"raster"}, "compare without --backends draws the rasterizer's three methods");
+        return run_compare(compare_flags);
+    }
     if (*merge) return run_merge(merge_flags);
     if (*texture) return run_texture_command(texture_flags);
     if (*view) return run_view_command(view_flags);

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <toml++/toml.h>
 
+#include "cli/option_checks.h"
 #include "core/error.h"
 #include "core/image_file.h"
 #include "render/frame_pattern.h"
@@ -456,6 +457,8 @@ int run_submit_command(const SubmitCommandFlags& f, CLI::App& command) {
             throw InputError("--resume DIR takes the scene, output, parts and frames from DIR/submission.toml");
         return run_resume(f, command);
     }
+    // The tasks would be refused it: refuse it before anything is submitted.
+    refuse_ignored_options(command, {f.backend}, "this submission is --backend " + f.backend);
     return run_first(f);
 }
 

@@ -324,7 +324,7 @@ ImageFormat check_output_path(const std::string& path) {
     ImageFormat format = image_format_for(path);
     std::filesystem::path folder = std::filesystem::path(path).parent_path();
     if (!folder.empty() && !std::filesystem::is_directory(folder))
-        throw RenderError(path + ": cannot write file: folder " + folder.string() + " does not exist");
+        throw InputError(path, 0, "cannot write file: folder " + folder.string() + " does not exist");
     return format;
 }
 

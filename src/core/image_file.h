@@ -19,8 +19,8 @@ inline bool is_linear_format(ImageFormat format) { return format == ImageFormat:
 // The format named by a path's extension (.png, .ppm, .exr; any case); InputError otherwise.
 ImageFormat image_format_for(const std::string& path);
 
-// The format of an output path whose folder exists: InputError for an unknown extension,
-// RenderError for a missing folder. Lets a command fail before a long render, not after.
+// The format of an output path whose folder exists: InputError (exit status 2) for an unknown
+// extension or a missing folder. Lets a command fail before a long render, not after.
 ImageFormat check_output_path(const std::string& path);
 
 // Named values stored with an EXR image as header attributes: ints as Imf::IntAttribute,
