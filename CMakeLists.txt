@@ -134,7 +134,12 @@ if(SENCA_TESTS)
       SENCA_EXECUTABLE="$<TARGET_FILE:senca>")
     # Tests run the built `senca` and read the bunny converted at build time.
     add_dependencies(${test_name} senca bunny)
-    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+    if(test_name MATCHES "^docs_")
+      # The documents' commands and examples (README.md, docs/*.md): `ctest -L docs` runs them alone.
+      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS docs TIMEOUT 300)
+    else()
+      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
   # senca submit against a real one-node Slurm cluster (tests/slurm/); skipped (77) where
   # slurm-wlm and munge are not installed. It runs alone: its tasks use every core.

@@ -8,3 +8,4 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --parallel "$(nproc)" --target senca
 ./build/senca render scenes/demo.toml -o demo.png
 echo "wrote $(pwd)/demo.png"
+echo "senca is $(pwd)/build/senca; to type senca as the README does: export PATH=\"$(pwd)/build:\$PATH\""
