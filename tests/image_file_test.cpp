@@ -336,7 +336,8 @@ TEST(WriteImage, ReplacesAFileOfAnyContent) {
     EXPECT_EQ(files_in(dir), std::vector<std::string>{"x.png"});
 }
 
-TEST(WriteImage, IntoAMissingFolderThrowsRenderErrorAndLeavesNothing) {
+// A folder that does not exist is bad input (the command's exit status 2), found before writing.
+TEST(WriteImage, IntoAMissingFolderThrowsInputErrorAndLeavesNothing) {
     std::string dir = test::scratch_dir();
     for (const char* ext : {".png", ".ppm", ".exr"}) {
         SCOPED_TRACE(ext);
@@ -344,20 +345,22 @@ TEST(WriteImage, IntoAMissingFolderThrowsRenderErrorAndLeavesNothing) {
         try {
             write_image(path, Image(4, 4, Color(0.5f)), OutputEncoding::Srgb);
             ADD_FAILURE() << "no error";
-        } catch (const RenderError& e) {
-            EXPECT_NE(std::string(e.what()).find("cannot write"), std::string::npos) << e.what();
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()), path + ": cannot write file: folder " + dir + "/missing does not exist");
         } catch (const std::exception& e) {
-            ADD_FAILURE() << "not a RenderError: " << e.what();
+            ADD_FAILURE() << "not an InputError: " << e.what();
         }
         EXPECT_FALSE(fs::exists(dir + "/missing"));
     }
     EXPECT_EQ(files_in(dir), std::vector<std::string>{});
 }
 
+// A write that fails (here the name is a folder's) is a RenderError naming the output, not its temporary file.
 TEST(WriteImage, FailedWriteMessageNamesTheOutputFile) {
     std::string dir = test::scratch_dir();
     for (const char* ext : {".png", ".ppm", ".exr"}) {
-        std::string path = dir + "/missing/out" + ext;
+        std::string path = dir + "/out" + ext;
+        fs::create_directory(path);
         try {
             write_image(path, Image(4, 4), OutputEncoding::Srgb);
             ADD_FAILURE() << "no error";
