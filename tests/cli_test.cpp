@@ -484,6 +484,9 @@ TEST(CliUsage, OptionsTheBackendIgnoresAreRefused) {
     EXPECT_EQ(submit.exit_code, 2);
     EXPECT_EQ(submit.output,
               "senca: --spp: sets the samples per pixel of --backend trace only (this submission is --backend raster)\n");
+    const test::CommandResult info = test::run_senca("info " + demo + " --gpu 0");
+    EXPECT_EQ(info.exit_code, 2);
+    EXPECT_EQ(info.output, "senca: --gpu: chooses the device of senca info --gl only\n");
     // --time on raster keeps its own line.
     expect_line(render + "--time 1", "senca: --time: renders passes of samples of --backend trace only\n");
     // What each backend does use is taken.

@@ -598,6 +598,7 @@ int run(int argc, char** argv) {
     if (*texture) return run_texture_command(texture_flags);
     if (*view) return run_view_command(view_flags);
     if (*submit) return run_submit_command(submit_flags, *submit);
+    if (info->get_option("--gpu")->count() > 0 && !info_gl) throw InputError("--gpu: chooses the device of senca info --gl only");
     return run_info(info_input, info_gl, info_gpu);
 }
 
