@@ -396,6 +396,8 @@ TEST(CliErrors, MissingArgumentsAndSubcommand) {
     std::string out = test::scratch_dir();
     expect_failure("render " + quote(scene_path("demo.toml")), 2, out, "senca: ", "--output");
     expect_failure("frobnicate", 2, out, "senca: ", "unknown command 'frobnicate'");
+    expect_failure("rendr " + quote(scene_path("demo.toml")), 2, out, "senca: unknown command 'rendr'; did you mean render?",
+                   "render");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -545,10 +546,13 @@ int run(int argc, char** argv) {
         if (command != "render" && command != "compare" && command != "info" && command != "merge" && command != "texture" &&
             command != "view" && command != "submit") {
             // `senca scene.toml`: there is no default command; say how to render it.
+            static constexpr std::string_view kCommands[] = {"render", "compare", "info", "merge", "texture", "submit", "view"};
             const bool file_like = command.find_first_of("./") != std::string::npos || std::filesystem::exists(command);
             if (file_like)
                 std::fprintf(stderr, "senca: unknown command '%s' (to render it: senca render %s -o OUT.png)\n",
                              command.c_str(), command.c_str());
+            else if (const std::optional<std::string> nearest = nearest_key(command, kCommands))
+                std::fprintf(stderr, "senca: unknown command '%s'; did you mean %s?\n", command.c_str(), nearest->c_str());
             else
                 std::fprintf(stderr,
                              "senca: unknown command '%s' (use render, compare, info, merge, texture, submit or view; see "
