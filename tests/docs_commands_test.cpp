@@ -175,10 +175,16 @@ std::string script_of(const Case& c, const std::string& root) {
         const int expected = i + 1 == c.commands.size() ? c.last_exit : 0;
         std::string first = doc::trim(command.text.substr(0, command.text.find('\n')));
         const std::string at = shell_quote(c.where.substr(0, c.where.find(':')) + ":" + std::to_string(command.line) + ": " + first);
+        // An OpenGL command runs without the leak checker's exit check under the sanitizers, as
+        // test::run_senca_on_gl runs one (its header says why).
+        static const std::regex opengl(R"((--backend gl\b|--backends \S*\bgl\b|--gl\b))");
+        const bool gl = std::regex_search(command.text, opengl);
         s += "__inner=\n";
+        if (gl) s += "__asan=\"${ASAN_OPTIONS-}\"; export ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\"\n";
         if (expected == 0) s += "trap '__inner=\"$BASH_COMMAND (exit status $?)\"' ERR\n";
         s += command.text;
         s += "__s=$?\ntrap - ERR\n";
+        if (gl) s += "export ASAN_OPTIONS=\"$__asan\"\n";
         s += "[ \"$__s\" = " + std::to_string(expected) + " ] || __fail " + at + "\" exited with status $__s, expected " +
              std::to_string(expected) + "\"\n";
         s += "[ -z \"$__inner\" ] || __fail " + at + "\": inside it, $__inner\"\n";
