@@ -38,7 +38,7 @@ std::vector<Command> split_commands(const std::string& text, int first_line) {
     std::vector<std::string> lines;
     for (std::string l; std::getline(in, l);) lines.push_back(l);
     static const std::regex heredoc(R"(<<-?\s*['"]?(\w+)['"]?)");
-    static const std::regex opens(R"(^(for|while|until|if)\b)"), closes(R"(^(done|fi)\b)");
+    static const std::regex opens(R"(^(for|while|until|if)\b)"), closes(R"((^|;\s*)(done|fi)\b)");
     for (size_t i = 0; i < lines.size(); ++i) {
         const std::string t = doc::trim(lines[i]);
         if (t.empty() || t[0] == '#') continue;
@@ -244,9 +244,13 @@ TEST(DocsCommandsMachinery, SplitsSmallersAndFindsOutputs) {
         "senca render a.toml -o a.png   # trailing\n"
         "senca render b.toml --spp 256 \\\n  -o b.exr\n"
         "cat > t.txt <<'END'\nquit\nEND\n"
-        "for n in 1 2; do\n  senca texture $n.toml -o $n.png\ndone\n",
+        "for n in 1 2; do\n  senca texture $n.toml -o $n.png\ndone\n"
+        "for n in 1 2; do echo $n; done\n"
+        "senca info --gl\n",
         10);
-    ASSERT_EQ(commands.size(), 4u);
+    ASSERT_EQ(commands.size(), 6u);
+    EXPECT_EQ(commands[4].text, "for n in 1 2; do echo $n; done\n");
+    EXPECT_EQ(commands[5].line, 22);
     EXPECT_EQ(commands[0].line, 12);
     EXPECT_EQ(commands[1].text, "senca render b.toml --spp 256 \\\n  -o b.exr\n");
     EXPECT_EQ(commands[2].text, "cat > t.txt <<'END'\nquit\nEND\n");
