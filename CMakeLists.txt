@@ -120,6 +120,7 @@ set_target_properties(senca_shared PROPERTIES OUTPUT_NAME senca VERSION ${PROJEC
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_link_libraries(senca_shared PRIVATE senca_lib)
 target_link_options(senca_shared PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(senca_shared PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(senca_shared INTERFACE
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include> $<INSTALL_INTERFACE:include>)
 
@@ -218,10 +219,13 @@ if(SENCA_TESTS)
   add_test(NAME slurm_cluster
            COMMAND bash ${CMAKE_SOURCE_DIR}/tests/slurm/run-cluster-tests.sh $<TARGET_FILE:senca> $<TARGET_FILE:exr_agree>)
   set_tests_properties(slurm_cluster PROPERTIES RUN_SERIAL TRUE TIMEOUT 400 SKIP_RETURN_CODE 77)
-  # cmake --install into a fresh prefix, and examples/cpp built against it (tests/install/).
-  add_test(NAME install_and_example
-           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run-install-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
-  set_tests_properties(install_and_example PROPERTIES TIMEOUT 300)
+  # cmake --install into a fresh prefix, and examples/cpp built against it (tests/install/); not
+  # in the sanitizer build, whose instrumented libsenca.so a plain program cannot load.
+  if(NOT SENCA_SANITIZE)
+    add_test(NAME install_and_example
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tests/install/run-install-test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+    set_tests_properties(install_and_example PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 # The fuzz targets (fuzz/<target>_fuzz.cpp, one per input format and the whole render path).

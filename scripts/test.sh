@@ -21,7 +21,7 @@ if [ "${SENCA_NO_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_SANITIZE=ON -DSENCA_BENCH=OFF >/dev/null
   cmake --build build-sanitize --parallel "$(nproc)"
   ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)"
+    ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)" -LE docs  # the docs' commands: the Release run's
   step_done "the sanitizer build and tests"
 fi
 if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then

@@ -6,10 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+// What libsenca.so exports (everything else in it is hidden).
+#ifndef SENCA_API
+#define SENCA_API __attribute__((visibility("default")))
+#endif
+
 namespace senca {
 
 // Every failure senca reports, by the command (its message on one line) and by the library.
-class Error : public std::runtime_error {
+class SENCA_API Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
@@ -17,7 +22,7 @@ public:
 // Something wrong with what the user gave us: a file, a key, a value, an option.
 // what() is the whole one-line message, "FILE:LINE: what is wrong" (":LINE" when known);
 // file() and line() say where (line 0: not known), message() what.
-class InputError : public Error {
+class SENCA_API InputError : public Error {
 public:
     InputError(const std::string& file, int line, const std::string& message)
         : Error(format(file, line, message)), file_(file), line_(line), message_(message) {}
@@ -43,7 +48,7 @@ private:
 
 // The input was fine but the render could not finish (no OpenGL context, out of memory, an
 // unwritable output).
-class RenderError : public Error {
+class SENCA_API RenderError : public Error {
 public:
     using Error::Error;
 };

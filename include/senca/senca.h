@@ -41,7 +41,7 @@
 namespace senca::api {
 
 // The version, "MAJOR.MINOR.PATCH" (SENCA_VERSION in senca/version.h at compile time).
-const char* version();
+SENCA_API const char* version();
 
 // The errors are senca's own (senca/error.h): InputError (what(), file(), line(), message()),
 // RenderError, both Error.
@@ -101,7 +101,7 @@ struct MeshData {
     std::vector<uint32_t> indices;
 };
 
-class Scene {
+class SENCA_API Scene {
 public:
     // An empty scene document: no lights, no objects; the camera framed on the objects.
     Scene();
@@ -183,17 +183,17 @@ struct RenderResult {
     double milliseconds = 0;  // the render's wall time
 };
 
-RenderResult render(const Scene& scene, const RenderSettings& settings = {});
+SENCA_API RenderResult render(const Scene& scene, const RenderSettings& settings = {});
 
 // The comparison sheet of `senca compare`: with no backends the three surface rendering methods
 // (flat, Gouraud, Phong) by the rasterizer, else one panel per backend; each panel labelled, and
 // tone mapped as the scene's output says (the sheet is ready to encode). The settings' backend
 // and shading are not used.
-Image compare(const Scene& scene, const std::vector<std::string>& backends = {}, const RenderSettings& settings = {});
+SENCA_API Image compare(const Scene& scene, const std::vector<std::string>& backends = {}, const RenderSettings& settings = {});
 
 // Writes text into the image with its top-left corner at (x, y), letters `pixel_height` tall, in
 // the colour (linear RGB): how compare labels its panels, for figures of one's own.
-void draw_label(Image& image, int x, int y, const std::string& text, float pixel_height,
+SENCA_API void draw_label(Image& image, int x, int y, const std::string& text, float pixel_height,
                 float red = 1, float green = 1, float blue = 1);
 
 // Tone mapping and encoding as an 8-bit file shows an image: "srgb" or "linear" code values, after
@@ -203,17 +203,17 @@ struct Encoding {
     float exposure = 0;
     std::string tone_map = "clamp";
 };
-Image8 encode(const Image& image, const Encoding& encoding = {});
+SENCA_API Image8 encode(const Image& image, const Encoding& encoding = {});
 // The scene's [output] encoding, exposure and tone map.
-Encoding output_encoding(const Scene& scene);
+SENCA_API Encoding output_encoding(const Scene& scene);
 
 // A PNG file's bytes of an encoded image (the Python module shows a picture in a notebook so).
-std::vector<uint8_t> png_bytes(const Image8& image);
+SENCA_API std::vector<uint8_t> png_bytes(const Image8& image);
 
 // Writes .png, .ppm (8-bit, encoded), .exr or .hdr (linear) by the extension.
-void write_image(const std::string& path, const Image& image, const Encoding& encoding = {});
-void write_image(const std::string& path, const Image& image, const Scene& scene);
+SENCA_API void write_image(const std::string& path, const Image& image, const Encoding& encoding = {});
+SENCA_API void write_image(const std::string& path, const Image& image, const Scene& scene);
 // Reads .png, .jpg, .tga, .bmp (decoded from sRGB), .ppm, .hdr or .exr as linear RGB.
-Image read_image(const std::string& path);
+SENCA_API Image read_image(const std::string& path);
 
 }  // namespace senca::api

@@ -20,9 +20,11 @@ libdir=$(dirname "$(find "$prefix" -name 'libsenca.so' | head -1)")
 [ -f "$libdir/pkgconfig/senca.pc" ] || { echo "install: senca.pc is missing" >&2; exit 1; }
 # The installed command runs on its own.
 "$prefix/bin/senca" --version | grep -q "$(grep -o '"[0-9.]*"' "$prefix/include/senca/version.h" | head -1 | tr -d '"')"
-# Only the API's symbols are exported (the library's insides stay hidden).
-if nm -DC --defined-only "$libdir/libsenca.so" | grep -q " senca::Scene\b\| senca::load_scene"; then
-  echo "install: libsenca.so exports senca's internals" >&2
+# Only the API's symbols are exported (senca::api and the error types; the insides stay hidden).
+nm -DC --defined-only "$libdir/libsenca.so" >"$scratch/symbols"
+grep -q " senca::api::render(" "$scratch/symbols" || { echo "install: libsenca.so does not export senca::api::render" >&2; exit 1; }
+if grep " senca::" "$scratch/symbols" | grep -v " senca::api::\| senca::\(Error\|InputError\|RenderError\)\b" >"$scratch/internal"; then
+  echo "install: libsenca.so exports senca's internals, e.g. $(head -1 "$scratch/internal")" >&2
   exit 1
 fi
 
