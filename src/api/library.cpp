@@ -366,8 +366,12 @@ size_t Scene::add(std::string_view kind, const Table& table) {
     if (document_->model)
         throw InputError("add: " + *document_->model + " is a model, which takes no [[" + std::string(kind) +
                          "]]; make a scene of it instead (an [[object]] with mesh = its path)");
-    toml::array* entries = document_->root[kind].as_array();
-    if (!entries) entries = &document_->root.insert_or_assign(kind, toml::array{}).first->second.as_array()[0];
+    toml::node* existing = document_->root.get(kind);
+    if (existing && !existing->is_array_of_tables() && !(existing->is_array() && existing->as_array()->empty()))
+        throw InputError("add: '" + std::string(kind) + "' is set to a value in this scene, not a list of [[" +
+                         std::string(kind) + "]] tables");
+    toml::array* entries =
+        existing ? existing->as_array() : document_->root.insert_or_assign(kind, toml::array{}).first->second.as_array();
     toml::table entry;
     for (const auto& [key, item] : table) put(entry, key, item);
     entries->push_back(std::move(entry));
