@@ -216,6 +216,15 @@ TEST(Library, ErrorsCarryTheCommandsMessages) {
         EXPECT_EQ(e.line(), 1);
         EXPECT_NE(std::string(e.what()).find("typed.toml:1: TOML syntax error"), std::string::npos) << e.what();
     }
+    // add() appends to a list of tables, never over a value of that name.
+    api::Scene valued;
+    valued.set("light", api::Table{{"type", "point"}});
+    try {
+        valued.add("light", api::Table{{"type", "point"}});
+        ADD_FAILURE() << "no error";
+    } catch (const senca::InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "add: 'light' is set to a value in this scene, not a list of [[light]] tables");
+    }
     // Both kinds are senca::Error.
     EXPECT_THROW(api::encode(api::Image{2, 2, {0, 0, 0}}), senca::Error);
 }

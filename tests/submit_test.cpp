@@ -58,7 +58,7 @@ TEST(Submit, DryRunPrintsTheScriptsAndTheSbatchCommandsAndWritesNothing) {
         "submit " + scene("cornell-box.toml") + kCornell + " --parts 4 -o " + quote(dir + "/c.exr") +
         " --dry-run --partition render --time-limit 1:00:00 --cpus-per-task 2 --sbatch-arg=--mem=1G");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const std::string part :
+    for (const std::string& part :
          {"# " + dir + "/c-job/render.sh", "# " + dir + "/c-job/merge.sh", std::string("part=$((task % 4))"),
           std::string("--part \"$part/4\""), std::string("--threads \"${SLURM_CPUS_PER_TASK:-0}\""),
           std::string("merge --complete"), std::string("--array=0-3 --job-name=senca-render"),
