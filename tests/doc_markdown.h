@@ -21,6 +21,18 @@
 //                      (its keys need the scene's lights or objects)
 //   node DIR           the ```toml block is a texture node file, saved in DIR; a first line
 //                      "# PATH" says it is the file PATH, whose keys it must then show as they are
+//
+// The pictures the documents show (docs/images/..., tests/docs_images_test.cpp renders them
+// again and compares; scripts/make-doc-images.sh makes them):
+//   image PATH         the picture PATH (from the repository's root) is what the document's one
+//                      command writing PATH with -o makes (a command in a ```sh block or an
+//                      inline one, usually the picture's caption; with --passes, OUT-ambient ...)
+//   image "PREFIX" PATH   ... what the document's one command (or inline code span) starting
+//                      with PREFIX makes, its -o file renamed PATH (a command the text teaches)
+//   images DIR         the next ```sh block, run from the root, makes every picture in DIR
+//                      that the documents show
+//   image PATH skip REASON   not made by a command of the documents; the reason is printed
+//   ... needs FILE     (after PATH) made only where FILE exists, else skipped, saying so
 #pragma once
 
 #include <algorithm>
@@ -58,11 +70,20 @@ struct InlineCommand {
     std::string text;  // line breaks inside the code span as spaces
 };
 
+// A picture the document shows, ![alt](PATH): PATH from the repository's root.
+struct Picture {
+    int line = 0;
+    std::string path;
+};
+
 struct Document {
     std::string file;
     std::vector<Block> blocks;
     std::vector<InlineCommand> commands;  // inline `senca ...` spans that are whole commands
+    std::vector<InlineCommand> spans;     // every inline code span
     std::vector<Marker> prefixed;         // the markers with a "PREFIX"
+    std::vector<Marker> markers;          // every marker, in the document's order
+    std::vector<Picture> pictures;        // in the document's order
 };
 
 // README.md and docs/*.md of the source folder, in that order (docs/ by name).
@@ -72,6 +93,22 @@ std::vector<Document> read_documents(const std::string& source_dir);
 // prefix starts the command), block markers first.
 std::vector<Marker> markers_for(const Document& document, const std::vector<Marker>& own, const std::string& verb,
                                 const std::string& text);
+
+// A command of a shell block: a line with its continuations, a here-document, a loop's body.
+struct Command {
+    int line = 0;
+    std::string text;
+};
+
+// A block's commands: a line with its continuations (a trailing backslash), here-documents and
+// for/while/if bodies; comment lines and blank lines are no commands.
+std::vector<Command> split_commands(const std::string& text, int first_line);
+
+// The literal -o names of a command (not those with a shell variable or a frame pattern).
+std::vector<std::string> outputs_of(const std::string& command);
+
+// A `smaller OPTIONS` marker applied to a command.
+std::string made_smaller(std::string command, const std::string& options);
 
 // ---- implementation (header-only: each test program includes it once) ----
 
@@ -136,6 +173,7 @@ inline Document read_document(const std::string& source_dir, const std::string& 
         if (std::regex_match(lines[i], m, marker)) {
             Marker k = parse_marker(m[1], int(i) + 1);
             (k.prefix.empty() ? pending : doc.prefixed).push_back(k);
+            doc.markers.push_back(k);
             continue;
         }
         if (t.rfind("```", 0) == 0) {
@@ -157,6 +195,11 @@ inline Document read_document(const std::string& source_dir, const std::string& 
         }
         prose += lines[i] + "\n";
         for (size_t c = 0; c <= lines[i].size(); ++c) prose_line.push_back(int(i) + 1);
+        static const std::regex picture(R"(!\[[^\]]*\]\(([^)\s]+)\))");
+        for (auto it = std::sregex_iterator(lines[i].begin(), lines[i].end(), picture); it != std::sregex_iterator(); ++it) {
+            const std::filesystem::path path = (std::filesystem::path(file).parent_path() / std::string((*it)[1])).lexically_normal();
+            doc.pictures.push_back({int(i) + 1, path.generic_string()});
+        }
     }
     // Inline code spans (single backticks; a span may run over a line break).
     for (size_t at = 0; (at = prose.find('`', at)) != std::string::npos;) {
@@ -170,6 +213,7 @@ inline Document read_document(const std::string& source_dir, const std::string& 
         if (span.find("\n\n") == std::string::npos) {
             std::replace(span.begin(), span.end(), '\n', ' ');
             span = std::regex_replace(span, std::regex(" +"), " ");
+            doc.spans.push_back({file, prose_line[at], trim(span)});
             if (is_whole_command(trim(span))) doc.commands.push_back({file, prose_line[at], trim(span)});
         }
         at = close + 1;
@@ -196,6 +240,70 @@ inline std::vector<Marker> markers_for(const Document& document, const std::vect
     for (const Marker& m : document.prefixed)
         if (m.verb == verb && text.rfind(m.prefix, 0) == 0) found.push_back(m);
     return found;
+}
+
+// A block's commands: a line with its continuations (a trailing backslash), here-documents and
+// for/while/if bodies; comment lines and blank lines are no commands.
+inline std::vector<Command> split_commands(const std::string& text, int first_line) {
+    std::vector<Command> commands;
+    std::istringstream in(text);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    static const std::regex heredoc(R"(<<-?\s*['"]?(\w+)['"]?)");
+    static const std::regex opens(R"(^(for|while|until|if)\b)"), closes(R"((^|;\s*)(done|fi)\b)");
+    for (size_t i = 0; i < lines.size(); ++i) {
+        const std::string t = trim(lines[i]);
+        if (t.empty() || t[0] == '#') continue;
+        Command c{first_line + 1 + int(i), ""};
+        int depth = 0;
+        while (true) {
+            const std::string l = lines[i], lt = trim(l);
+            c.text += l + "\n";
+            std::smatch m;
+            if (std::regex_search(l, m, heredoc)) {
+                const std::string end = m[1];
+                while (++i < lines.size() && trim(lines[i]) != end) c.text += lines[i] + "\n";
+                if (i < lines.size()) c.text += lines[i] + "\n";
+            }
+            if (std::regex_search(lt, opens)) ++depth;
+            if (std::regex_search(lt, closes)) --depth;
+            const bool continued = !lt.empty() && lt.back() == '\\';
+            if ((!continued && depth <= 0) || i + 1 >= lines.size()) break;
+            ++i;
+        }
+        commands.push_back(c);
+    }
+    return commands;
+}
+
+// The literal -o names of a command (not those with a shell variable or a frame pattern).
+inline std::vector<std::string> outputs_of(const std::string& command) {
+    std::vector<std::string> outputs;
+    static const std::regex output(R"((?:^|\s)(?:-o|--output)(?:\s+|=)([^\s;|&]+))");
+    for (auto it = std::sregex_iterator(command.begin(), command.end(), output); it != std::sregex_iterator(); ++it) {
+        const std::string name = (*it)[1];
+        if (name.find_first_of("$%") == std::string::npos) outputs.push_back(name);
+    }
+    return outputs;
+}
+
+// `smaller OPTIONS`: each option's value replaced where the command gives one; --size added
+// to a senca render or compare without one (after the command's name).
+inline std::string made_smaller(std::string command, const std::string& options) {
+    std::istringstream in(options);
+    std::vector<std::string> words{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
+    for (size_t i = 0; i + 1 < words.size(); i += 2) {
+        const std::string& option = words[i];
+        const std::string& value = words[i + 1];
+        const std::regex given("(^|\\s)" + option + "(\\s+|=)\\S+");
+        if (std::regex_search(command, given)) {
+            command = std::regex_replace(command, given, "$1" + option + " " + value);
+        } else if (option == "--size") {
+            command = std::regex_replace(command, std::regex(R"((^|\s)(senca (render|compare)) )"),
+                                         "$1$2 --size " + value + " ");
+        }
+    }
+    return command;
 }
 
 // A copy of the tree for the documents' commands and files: scenes/ and docs/ copied (they

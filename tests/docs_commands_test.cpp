@@ -25,79 +25,15 @@ namespace fs = std::filesystem;
 
 constexpr int kSecondsPerCase = 150;  // a block or an inline command, under `timeout`
 
-struct Command {
-    int line = 0;
-    std::string text;
-};
-
-// A block's commands: a line with its continuations (a trailing backslash), here-documents and
-// for/while/if bodies; comment lines and blank lines are no commands.
-std::vector<Command> split_commands(const std::string& text, int first_line) {
-    std::vector<Command> commands;
-    std::istringstream in(text);
-    std::vector<std::string> lines;
-    for (std::string l; std::getline(in, l);) lines.push_back(l);
-    static const std::regex heredoc(R"(<<-?\s*['"]?(\w+)['"]?)");
-    static const std::regex opens(R"(^(for|while|until|if)\b)"), closes(R"((^|;\s*)(done|fi)\b)");
-    for (size_t i = 0; i < lines.size(); ++i) {
-        const std::string t = doc::trim(lines[i]);
-        if (t.empty() || t[0] == '#') continue;
-        Command c{first_line + 1 + int(i), ""};
-        int depth = 0;
-        while (true) {
-            const std::string l = lines[i], lt = doc::trim(l);
-            c.text += l + "\n";
-            std::smatch m;
-            if (std::regex_search(l, m, heredoc)) {
-                const std::string end = m[1];
-                while (++i < lines.size() && doc::trim(lines[i]) != end) c.text += lines[i] + "\n";
-                if (i < lines.size()) c.text += lines[i] + "\n";
-            }
-            if (std::regex_search(lt, opens)) ++depth;
-            if (std::regex_search(lt, closes)) --depth;
-            const bool continued = !lt.empty() && lt.back() == '\\';
-            if ((!continued && depth <= 0) || i + 1 >= lines.size()) break;
-            ++i;
-        }
-        commands.push_back(c);
-    }
-    return commands;
-}
-
-// `smaller OPTIONS`: each option's value replaced where the command gives one; --size added
-// to a senca render or compare without one (after the command's name).
-std::string made_smaller(std::string command, const std::string& options) {
-    std::istringstream in(options);
-    std::vector<std::string> words{std::istream_iterator<std::string>(in), std::istream_iterator<std::string>()};
-    for (size_t i = 0; i + 1 < words.size(); i += 2) {
-        const std::string& option = words[i];
-        const std::string& value = words[i + 1];
-        const std::regex given("(^|\\s)" + option + "(\\s+|=)\\S+");
-        if (std::regex_search(command, given)) {
-            command = std::regex_replace(command, given, "$1" + option + " " + value);
-        } else if (option == "--size") {
-            command = std::regex_replace(command, std::regex(R"((^|\s)(senca (render|compare)) )"),
-                                         "$1$2 --size " + value + " ");
-        }
-    }
-    return command;
-}
+using doc::Command;
+using doc::made_smaller;
+using doc::outputs_of;
+using doc::split_commands;
 
 std::string shell_quote(const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
-}
-
-// The literal -o names of a command (not those with a shell variable or a frame pattern).
-std::vector<std::string> outputs_of(const std::string& command) {
-    std::vector<std::string> outputs;
-    static const std::regex output(R"((?:^|\s)(?:-o|--output)(?:\s+|=)([^\s;|&]+))");
-    for (auto it = std::sregex_iterator(command.begin(), command.end(), output); it != std::sregex_iterator(); ++it) {
-        const std::string name = (*it)[1];
-        if (name.find_first_of("$%") == std::string::npos) outputs.push_back(name);
-    }
-    return outputs;
 }
 
 // One case: a block or an inline command.
@@ -124,6 +60,18 @@ std::string skip_reason(const doc::Document& d, const std::string& text) {
     return "";
 }
 
+// A command that makes a picture of the documents (an `image PATH` marker's, writing PATH):
+// docs_images_test.cpp runs it, in full, and compares what it writes with the picture.
+std::string left_to_the_images_test(const doc::Document& d, const std::string& text) {
+    for (const doc::Marker& m : d.markers) {
+        if (m.verb != "image" || !m.prefix.empty()) continue;
+        const std::string path = m.arguments.substr(0, m.arguments.find(' '));
+        for (const std::string& out : outputs_of(text))
+            if (out == path) return "docs_images_test renders it and compares it with " + path;
+    }
+    return "";
+}
+
 std::vector<Case> all_cases() {
     std::vector<Case> cases;
     for (const doc::Document& d : doc::read_documents(test::source_dir())) {
@@ -137,7 +85,9 @@ std::vector<Case> all_cases() {
             for (const doc::Marker& m : b.markers)
                 if (m.verb == "exit") c.last_exit = std::stoi(m.arguments);
             for (Command command : split_commands(b.text, b.line)) {
-                if (const std::string why = skip_reason(d, command.text); !why.empty()) {
+                std::string why = skip_reason(d, command.text);
+                if (why.empty()) why = left_to_the_images_test(d, command.text);
+                if (!why.empty()) {
                     c.skipped.push_back(doc::trim(command.text.substr(0, command.text.find('\n'))) + ": " + why);
                     continue;
                 }
@@ -155,6 +105,7 @@ std::vector<Case> all_cases() {
                 if (seen.name == c.name) c.name.append(1, '_').append(std::to_string(cases.size()));
             Command command{ic.line, ic.text + "\n"};
             if (const std::string why = skip_reason(d, ic.text); !why.empty()) c.skip = why;
+            if (const std::string why = left_to_the_images_test(d, ic.text); !why.empty()) c.skip = why;
             for (const doc::Marker& m : doc::markers_for(d, {}, "smaller", ic.text))
                 command.text = made_smaller(command.text, m.arguments);
             c.commands.push_back(command);
