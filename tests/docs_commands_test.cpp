@@ -4,7 +4,9 @@
 // (scenes/, docs/, build/ the build folder), and must exit as the text says (0, or a block's
 // `exit N` marker for its last command), within a time limit, writing every file it names with
 // -o as a readable, non-empty image. Markers in the documents (tests/doc_markdown.h) make the
-// slow commands smaller and skip, with their reason, the ones a test cannot run.
+// slow commands smaller and skip, with their reason, the ones a test cannot run. A command that
+// writes a picture of docs/images/ named by an `image PATH` marker is left to docs_images_test,
+// which runs it in full and compares the picture.
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -126,14 +126,16 @@ Recipes find_recipes() {
     };
     for (const doc::Document& d : documents) {
         struct Candidate {
-            int line;
             std::string text;
+            std::vector<std::string> files;  // what it writes
         };
         std::vector<Candidate> candidates;
         for (const doc::Block& b : d.blocks)
             if (b.language == "sh" || b.language == "bash")
-                for (const doc::Command& c : doc::split_commands(b.text, b.line)) candidates.push_back({c.line, doc::trim(c.text)});
-        for (const doc::InlineCommand& s : d.spans) candidates.push_back({s.line, s.text});
+                for (const doc::Command& c : doc::split_commands(b.text, b.line)) candidates.push_back({doc::trim(c.text), {}});
+        for (const doc::InlineCommand& s : d.spans) candidates.push_back({s.text, {}});
+        for (Candidate& c : candidates)
+            if (c.text.find("-o") != std::string::npos) c.files = files_written(c.text);
         for (const doc::Marker& m : d.markers) {
             const std::string where = d.file + ":" + std::to_string(m.line);
             if (m.verb == "images") {
@@ -182,7 +184,7 @@ Recipes find_recipes() {
                     if (!m.prefix.empty()) {
                         if (c.text.rfind(m.prefix, 0) == 0) texts.insert(c.text);
                     } else {
-                        for (const std::string& f : files_written(c.text))
+                        for (const std::string& f : c.files)
                             if (f == path) texts.insert(c.text);
                     }
                 }
@@ -290,10 +292,44 @@ TEST(DocsImagesMarkers, EveryPictureShownHasTheCommandThatMakesIt) {
         const std::string p = fs::relative(entry.path(), test::source_dir()).generic_string();
         if (entry.path().extension() == ".png" && !r.shown.count(p)) std::printf("not shown by the documents: %s\n", p.c_str());
     }
+    // A misspelt verb would be a marker that nothing reads.
+    const std::set<std::string> verbs = {"skip", "smaller", "exit", "save", "material", "add-to", "node", "image", "images"};
+    for (const doc::Document& d : doc::read_documents(test::source_dir()))
+        for (const doc::Marker& m : d.markers)
+            EXPECT_TRUE(verbs.count(m.verb)) << d.file << ":" << m.line << ": unknown doc-test marker '" << m.verb << "'";
     int made = 0, skipped = 0;
     for (const Recipe& recipe : r.recipes) (recipe.skip.empty() ? made : skipped) += int(recipe.pictures.size());
     std::printf("%d pictures made by the documents' commands, %d not (their markers say why)\n", made, skipped);
     EXPECT_GT(made, 50);
+}
+
+// The pieces the markers are resolved with, on text of their own.
+TEST(DocsImagesMarkers, OutputsRenamedPassesFoundAndTracedCommandsTold) {
+    std::string problem;
+    EXPECT_EQ(with_output("senca render a.toml -o a.png --spp 4   # a comment", "docs/images/x.png", &problem),
+              "senca render a.toml -o docs/images/x.png --spp 4   # a comment");
+    EXPECT_EQ(problem, "");
+    with_output("senca render a.toml", "x.png", &problem);
+    EXPECT_EQ(problem, "the command names 0 outputs, not one");
+    const std::vector<std::string> passes = files_written("senca render s.toml --passes -o d/p.png");
+    ASSERT_EQ(passes.size(), 7u);
+    EXPECT_EQ(passes[0], "d/p.png");
+    EXPECT_EQ(passes[1], "d/p-ambient.png");
+    EXPECT_EQ(passes[6], "d/p-background.png");
+    EXPECT_EQ(files_written("senca render s.toml -o d/p.png").size(), 1u);
+    EXPECT_TRUE(is_traced("senca render s.toml --backend trace --spp 4 -o x.png\n"));
+    EXPECT_TRUE(is_traced("senca compare s.toml --backends raster,trace -o x.png\n"));
+    EXPECT_FALSE(is_traced("senca compare s.toml --backends raster,gl -o x.png\n"));
+    EXPECT_FALSE(is_traced("cd docs\nsenca texture n.toml -o n.png\n"));
+    EXPECT_EQ(test_name_of("docs/images/tone-maps/cornell-aces.png"), "tone_maps_cornell_aces");
+    Image a(2, 1, Color(0.4f)), b = a;
+    EXPECT_TRUE(difference(a, b).within_tolerance(false));
+    b.pixels[1] = Color(0.4f + 2.2f / 255.0f);  // 2 codes
+    EXPECT_TRUE(difference(a, b).within_tolerance(false));
+    b.pixels[1] = Color(0.4f + 3.0f / 255.0f);
+    EXPECT_EQ(difference(a, b).largest, 3);
+    EXPECT_FALSE(difference(a, b).within_tolerance(false));
+    EXPECT_FALSE(difference(a, b).within_tolerance(true));  // half of the pixels
 }
 
 TEST_P(DocsImages, RenderAsCommitted) {
@@ -304,6 +340,9 @@ TEST_P(DocsImages, RenderAsCommitted) {
                      << ", which this build has not made";
     const bool compare = !recipe.traced || all_pictures();
     std::string commands = recipe.script;
+    if (!compare && recipe.script.find("senca ") == std::string::npos)
+        GTEST_SKIP() << recipe.where << ": " << recipe.pictures.front()
+                     << ": a program's figure with a path-traced panel, made and compared only with SENCA_DOC_IMAGES_ALL=1";
     if (!compare) {
         std::printf("%s: path traced, compared only with SENCA_DOC_IMAGES_ALL=1 (it takes minutes on two cores): run "
                     "at --spp 1, its size checked\n",

@@ -71,6 +71,47 @@ TEST(TextureNodes, NestedNodesEvaluateAsComposedByHand) {
     }
 }
 
+// docs/textures.md's nested.png and mix.png once showed marble swirling as if bent by an
+// amount of about 2 where the same keys give straight, softly bent veins (the default amount
+// 0.5, as marble.png alone shows): the pictures were old, not the evaluation. A node nested in
+// a checker or a mix reads its own keys with the defaults, and is evaluated at the very point,
+// footprint and all, that it is evaluated at alone.
+TEST(TextureNodes, ANestedNodeIsTheSameNodeAlone) {
+    TextureCache cache;
+    const TextureNodePtr alone = parse(R"(diffuse = { texture = "marble", scale = 4 })", cache);
+    const TextureNodePtr in_checker = parse(
+        R"(diffuse = { texture = "checker", scale = 8, a = [0.9, 0.9, 0.9], b = { texture = "marble", scale = 4 } })",
+        cache);
+    const TextureNodePtr in_mix = parse(R"(diffuse = { texture = "mix", a = 0, b = { texture = "marble", scale = 4 }, factor = 1 })", cache);
+    const auto& nested = std::get<SolidParameters>(in_checker->description().inputs[1].node->description().parameters);
+    EXPECT_EQ(nested.marble.amount, 0.5f);
+    EXPECT_EQ(nested.marble.frequency, 1.0f);
+    EXPECT_EQ(nested.marble.octaves.octaves, 5);
+    EXPECT_EQ(nested.transform.scale, Vec3(4.0f));
+    int dark = 0;
+    for (int i = 0; i < 400; ++i) {
+        const float u = (float(i % 20) + 0.37f) / 20.0f, v = (float(i / 20) + 0.61f) / 20.0f;
+        for (float footprint : {0.0f, 1.0f / 256.0f}) {
+            const ShadingPoint p = shading_point({u, v}, {u, v, 0.0f}, footprint);
+            const Color marble = alone->evaluate(p);
+            EXPECT_EQ(in_mix->evaluate(p), marble) << u << " " << v;
+            // A dark square of the checker, away from its edges: its weight is 1 and it is the marble.
+            const float su = u * 8 - std::floor(u * 8), sv = v * 8 - std::floor(v * 8);
+            if ((int(std::floor(u * 8)) + int(std::floor(v * 8))) % 2 == 1 && su > 0.1f && su < 0.9f && sv > 0.1f &&
+                sv < 0.9f) {
+                EXPECT_EQ(in_checker->evaluate(p), marble) << u << " " << v;
+                ++dark;
+            }
+        }
+    }
+    EXPECT_GT(dark, 100);
+    // The veins: t = 1/2 + 1/2 sin(2 pi (x' + 0.5 turbulence(p'))) at p' = 4 p, by hand.
+    const Vec3 q(0.3f * 4, 0.7f * 4, 0.0f);
+    const float t = 0.5f + 0.5f * std::sin(2.0f * kPi * (q.x + 0.5f * turbulence(q, {5, 2.0f, 0.5f}, 0.0f)));
+    expect_color_near(alone->evaluate(shading_point({0.3f, 0.7f}, {0.3f, 0.7f, 0.0f}, 0.0f)),
+                      lerp(Color(0.92f, 0.9f, 0.86f), Color(0.2f, 0.2f, 0.25f), t), 1e-6f);
+}
+
 TEST(TextureNodes, ConstantsMixScaleAndRamp) {
     TextureCache cache;
     const ShadingPoint p = shading_point({0.3f, 0.3f}, {0.3f, 0.3f, 0}, 0.0f);
