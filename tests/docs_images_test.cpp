@@ -337,7 +337,7 @@ TEST_P(DocsImages, RenderAsCommitted) {
     if (!recipe.skip.empty()) GTEST_SKIP() << recipe.where << ": " << recipe.pictures.front() << ": " << recipe.skip;
     if (!recipe.needs.empty() && !fs::exists(needed_file(recipe.needs)))
         GTEST_SKIP() << recipe.where << ": " << recipe.pictures.front() << " needs " << recipe.needs
-                     << ", which this build has not made";
+                     << ", which is not there";
     const bool compare = !recipe.traced || all_pictures();
     std::string commands = recipe.script;
     if (!compare && recipe.script.find("senca ") == std::string::npos)
@@ -426,7 +426,7 @@ int print_script(const std::vector<std::string>& names) {
         body += "echo \"   $((SECONDS - start)) s\"\n";
         if (!recipe.needs.empty())
             body = "if [ -e " + shell_quote(needed_file(recipe.needs).string()) + " ]; then\n" + body + "else\n  echo " +
-                   shell_quote("not made:" + list + ": needs " + recipe.needs + ", which this build has not made") +
+                   shell_quote("not made:" + list + ": needs " + recipe.needs + ", which is not there") +
                    "\nfi\n";
         out += body;
     }
