@@ -314,6 +314,8 @@ inline std::string copy_of_tree() {
     const fs::path source = test::source_dir();
     fs::copy(source / "scenes", fs::path(root) / "scenes", fs::copy_options::recursive);
     fs::copy(source / "docs", fs::path(root) / "docs", fs::copy_options::recursive);
+    fs::create_directories(fs::path(root) / "bench");
+    fs::copy(source / "bench" / "scenes", fs::path(root) / "bench" / "scenes", fs::copy_options::recursive);
     fs::create_directory_symlink(fs::path(SENCA_EXECUTABLE).parent_path(), fs::path(root) / "build");
     for (const Document& d : read_documents(test::source_dir()))
         for (const Block& b : d.blocks)

@@ -1,7 +1,7 @@
 // The documents as a tested contract: every shell command of README.md and docs/*.md (each
 // ```sh and ```bash block, and each inline `senca ...` span that is a whole command) runs as
 // a user types it after the README's `export PATH="$PWD/build:$PATH"`, in a copy of the tree
-// (scenes/, docs/, build/ the build folder), and must exit as the text says (0, or a block's
+// (scenes/, docs/, bench/scenes/, build/ the build folder), and must exit as the text says (0, or a block's
 // `exit N` marker for its last command), within a time limit, writing every file it names with
 // -o as a readable, non-empty image. Markers in the documents (tests/doc_markdown.h) make the
 // slow commands smaller and skip, with their reason, the ones a test cannot run. A command that
