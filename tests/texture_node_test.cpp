@@ -83,7 +83,7 @@ TEST(TextureNodes, ANestedNodeIsTheSameNodeAlone) {
         R"(diffuse = { texture = "checker", scale = 8, a = [0.9, 0.9, 0.9], b = { texture = "marble", scale = 4 } })",
         cache);
     const TextureNodePtr in_mix = parse(R"(diffuse = { texture = "mix", a = 0, b = { texture = "marble", scale = 4 }, factor = 1 })", cache);
-    const auto& nested = std::get<SolidParameters>(in_checker->description().inputs[1].node->description().parameters);
+    const SolidParameters nested = std::get<SolidParameters>(in_checker->description().inputs[1].node->description().parameters);
     EXPECT_EQ(nested.marble.amount, 0.5f);
     EXPECT_EQ(nested.marble.frequency, 1.0f);
     EXPECT_EQ(nested.marble.octaves.octaves, 5);
