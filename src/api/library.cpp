@@ -282,13 +282,7 @@ RendererSettings renderer_settings_of(const RenderSettings& settings) {
     if (settings.filter != "box" && settings.filter != "gaussian")
         throw InputError("--filter: expected box or gaussian, got '" + settings.filter + "'");
     if (settings.threads < 0 || settings.threads > 1024) throw InputError("--threads: must be in [0, 1024], not " + std::to_string(settings.threads));
-    RendererSettings out;
-    out.trace.samples_per_pixel = settings.spp;
-    out.trace.max_depth = settings.max_depth;
-    out.trace.seed = settings.seed;
-    out.trace.filter = settings.filter == "gaussian" ? trace::PixelFilter::Gaussian : trace::PixelFilter::Box;
-    out.gl.gpu = settings.gpu;
-    return out;
+    return senca::renderer_settings(settings.spp, settings.max_depth, settings.seed, settings.filter == "gaussian", settings.gpu);
 }
 
 // The scene with the settings applied, as `senca render` has it before it renders.

@@ -154,13 +154,7 @@ void render_frame(Renderer& renderer, const RenderFlags& flags, bool passes, con
 }
 
 RendererSettings renderer_settings(const RenderFlags& flags) {
-    RendererSettings settings;
-    settings.trace.samples_per_pixel = flags.spp;
-    settings.trace.max_depth = flags.max_depth;
-    settings.trace.seed = flags.seed;
-    settings.trace.filter = flags.filter == "gaussian" ? trace::PixelFilter::Gaussian : trace::PixelFilter::Box;
-    settings.gl.gpu = flags.gpu;
-    return settings;
+    return senca::renderer_settings(flags.spp, flags.max_depth, flags.seed, flags.filter == "gaussian", flags.gpu);
 }
 
 double median(std::vector<double> values) {

@@ -51,4 +51,14 @@ std::unique_ptr<Renderer> make_renderer(std::string_view name, const Scene& scen
     throw InputError("--backend: unknown backend '" + std::string(name) + "' (use raster, trace or gl)");
 }
 
+RendererSettings renderer_settings(int spp, int max_depth, uint32_t seed, bool gaussian_filter, int gpu) {
+    RendererSettings settings;
+    settings.trace.samples_per_pixel = spp;
+    settings.trace.max_depth = max_depth;
+    settings.trace.seed = seed;
+    settings.trace.filter = gaussian_filter ? trace::PixelFilter::Gaussian : trace::PixelFilter::Box;
+    settings.gl.gpu = gpu;
+    return settings;
+}
+
 }  // namespace senca

@@ -11,6 +11,7 @@
 // scene as it is.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -45,6 +46,9 @@ public:
     // Whether RenderOptions::passes gives the ambient, diffuse, specular and emission images.
     virtual bool draws_passes() const = 0;
 };
+
+// The backends' settings from the options the command and the library take alike.
+RendererSettings renderer_settings(int spp, int max_depth, uint32_t seed, bool gaussian_filter, int gpu);
 
 // "raster", "trace", "gl", in that order.
 std::span<const std::string_view> renderer_names();
