@@ -10,5 +10,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::string path = senca::fuzz::write_input_file(senca::fuzz::as_text(data, size), "input.gltf");
     senca::fuzz::refuse_bad_input([&] { senca::load_scene(path); });
+    // Posed by its first animation (a frame of a bare model), where the animations are read as
+    // errors, not warnings.
+    senca::LoadOptions frame;
+    frame.frame = 5;
+    senca::fuzz::refuse_bad_input([&] { senca::load_scene(path, frame); });
     return 0;
 }

@@ -203,6 +203,8 @@ def main():
         glb = glb_from_gltf(path)
         if glb:
             seeds["glb"][name[:-5] + ".glb"] = glb
+    # senca's own animated model: every channel path and interpolation it plays.
+    seeds["gltf"]["mobile-animated.gltf"] = read(os.path.join(ROOT, "scenes", "assets", "mobile.gltf"))
     for path in small_files(os.path.join(ASSIMP, "glTF2", "**", "*.glb"), 40000):
         name = os.path.relpath(path, os.path.join(ASSIMP, "glTF2")).replace("/", "-")
         seeds["glb"][name] = read(path)

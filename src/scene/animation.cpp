@@ -51,6 +51,11 @@ std::string describe_animation(const Animation& a) {
                       t.at.size() == 1 ? "" : "s", t.at.front(), t.at.back(), interpolation_name(t.interpolation));
         text += line;
     }
+    for (const ModelAnimation& m : a.models) {
+        std::snprintf(line, sizeof line, "  %-28s '%s': %zu channel%s, %g s\n", ("model " + m.model).c_str(), m.name.c_str(),
+                      m.channels, m.channels == 1 ? "" : "s", m.duration);
+        text += line;
+    }
     if (a.orbit) {
         std::snprintf(line, sizeof line, "  %-28s %g turn%s about [%g, %g, %g] through [%g, %g, %g]\n", "camera orbit",
                       a.orbit->turns, a.orbit->turns == 1 ? "" : "s", a.orbit->axis.x, a.orbit->axis.y,

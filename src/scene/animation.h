@@ -42,11 +42,21 @@ struct Orbit {
     int line = 0;
 };
 
+// A model's own node animation that plays in the frames (glTF; scene/gltf_animation.h), at
+// frame / fps seconds: what `senca info` lists of it.
+struct ModelAnimation {
+    std::string model;  // the file, as the scene names it
+    std::string name;   // the animation's name in that file
+    double duration = 0;  // seconds
+    size_t channels = 0;
+};
+
 struct Animation {
     int start = 0, end = 0;  // the frames, both included
     double fps = 24;
     std::vector<AnimationTrack> tracks;
     std::optional<Orbit> orbit;
+    std::vector<ModelAnimation> models;
     int frame_count() const { return end - start + 1; }
 };
 

@@ -62,9 +62,11 @@ bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::st
 
 class GltfReader {
 public:
-    GltfReader(const std::string& path, const tinygltf::Model& model) : path_(path), model_(model) {}
+    GltfReader(const std::string& path, const tinygltf::Model& model, const GltfPose& pose)
+        : path_(path), model_(model), pose_(pose) {}
 
     GltfModel read() {
+        read_animations();
         for (const tinygltf::Material& m : model_.materials) out_.materials.push_back(material(m));
         const int scene_index = model_.defaultScene >= 0 ? model_.defaultScene : 0;
         if (model_.scenes.empty()) {
@@ -105,8 +107,122 @@ private:
             out_.warnings.push_back(message);
     }
 
-    // The node's local transform: its matrix (column-major) or T R S.
-    Mat4 local_transform(const tinygltf::Node& node, int index) const {
+    // The file's animations, checked; the one posed (pose_.time) chosen and its channels kept by
+    // node. A broken animation that is not played is only a warning.
+    void read_animations() {
+        for (size_t a = 0; a < model_.animations.size(); ++a) {
+            try {
+                out_.animations.push_back(animation(int(a)));
+            } catch (const InputError& e) {
+                if (pose_.time) throw;
+                warn(e.message() + " (the animation is not played, so it is skipped)");
+                out_.animations.push_back({});  // keeps the indices of the others
+                out_.animations.back().name = "animation " + std::to_string(a);
+            }
+        }
+        if (!pose_.time) return;
+        if (!std::isfinite(*pose_.time)) fail("the animation time is not a finite number");
+        if (out_.animations.empty()) fail("the file has no animations to play");
+        int chosen = pose_.animation_index;
+        if (!pose_.animation_name.empty()) {
+            chosen = -1;
+            for (size_t a = 0; a < out_.animations.size(); ++a)
+                if (out_.animations[a].name == pose_.animation_name) chosen = int(a);
+        }
+        if (chosen < 0 || size_t(chosen) >= out_.animations.size()) {
+            std::string names;
+            for (const GltfAnimation& a : out_.animations) names += (names.empty() ? "'" : ", '") + a.name + "'";
+            fail("no animation " + (pose_.animation_name.empty() ? std::to_string(chosen) : "'" + pose_.animation_name + "'") +
+                 " (the file's animations: " + names + ")");
+        }
+        for (const GltfChannel& c : out_.animations[size_t(chosen)].channels) {
+            const std::array<double, 4> v = sample_channel(c, *pose_.time);
+            NodePose& p = posed_[c.node];
+            if (c.path == GltfChannelPath::Translation) p.translation.assign(v.begin(), v.begin() + 3);
+            if (c.path == GltfChannelPath::Rotation) p.rotation.assign(v.begin(), v.end());
+            if (c.path == GltfChannelPath::Scale) p.scale.assign(v.begin(), v.begin() + 3);
+        }
+    }
+
+    // animations[a]: its samplers' key times and values, its channels' target nodes and paths
+    // (glTF 2.0 section 5.2-5.5).
+    GltfAnimation animation(int a) {
+        const tinygltf::Animation& g = model_.animations[size_t(a)];
+        const std::string at = "animations[" + std::to_string(a) + "]";
+        GltfAnimation out;
+        out.name = g.name.empty() ? "animation " + std::to_string(a) : g.name;
+        for (size_t ci = 0; ci < g.channels.size(); ++ci) {
+            const tinygltf::AnimationChannel& channel = g.channels[ci];
+            const std::string at_channel = at + ".channels[" + std::to_string(ci) + "]";
+            GltfChannel c;
+            if (channel.target_path == "translation") c.path = GltfChannelPath::Translation;
+            else if (channel.target_path == "rotation") c.path = GltfChannelPath::Rotation;
+            else if (channel.target_path == "scale") c.path = GltfChannelPath::Scale;
+            else if (channel.target_path == "weights") {
+                if (pose_.time) warn(at_channel + ": morph target weights are not animated by senca (the channel is skipped)");
+                continue;
+            } else {
+                if (pose_.time) warn(at_channel + ": target path '" + channel.target_path + "' is not animated by senca (the channel is skipped)");
+                continue;
+            }
+            if (channel.target_node < 0) continue;  // no node: an extension's target (glTF 2.0 5.5.1)
+            if (size_t(channel.target_node) >= model_.nodes.size())
+                fail(at_channel + ".target.node " + std::to_string(channel.target_node) + " does not exist");
+            c.node = channel.target_node;
+            if (channel.sampler < 0 || size_t(channel.sampler) >= g.samplers.size())
+                fail(at_channel + ".sampler " + std::to_string(channel.sampler) + " does not exist");
+            const tinygltf::AnimationSampler& sampler = g.samplers[size_t(channel.sampler)];
+            const std::string at_sampler = at + ".samplers[" + std::to_string(channel.sampler) + "]";
+            const std::string method = sampler.interpolation.empty() ? "LINEAR" : sampler.interpolation;
+            if (method == "STEP") c.interpolation = GltfInterpolation::Step;
+            else if (method == "LINEAR") c.interpolation = GltfInterpolation::Linear;
+            else if (method == "CUBICSPLINE") c.interpolation = GltfInterpolation::CubicSpline;
+            else fail(at_sampler + ".interpolation '" + method + "' is not STEP, LINEAR or CUBICSPLINE");
+            const std::string input_what = at_sampler + ".input", output_what = at_sampler + ".output";
+            const tinygltf::Accessor& input = accessor(sampler.input, input_what.c_str());
+            if (input.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
+                fail(input_what + ": accessor " + std::to_string(sampler.input) + " is not of floats (key times in seconds)");
+            c.times = floats(sampler.input, 1, input_what.c_str());
+            if (c.times.empty()) fail(input_what + ": the sampler has no keys");
+            for (size_t k = 1; k < c.times.size(); ++k)
+                if (!(c.times[k] > c.times[k - 1]))
+                    fail(input_what + ": key times must increase strictly (key " + std::to_string(k) + " at " +
+                         std::to_string(c.times[k]) + " s after " + std::to_string(c.times[k - 1]) + " s)");
+            c.values = floats(sampler.output, c.width(), output_what.c_str());
+            const size_t per_key = c.interpolation == GltfInterpolation::CubicSpline ? 3 : 1;
+            const size_t expected = c.times.size() * per_key * size_t(c.width());
+            if (c.values.size() != expected)
+                fail(output_what + ": " + std::to_string(c.values.size() / size_t(c.width())) + " values for " +
+                     std::to_string(c.times.size()) + " keys (" + method + " needs " + std::to_string(per_key) + " per key)");
+            if (c.path == GltfChannelPath::Rotation)
+                for (size_t k = 0; k < c.values.size(); k += 4) {
+                    const double n = std::sqrt(double(c.values[k]) * c.values[k] + double(c.values[k + 1]) * c.values[k + 1] +
+                                               double(c.values[k + 2]) * c.values[k + 2] + double(c.values[k + 3]) * c.values[k + 3]);
+                    // A cubic spline's tangents are not unit quaternions; its values must be.
+                    const bool tangent = per_key == 3 && (k / 4) % 3 != 1;
+                    if (!tangent && !(n > 0)) fail(output_what + ": rotation " + std::to_string(k / 4) + " is not a quaternion (zero)");
+                }
+            if (model_.nodes[size_t(c.node)].matrix.size() == 16)
+                fail(at_channel + ": node " + std::to_string(c.node) +
+                     " is animated but has a 'matrix' (an animated node must give translation, rotation and scale; glTF 2.0 section 3.5.3)");
+            out.channels.push_back(std::move(c));
+        }
+        return out;
+    }
+
+    // The node's local transform: its matrix (column-major) or T R S, the animated parts of T R S
+    // taken from the pose.
+    Mat4 local_transform(const tinygltf::Node& written, int index) const {
+        const tinygltf::Node* posed_node = &written;
+        tinygltf::Node copy;
+        if (auto it = posed_.find(index); it != posed_.end()) {
+            copy = written;
+            if (!it->second.translation.empty()) copy.translation = it->second.translation;
+            if (!it->second.rotation.empty()) copy.rotation = it->second.rotation;
+            if (!it->second.scale.empty()) copy.scale = it->second.scale;
+            posed_node = &copy;
+        }
+        const tinygltf::Node& node = *posed_node;
         for (const auto& [name, values] : {std::pair<const char*, const std::vector<double>*>{"matrix", &node.matrix},
                                            {"translation", &node.translation},
                                            {"rotation", &node.rotation},
@@ -618,8 +734,15 @@ private:
         return {r.x, r.y, r.z};
     }
 
+    // A node's animated translation, rotation and scale at the pose's time (empty: as written).
+    struct NodePose {
+        std::vector<double> translation, rotation, scale;
+    };
+
     std::string path_;
     const tinygltf::Model& model_;
+    GltfPose pose_;
+    std::map<int, NodePose> posed_;
     GltfModel out_;
     bool needs_default_material_ = false;
     size_t triangles_ = 0;  // drawn so far
@@ -629,7 +752,7 @@ private:
 
 }  // namespace
 
-GltfModel load_gltf(const std::string& path) {
+GltfModel load_gltf(const std::string& path, const GltfPose& pose) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "cannot open the glTF file");
     tinygltf::TinyGLTF loader;
@@ -662,7 +785,7 @@ GltfModel load_gltf(const std::string& path) {
         if (required != "KHR_lights_punctual" && required != "KHR_materials_emissive_strength" &&
             required != "KHR_texture_transform")
             throw InputError(path, 0, "the file requires the extension " + required + ", which senca does not support");
-    GltfModel out = GltfReader(path, model).read();
+    GltfModel out = GltfReader(path, model, pose).read();
     out.warnings.insert(out.warnings.begin(), json_warnings.begin(), json_warnings.end());
     return out;
 }

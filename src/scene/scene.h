@@ -103,6 +103,9 @@ struct Scene {
     std::vector<Material> materials;  // never empty once loaded
     Mesh mesh;                        // every object, in world space
     bool camera_framed = false;       // the camera was placed by frame_camera (the file gave none)
+    // What frame_camera frames when not empty (else the mesh): the bounds' corners of every pose
+    // of a bare animated model, so that its frames share one camera.
+    std::vector<Vec3> framing_points;
     std::vector<std::string> warnings;  // things the loaders let pass, e.g. a missing MTL file
 };
 

@@ -64,7 +64,7 @@ constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse", 
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
                                             "divisions", "major",   "minor",     "sides",        "tessellation",
-                                            "texcoords", "uv_scale", "uv_axis"};
+                                            "texcoords", "uv_scale", "uv_axis", "animation"};
 constexpr std::string_view kPrimitives[] = {"sphere", "uv-sphere", "plane", "cube", "torus", "teapot"};
 
 // Output size limits: a 16384-pixel side, and 8192^2 = 64 Mi pixels in all.
@@ -795,6 +795,10 @@ private:
                                 (primitive ? (own.empty() ? " (it takes no parameters)" : " (it takes " + keys_text(own) + ")")
                                            : " (only built-in primitives take parameters)"));
 
+        const std::string ext = lowercase_extension(*mesh_name);
+        if (s.has("animation") && (given || (ext != ".gltf" && ext != ".glb")))
+            s.fail("animation", s.label("animation") + " applies to glTF models (.gltf, .glb): their own node animations");
+
         std::optional<uint32_t> material;
         if (auto name = s.string("material")) {
             auto it = std::find_if(scene_.materials.begin(), scene_.materials.begin() + static_cast<long>(file_materials_),
@@ -930,7 +934,16 @@ private:
         if (gltf) {
             // A glTF model as an object: its meshes (under their node transforms) and materials;
             // its cameras and lights belong to a whole scene and are left out here.
-            GltfModel model = load_gltf(resolved.string());
+            const GltfPose pose = object_pose(s);
+            GltfModel model;
+            try {
+                model = load_gltf(resolved.string(), pose);
+            } catch (const InputError& e) {
+                // The object chose an animation the model does not have: say so at its line.
+                if (pose.time && e.file() == resolved.string() && e.message().rfind("no animation", 0) == 0)
+                    s.fail("animation", "'" + name + "': " + e.message());
+                throw;
+            }
             for (const std::string& w : model.warnings) scene_.warnings.push_back(resolved.string() + ": " + w);
             if (model.camera || !model.lights.empty())
                 scene_.warnings.push_back(resolved.string() + ": its cameras and lights are ignored in an [[object]]");
@@ -947,6 +960,26 @@ private:
         Mesh mesh = std::move(model.mesh);
         if (!model.normals_from_file) mesh.normals.clear();
         return adopt_materials(std::move(mesh), model.materials, material);
+    }
+
+    // [[object]] animation = NAME | INDEX | false: which of a glTF model's animations plays in the
+    // frames of an animated scene (the first by default; false: none, its nodes as written).
+    GltfPose object_pose(const Section& s) const {
+        GltfPose pose;
+        if (const toml::node* n = s.node("animation")) {
+            if (const auto* flag = n->as_boolean()) {
+                if (!flag->get()) return pose;
+            } else if (const auto* text = n->as_string()) {
+                if (text->get().empty()) s.fail("animation", s.label("animation") + " must not be empty");
+                pose.animation_name = text->get();
+            } else if (n->is_integer()) {
+                pose.animation_index = s.integer("animation", 0, 0, 1 << 20);
+            } else {
+                s.wrong_type("animation", *n, "an animation's name, its index or false");
+            }
+        }
+        pose.time = options_.model_time;
+        return pose;
     }
 
     // The [[object]]'s material for every triangle, or else the file's own materials joining the
@@ -997,9 +1030,62 @@ toml::table parse_scene_text(std::string_view text, const std::string& path) {
 
 toml::table parse_scene_file(const std::string& path) { return parse_scene_text(read_text(path), path); }
 
+namespace {
+
+int last_model_frame(const GltfAnimation& animation);
+
+ModelAnimation model_animation(const std::string& name, const GltfAnimation& animation) {
+    ModelAnimation m;
+    m.model = name;
+    m.name = animation.name;
+    m.duration = animation.duration();
+    m.channels = animation.channels.size();
+    return m;
+}
+
+// The glTF models of a scene file's [[object]] tables whose animations play in its frames.
+void add_object_model_animations(const toml::table& root, const std::string& path, Animation& animation) {
+    const toml::array* objects = root["object"].as_array();
+    if (!objects) return;
+    for (const toml::node& node : *objects) {
+        const toml::table* object = node.as_table();
+        if (!object) continue;
+        const std::optional<std::string> mesh = (*object)["mesh"].value<std::string>();
+        if (!mesh) continue;
+        const std::string ext = lowercase_extension(*mesh);
+        if (ext != ".gltf" && ext != ".glb") continue;
+        const toml::node* choice = object->get("animation");
+        if (choice && choice->is_boolean() && !choice->as_boolean()->get()) continue;
+        const fs::path file = fs::path(path).parent_path() / *mesh;
+        std::error_code ec;
+        if (!fs::is_regular_file(file, ec)) continue;  // the scene reader says so when it loads
+        const std::vector<GltfAnimation> animations = load_gltf(file.string()).animations;
+        for (size_t i = 0; i < animations.size(); ++i) {
+            const bool chosen = choice && choice->is_string() ? animations[i].name == choice->as_string()->get()
+                                                              : int64_t(i) == (choice && choice->is_integer() ? choice->as_integer()->get() : 0);
+            if (chosen) animation.models.push_back(model_animation(*mesh, animations[i]));
+        }
+    }
+}
+
+}  // namespace
+
 std::optional<Animation> read_scene_animation(const std::string& path) {
-    if (lowercase_extension(path) != ".toml") return std::nullopt;
-    return read_animation(parse_scene_file(path), path);
+    const std::string ext = lowercase_extension(path);
+    if (ext == ".gltf" || ext == ".glb") {
+        const std::vector<GltfAnimation> animations = load_gltf(path).animations;
+        if (animations.empty()) return std::nullopt;
+        Animation animation;
+        animation.fps = kModelFramesPerSecond;
+        animation.end = last_model_frame(animations.front());
+        animation.models.push_back(model_animation(fs::path(path).filename().string(), animations.front()));
+        return animation;
+    }
+    if (ext != ".toml") return std::nullopt;
+    const toml::table root = parse_scene_file(path);
+    std::optional<Animation> animation = read_animation(root, path);
+    if (animation) add_object_model_animations(root, path, *animation);
+    return animation;
 }
 
 Scene load_scene_file(const std::string& path, const LoadOptions& options) {
@@ -1014,8 +1100,10 @@ Scene load_scene_file(const std::string& path, const LoadOptions& options) {
         throw InputError(path, 0, "--frame " + std::to_string(frame) + " is outside the scene's animation (frames " +
                                       std::to_string(animation->start) + ".." + std::to_string(animation->end) + ")");
     apply_animation(root, *animation, frame, path);
+    LoadOptions posed = options;
+    posed.model_time = frame / animation->fps;  // the glTF models' own animations
     try {
-        return SceneReader(path, root, options).read();
+        return SceneReader(path, root, posed).read();
     } catch (const InputError& e) {
         // A value the animation made: say which frame made it.
         bool animated = animation->orbit && e.line() == animation->orbit->line;
@@ -1032,6 +1120,9 @@ Scene load_scene_document(const toml::table& document, const std::string& path, 
 }
 
 Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
+    if (options.frame)
+        throw InputError(path, 0, "--frame " + std::to_string(*options.frame) +
+                                      ": the mesh has no animation (senca plays glTF models' animations and scene files' [animation])");
     ObjModel model;
     if (lowercase_extension(path) == ".obj") {
         model = load_obj(path);
@@ -1060,8 +1151,51 @@ Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
     return scene;
 }
 
+namespace {
+
+// A bare model's frames: its first animation over 0 .. duration at kModelFramesPerSecond.
+int last_model_frame(const GltfAnimation& animation) {
+    return int(std::lround(std::min(animation.duration(), 1e6) * kModelFramesPerSecond));
+}
+
+// The corners of the model's bounds in poses across its first animation (every key time, or
+// 65 times evenly spread when there are more), so that all its frames share one framing.
+std::vector<Vec3> animation_framing_points(const std::string& path, const GltfModel& first_pose) {
+    std::vector<double> times;
+    for (const GltfChannel& c : first_pose.animations.front().channels) times.insert(times.end(), c.times.begin(), c.times.end());
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    if (times.size() > 65) {
+        const double end = first_pose.animations.front().duration();
+        times.clear();
+        for (int i = 0; i <= 64; ++i) times.push_back(end * i / 64.0);
+    }
+    std::vector<Vec3> corners;
+    for (double t : times) {
+        GltfPose pose;
+        pose.time = t;
+        const Bounds b = mesh_bounds(load_gltf(path, pose).mesh);
+        for (int i = 0; i < 8; ++i) corners.push_back({i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z});
+    }
+    return corners;
+}
+
+}  // namespace
+
 Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options) {
-    GltfModel model = load_gltf(path);
+    GltfPose pose;
+    if (options.frame) {
+        const std::vector<GltfAnimation> animations = load_gltf(path).animations;
+        if (animations.empty())
+            throw InputError(path, 0, "--frame " + std::to_string(*options.frame) + ": the model has no animations");
+        const int last = last_model_frame(animations.front());
+        if (*options.frame < 0 || *options.frame > last)
+            throw InputError(path, 0, "--frame " + std::to_string(*options.frame) + " is outside the model's animation '" +
+                                          animations.front().name + "' (frames 0.." + std::to_string(last) + " at " +
+                                          std::to_string(int(kModelFramesPerSecond)) + " fps)");
+        pose.time = *options.frame / kModelFramesPerSecond;
+    }
+    GltfModel model = load_gltf(path, pose);
     Scene scene;
     scene.source = path;
     for (const std::string& w : model.warnings) scene.warnings.push_back(path + ": " + w);
@@ -1074,6 +1208,7 @@ Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options) {
     if (model.camera) {
         scene.camera = *model.camera;
     } else {
+        if (pose.time) scene.framing_points = animation_framing_points(path, model);
         frame_camera(scene);
     }
     scene.lights = std::move(model.lights);
@@ -1103,12 +1238,13 @@ void add_three_point_lights(Scene& scene) {
 }
 
 void frame_camera(Scene& scene) {
-    const Mesh& mesh = scene.mesh;
-    if (mesh.positions.empty()) return;
-    Bounds bounds = mesh_bounds(mesh);
+    const std::vector<Vec3>& points = scene.framing_points.empty() ? scene.mesh.positions : scene.framing_points;
+    if (points.empty()) return;
+    Bounds bounds;
+    for (const Vec3& p : points) bounds.add(p);
     Vec3 centre = bounds.center();
     float radius = 0;
-    for (const Vec3& p : mesh.positions) radius = std::max(radius, length(p - centre));
+    for (const Vec3& p : points) radius = std::max(radius, length(p - centre));
     if (!(radius > 0) || !std::isfinite(radius)) radius = 1.0f;  // a single point: any scale will do
 
     Camera& c = scene.camera;

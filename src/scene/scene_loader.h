@@ -27,6 +27,10 @@ struct LoadOptions {
     // The frame of an animated scene (scene/animation.h): its first frame when not given; an
     // InputError for a frame outside the animation or a scene without one.
     std::optional<int> frame;
+    // The clock of glTF models' own node animations, in seconds: set by the loader for a frame of
+    // an animated scene file (frame / fps; [[object]] animation chooses which plays); unset, a
+    // model's nodes stand as written. A bare .gltf/.glb plays its first animation at frame / 24.
+    std::optional<double> model_time;
     // Meshes given in memory (the library's Scene::add_mesh), by name: `[[object]] mesh = NAME`
     // takes one of these before a built-in primitive or a file of that name. Their vertices are
     // in object space; their material ids are replaced by the object's material.
@@ -54,8 +58,12 @@ Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options = {
 // The key/fill/back directional lights of a bare mesh, placed relative to the scene's camera.
 void add_three_point_lights(Scene& scene);
 
-// Points the camera at the bounding sphere of the scene's mesh so it fills the view,
-// and sets near/far to enclose it.
+// The frame rate of a bare glTF model's frames (`senca render model.glb --frame N` shows its
+// first animation at N / 24 s; frames 0 .. its duration x 24).
+constexpr double kModelFramesPerSecond = 24.0;
+
+// Points the camera at the bounding sphere of the scene's mesh (or of its framing_points) so it
+// fills the view, and sets near/far to enclose it.
 void frame_camera(Scene& scene);
 
 }  // namespace senca
