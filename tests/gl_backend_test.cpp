@@ -49,6 +49,7 @@
 #include "raster/rasterizer.h"
 #include "render/renderer.h"
 #include "render/scene_overrides.h"
+#include "scene/primitives.h"
 #include "scene/scene_loader.h"
 #include "shading/environment_map.h"
 #include "shading/fog.h"
@@ -374,7 +375,6 @@ TEST_P(GlScenes, AgreeWithTheRasterizer) {
     size.height = int(std::lround(240.0 * scene.output.height / scene.output.width));
     size.samples = 1;
     apply_overrides(scene, size);
-    if (const std::string why = test::gl_not_drawn_yet(scene); !why.empty()) GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
     scene.output.background = {0, 1, 0};
     const Scene loaded = scene;
     for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
@@ -561,6 +561,101 @@ TEST(GlImages, SamplesAndPassesAgreeWithTheRasterizer) {
                 EXPECT_EQ(r.beyond_edges, 0) << names[i] << " at " << samples << " samples" << r.listed_examples();
             }
         }
+}
+
+// A material's own environment (MTL refl: scene/material.h) is mirrored in place of the scene's,
+// in every method; two mirror spheres side by side, one with its own map (red above the horizon,
+// blue below) and one reflecting the scene's (green above, yellow below), against the rasterizer.
+TEST(GlImages, MaterialsOwnEnvironmentsAreMirrored) {
+    REQUIRE_GL_CONTEXT(context);
+    auto two_colours = [](Color above, Color below) {
+        Environment e;
+        e.image = Image(64, 32);
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 64; ++x) e.image.at(x, y) = y < 16 ? above : below;
+        return e;
+    };
+    Scene scene;
+    scene.output.width = 240;
+    scene.output.height = 120;
+    scene.output.samples = 1;
+    scene.output.background = {0, 1, 0};
+    scene.camera.position = {0, 0, 6};
+    scene.camera.look_at = {0, 0, 0};
+    scene.camera.fov_y_degrees = 30;
+    scene.shading.global_ambient = Color(0.0f);
+    scene.environment = two_colours({0, 0.8f, 0}, {0.8f, 0.8f, 0});
+    Material own, shared;
+    own.name = "own";
+    shared.name = "shared";
+    for (Material* m : {&own, &shared}) {
+        m->ambient = m->diffuse = Color(0.05f);
+        m->specular = Color(0.0f);
+        m->reflectivity = Color(1.0f);
+    }
+    own.reflection_environment = std::make_shared<const Environment>(two_colours({0.8f, 0, 0}, {0, 0, 0.8f}));
+    scene.materials = {own, shared};
+    Mesh left = make_icosphere(4), right = make_icosphere(4);
+    transform_mesh(left, Mat4::translate({-1.2f, 0, 0}));
+    transform_mesh(right, Mat4::translate({1.2f, 0, 0}));
+    left.material_ids.assign(left.triangle_count(), 0);
+    right.material_ids.assign(right.triangle_count(), 1);
+    append_mesh(left, right);
+    scene.mesh = left;
+    const Scene loaded = scene;
+    for (ShadingMethod method : {ShadingMethod::Flat, ShadingMethod::Gouraud, ShadingMethod::Phong}) {
+        scene = loaded;
+        scene.shading.method = method;
+        const RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
+        gl::GlRenderer renderer(scene, context);
+        const RenderOutput gpu = renderer.render(RenderOptions{});
+        const Agreement r = compare_images(cpu.color, gpu.color, scene);
+        std::printf("gl image: own environments %s psnr=%.1f dB within2=%.3f%% max=%d beyond-edges=%d\n",
+                    method_name(method), r.psnr, 100 * r.within, r.max_difference, r.beyond_edges);
+        EXPECT_GE(r.within, 0.99) << method_name(method);
+        EXPECT_EQ(r.beyond_edges, 0) << method_name(method) << r.listed_examples();
+        // Each sphere shows its own environment: red and blue on the left, green and yellow on the
+        // right (where the lower half reflects what lies below the horizon).
+        int red_left = 0, blue_left = 0, red_right = 0, green_right = 0;
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < 240; ++x) {
+                const Color c = gpu.color.at(x, y);
+                const bool left_half = x < 120;
+                if (c.x > 0.5f && c.y < 0.2f && c.z < 0.2f) (left_half ? red_left : red_right)++;
+                if (left_half && c.z > 0.5f && c.x < 0.2f && c.y < 0.2f) blue_left++;
+                if (!left_half && c.y > 0.5f && c.y < 0.95f && c.x < 0.2f && c.z < 0.2f && y > 20 && y < 100 && x > 150 && x < 210) green_right++;
+            }
+        EXPECT_GT(red_left, 500) << method_name(method);
+        EXPECT_GT(blue_left, 500) << method_name(method);
+        EXPECT_EQ(red_right, 0) << method_name(method);
+        EXPECT_GT(green_right, 500) << method_name(method);
+    }
+}
+
+// Screen-linear Gouraud (interpolation = "screen") evaluates a fragment's triangle's vertices again
+// with its own screen weights: the normal and bump maps tilt their normals there as in the
+// vertex shader (the hammered sphere of scenes/textures.toml is bump-mapped), in one image with
+// the rasterizer's.
+TEST(GlImages, ScreenInterpolatedGouraudTiltsTheVertexNormals) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = load_scene(test::source_dir() + "/scenes/textures.toml");
+    SceneOverrides size;
+    size.width = 240, size.height = 180, size.samples = 1;
+    apply_overrides(scene, size);
+    scene.output.background = {0, 1, 0};
+    scene.shading.method = ShadingMethod::Gouraud;
+    scene.shading.interpolation = Interpolation::Screen;
+    const RenderOutput cpu = Rasterizer(scene).render(RenderOptions{});
+    gl::GlRenderer renderer(scene, context);
+    const RenderOutput gpu = renderer.render(RenderOptions{});
+    Scene without_shadows = scene;
+    without_shadows.shadows.enabled = false;
+    const RenderOutput unshadowed = Rasterizer(without_shadows).render(RenderOptions{});
+    const Agreement r = compare_images(cpu.color, gpu.color, scene, &unshadowed.color);
+    std::printf("gl image: textures.toml screen-linear Gouraud psnr=%.1f dB within2=%.3f%% max=%d beyond-edges=%d\n", r.psnr,
+                100 * r.within, r.max_difference, r.beyond_edges);
+    EXPECT_GE(r.within, 0.99);
+    EXPECT_EQ(r.beyond_edges, 0) << r.listed_examples();
 }
 
 // Lights and materials are read at every frame: an edit between two frames is drawn by the next.

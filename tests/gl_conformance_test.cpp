@@ -17,9 +17,8 @@
 // a texture node and an alpha mask.
 //
 // Each case prints `gl conformance: CASE psnr=XX.X dB within2=99.98% max=3 ...` (PSNR over all
-// channels, peak 255; 99 where equal). A case with what the GL backend does not draw yet
-// (test::gl_not_drawn_yet) is skipped with that reason printed. SENCA_CONFORMANCE_KEEP=DIR
-// keeps every case's scene and both images there.
+// channels, peak 255; 99 where equal). SENCA_CONFORMANCE_KEEP=DIR keeps every case's scene and
+// both images there.
 // Without an OpenGL 4.5 context the cases skip, except in CI (CI set), where they fail.
 #include <gtest/gtest.h>
 
@@ -101,11 +100,6 @@ TEST_P(GlConformance, AgreesWithTheRasterizer) {
     for (const auto& [name, text] : c.files) test::write_file(dir, name, text);
     const std::string scene_path = test::write_file(dir, "scene.toml", c.scene.toml());
     const Scene scene = load_scene(scene_path);
-    if (const std::string why = test::gl_not_drawn_yet(scene); !why.empty()) {
-        std::printf("gl conformance: %s skipped: the GL backend does not draw %s yet\n", label.c_str(), why.c_str());
-        std::fflush(stdout);
-        GTEST_SKIP() << "the GL backend does not draw " << why << " yet";
-    }
 
     const std::string raster = dir + "/raster.png", gl = dir + "/gl.png";
     const std::string shading = phong ? " --shading phong" : "";

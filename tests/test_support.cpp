@@ -130,13 +130,6 @@ std::shared_ptr<gl::GlContext> shared_gl_context(std::string& why) {
     return context;
 }
 
-std::string gl_not_drawn_yet(const Scene& scene) {
-    for (const Material& m : scene.materials) {
-        if (m.reflection_environment) return "materials' own reflection maps";
-    }
-    return "";
-}
-
 namespace {
 std::vector<uint8_t> encoded(const Image& image, const Scene& scene) {
     const Image shown = apply_tone_mapping(image, scene.output.tone_mapping);

@@ -58,10 +58,6 @@ std::string bunny_obj();   // the Stanford bunny OBJ converted at build time
 // not free on llvmpipe) and made current; null where none can be made, with why.
 std::shared_ptr<gl::GlContext> shared_gl_context(std::string& why);
 
-// Why the GL backend cannot draw a scene the way the CPU does yet ("materials' own reflection
-// maps"; normal and bump maps in Gouraud shading are the caller's to leave out); empty: it can.
-std::string gl_not_drawn_yet(const Scene& scene);
-
 // How far two images of one scene agree, the CPU rasterizer's and the GL backend's, both as
 // 8-bit code values of the scene's output (its tone map and encoding).
 //

@@ -242,12 +242,7 @@ int run_render(const RenderFlags& flags) {
         renderer = make_renderer(flags.backend, scene, settings);
     double load_ms = ms_since(load_start);
     double upload_ms = -1;
-    if (auto* gpu = dynamic_cast<gl::GlRenderer*>(renderer.get())) {
-        upload_ms = gpu->upload_ms();
-        if (!flags.quiet)
-            for (const std::string& what : gpu->unsupported())
-                std::fprintf(stderr, "senca: warning: --backend gl does not draw %s yet\n", what.c_str());
-    }
+    if (auto* gpu = dynamic_cast<gl::GlRenderer*>(renderer.get())) upload_ms = gpu->upload_ms();
 
     RenderOutput frame;
     ImageMetadata metadata;

@@ -75,6 +75,24 @@ vec3 senca_mapped_normal(SencaShadingPoint p, vec3 n, vec3 lambda, int triangle)
     if (!(length(tangent) > 0.0)) return n;
     return senca_perturbed_normal(p, n, normalize(tangent), handedness, dp_du, dp_dv);
 }
+
+// Gouraud's maps at a vertex, in the vertex's own frame (raster: vertex_mapped_normal): the mean
+// dP/du, dP/dv of its triangles and its tangent (or dP/du) made orthogonal to n; the normal
+// unchanged where that frame is degenerate. Read from the vertex attributes in the vertex shader
+// and from these buffers where a fragment evaluates its triangle's vertices again.
+layout(std430, binding = 14) readonly buffer SencaDpDu { float senca_dp_du[]; };
+layout(std430, binding = 15) readonly buffer SencaDpDv { float senca_dp_dv[]; };
+vec3 senca_dp_du_of(uint v) { return vec3(senca_dp_du[3 * v], senca_dp_du[3 * v + 1], senca_dp_du[3 * v + 2]); }
+vec3 senca_dp_dv_of(uint v) { return vec3(senca_dp_dv[3 * v], senca_dp_dv[3 * v + 1], senca_dp_dv[3 * v + 2]); }
+
+vec3 senca_vertex_mapped_normal(SencaShadingPoint p, vec3 n, vec3 dp_du, vec3 dp_dv, vec4 vertex_tangent) {
+    if (!(u_has_vertex_frames && length(cross(dp_du, dp_dv)) > 0.0)) return n;
+    vec3 tangent = u_has_tangents ? vertex_tangent.xyz : dp_du;
+    float handedness = u_has_tangents && vertex_tangent.w < 0.0 ? -1.0 : 1.0;
+    tangent = tangent - n * dot(tangent, n);
+    if (!(length(tangent) > 0.0)) return n;
+    return senca_perturbed_normal(p, n, normalize(tangent), handedness, dp_du, dp_dv);
+}
 )glsl";
 
 }  // namespace
@@ -144,13 +162,7 @@ void main() {
     SencaShadingPoint point = senca_point_sample(a_texcoord, a_position);
     senca_material_at(m, point);
 #ifdef SENCA_PERTURBS_NORMAL
-    // The normal and bump maps at the vertex, in its own frame (raster: vertex_mapped_normal).
-    if (u_has_vertex_frames && length(cross(a_dp_du, a_dp_dv)) > 0.0) {
-        vec3 tangent = u_has_tangents ? a_tangent.xyz : a_dp_du;
-        float handedness = u_has_tangents && a_tangent.w < 0.0 ? -1.0 : 1.0;
-        tangent = tangent - n * dot(tangent, n);
-        if (length(tangent) > 0.0) n = senca_perturbed_normal(point, n, normalize(tangent), handedness, a_dp_du, a_dp_dv);
-    }
+    n = senca_vertex_mapped_normal(point, n, a_dp_du, a_dp_dv, a_tangent);
 #endif
 #endif
     for (int side = 0; side < (u_two_sided ? 2 : 1); ++side) {
@@ -434,7 +446,12 @@ void main() {
             vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
             SencaMaterial m = senca_materials[u_material];
 #ifdef SENCA_TEXTURED
-            senca_material_at(m, senca_point_sample(senca_texcoord_of(senca_vertex_of(i)), p));
+            uint v = senca_vertex_of(i);
+            SencaShadingPoint point = senca_point_sample(senca_texcoord_of(v), p);
+            senca_material_at(m, point);
+#ifdef SENCA_PERTURBS_NORMAL
+            n = senca_vertex_mapped_normal(point, n, senca_dp_du_of(v), senca_dp_dv_of(v), senca_tangents[v]);
+#endif
 #endif
             SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
             position += p * b[i];

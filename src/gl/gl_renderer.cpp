@@ -122,6 +122,14 @@ struct GlRenderer::Resources {
     std::unique_ptr<EnvironmentMap> environment;
     const Image* environment_image = nullptr;  // the image they were made of
     GLuint environment_levels[EnvironmentMap::kLevels] = {};
+    // Materials' own environments (MTL refl, scene/material.h), mirrored in place of the scene's:
+    // each one's levels, kept while a material names it.
+    struct OwnEnvironment {
+        std::shared_ptr<const Environment> source;
+        std::unique_ptr<EnvironmentMap> map;
+        GLuint levels[EnvironmentMap::kLevels] = {};
+    };
+    std::vector<OwnEnvironment> own_environments;
 
     ~Resources() {
         sample.destroy();
@@ -132,6 +140,7 @@ struct GlRenderer::Resources {
             for (GLuint p : pair)
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
+        for (OwnEnvironment& own : own_environments) glDeleteTextures(EnvironmentMap::kLevels, own.levels);
         material_textures.clear();
         GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, dp_du, dp_dv, lights, materials};
         glDeleteBuffers(10, buffers);
@@ -151,18 +160,6 @@ GlRenderer::GlRenderer(const Scene& scene, std::shared_ptr<GlContext> context)
     upload_mesh();
     glFinish();
     upload_ms_ = ms_since(start);
-
-    bool textured = false, reflective = false;
-    for (const Material& m : scene_.materials) {
-        textured |= m.textures.perturbs_normal();
-        reflective |= m.reflectivity.x > 0 || m.reflectivity.y > 0 || m.reflectivity.z > 0 || m.textures.reflectivity ||
-                      m.bsdf == ScatteringModel::Mirror;
-    }
-    bool own_environments = false;
-    for (const Material& m : scene_.materials) own_environments |= bool(m.reflection_environment);
-    if (own_environments && reflective)
-        unsupported_.push_back("materials' own reflection maps (MTL refl: they mirror the scene's environment)");
-    (void)reflective;
 }
 
 GlRenderer::~GlRenderer() {
@@ -248,13 +245,16 @@ void GlRenderer::upload_mesh() {
 }
 
 // The environment map's levels as float textures, made again only when the image changes (the
-// intensity and rotation are uniforms).
+// intensity and rotation are uniforms); and the materials' own environments', made for those new
+// since the last frame and dropped for those no material names any more.
 void upload_environment(GlRenderer::Resources& r, const Scene& scene);
+void upload_own_environments(GlRenderer::Resources& r, const Scene& scene);
 
 void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     context_->make_current();
     Resources& r = *gl_;
     upload_environment(r, scene_);
+    upload_own_environments(r, scene_);
     const int width = scene_.output.width, height = scene_.output.height;
     const bool passes = options.passes;
     const int images = passes ? kMaxImages : 1;
@@ -288,6 +288,8 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, r.dp_du);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 15, r.dp_dv);
 
     // The shadow maps of this frame's lights, then the lights with their maps' layers.
     std::vector<GlShadowMaps::MaterialRange> ranges(scene_.materials.size());
@@ -330,11 +332,16 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     base.environment_map = environment && environment->has_image();
     for (size_t i = 0; i < scene_.lights.size(); ++i) base.shadows |= r.shadows.first_layer(i) >= 0;
     std::vector<GLuint> material_program(scene_.materials.size(), 0);
+    // Per material: its own environment (null: the scene's).
+    std::vector<const Resources::OwnEnvironment*> material_environment(scene_.materials.size(), nullptr);
     std::vector<GLuint> programs;  // the distinct ones
     for (size_t m = 0; m < scene_.materials.size(); ++m) {
         if (!r.material_count[m]) continue;
         const Material& material = scene_.materials[m];
         ProgramVariant variant = material_variant(base, material);
+        for (const Resources::OwnEnvironment& own : r.own_environments)
+            if (own.source == material.reflection_environment) material_environment[m] = &own;
+        if (material_environment[m]) variant.environment_map = true;
         if (r.material_textures[m]) {
             variant.textures_key = r.material_textures[m]->key;
             variant.perturbs_normal = r.material_textures[m]->perturbs_normal;
@@ -349,15 +356,17 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     const Camera& camera = scene_.camera;
     const Mat4 projection = camera.projection_matrix(float(width) / float(height));
     const Mat4 view = camera.view();
-    const Color sky = environment ? environment->color * environment->intensity : scene_.output.background;
-    const float environment_scale = environment ? environment->intensity : 1.0f;
-    const float environment_rotation = environment ? radians(environment->rotation_degrees) : 0.0f;
-    auto set_environment = [&](GLuint p) {
-        set_vec3(p, "u_environment_color", sky);
-        glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_scale"), environment_scale);
-        glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_rotation"), environment_rotation);
+    // The environment's uniforms and level textures: the scene's, or a material's own.
+    auto set_environment = [&](GLuint p, const Environment* e) {
+        set_vec3(p, "u_environment_color", e ? e->color * e->intensity : scene_.output.background);
+        glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_scale"), e ? e->intensity : 1.0f);
+        glProgramUniform1f(p, glGetUniformLocation(p, "u_environment_rotation"), e ? radians(e->rotation_degrees) : 0.0f);
     };
-    for (int k = 0; k < EnvironmentMap::kLevels; ++k) glBindTextureUnit(GLuint(9 + k), r.environment_levels[k]);
+    auto bind_environment = [&](const GLuint* levels) {
+        for (int k = 0; k < EnvironmentMap::kLevels; ++k) glBindTextureUnit(GLuint(9 + k), levels[k]);
+    };
+    const Environment* scene_environment = environment ? &*environment : nullptr;
+    bind_environment(r.environment_levels);
     const Fog& fog = scene_.fog;
     const ShadowSettings& shadow = scene_.shadows;
     for (GLuint program : programs) {
@@ -374,7 +383,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_int(program, "u_has_vertex_frames", scene_.mesh.has_normals());
         glProgramUniform2f(program, glGetUniformLocation(program, "u_viewport"), float(width), float(height));
         set_int(program, "u_orthographic", camera.projection == Projection::Orthographic);
-        set_environment(program);
+        set_environment(program, scene_environment);
         set_int(program, "u_fog_mode", fog_mode_code(fog.mode));
         set_int(program, "u_fog_radial", fog.distance == FogDistance::Radial);
         set_vec3(program, "u_fog_color", fog.color);
@@ -402,7 +411,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
         set_int(b, "u_ray_orthographic", rays.orthographic());
         glProgramUniform2f(b, glGetUniformLocation(b, "u_ray_half_extent"), rays.half_width(), rays.half_height());
         glProgramUniform2f(b, glGetUniformLocation(b, "u_viewport"), float(width), float(height));
-        set_environment(b);
+        set_environment(b, scene_environment);
     }
 
     const Clock::time_point gpu_start = Clock::now();
@@ -434,6 +443,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
             glDisable(GL_CULL_FACE);
             glDisable(GL_BLEND);
             glUseProgram(background_program);
+            bind_environment(r.environment_levels);
             glBindVertexArray(r.vao);  // core profile draws need one; the pass reads no attributes
             glProgramUniform2f(background_program, glGetUniformLocation(background_program, "u_sample_offset"),
                                float(o.x) / float(kSubpixelScale), float(o.y) / float(kSubpixelScale));
@@ -456,6 +466,10 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
             const GLuint program = material_program[m];
             glUseProgram(program);
             if (r.material_textures[m]) bind_material_textures(*r.material_textures[m]);
+            // Programs are shared between materials: each draw sets the environment it mirrors.
+            const Resources::OwnEnvironment* own = material_environment[m];
+            set_environment(program, own ? own->source.get() : scene_environment);
+            bind_environment(own ? own->levels : r.environment_levels);
             set_int(program, "u_material", int(m));
             set_int(program, "u_first_triangle", int(r.material_first[m]));
             glDrawElements(GL_TRIANGLES, GLsizei(3 * r.material_count[m]), GL_UNSIGNED_INT,
@@ -509,19 +523,53 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     if (options.progress) options.progress(1.0f);
 }
 
+namespace {
+
+// A map's prefiltered levels as float textures (1 x 1 black ones without a map).
+void create_level_textures(const EnvironmentMap* map, GLuint levels[EnvironmentMap::kLevels]) {
+    for (int k = 0; k < EnvironmentMap::kLevels; ++k) {
+        const Image* level = map ? &map->level(k) : nullptr;
+        const int w = level ? level->width : 1, h = level ? level->height : 1;
+        glCreateTextures(GL_TEXTURE_2D, 1, &levels[k]);
+        glTextureStorage2D(levels[k], 1, GL_RGB32F, w, h);
+        if (level) glTextureSubImage2D(levels[k], 0, 0, 0, w, h, GL_RGB, GL_FLOAT, level->pixels.data());
+    }
+}
+
+}  // namespace
+
 void upload_environment(GlRenderer::Resources& r, const Scene& scene) {
     const Image* image = scene.environment && scene.environment->has_image() ? &scene.environment->image : nullptr;
     if (r.environment_levels[0] && image == r.environment_image) return;
     glDeleteTextures(EnvironmentMap::kLevels, r.environment_levels);
     r.environment_image = image;
     if (image) r.environment = std::make_unique<EnvironmentMap>(*scene.environment);
-    for (int k = 0; k < EnvironmentMap::kLevels; ++k) {
-        const Image* level = image ? &r.environment->level(k) : nullptr;
-        const int w = level ? level->width : 1, h = level ? level->height : 1;
-        glCreateTextures(GL_TEXTURE_2D, 1, &r.environment_levels[k]);
-        glTextureStorage2D(r.environment_levels[k], 1, GL_RGB32F, w, h);
-        if (level) glTextureSubImage2D(r.environment_levels[k], 0, 0, 0, w, h, GL_RGB, GL_FLOAT, level->pixels.data());
+    create_level_textures(image ? r.environment.get() : nullptr, r.environment_levels);
+}
+
+void upload_own_environments(GlRenderer::Resources& r, const Scene& scene) {
+    std::vector<GlRenderer::Resources::OwnEnvironment> kept;
+    for (const Material& material : scene.materials) {
+        const std::shared_ptr<const Environment>& source = material.reflection_environment;
+        if (!source || !source->has_image()) continue;
+        bool known = false;
+        for (const auto& own : kept) known = known || own.source == source;
+        if (known) continue;
+        auto cached = std::find_if(r.own_environments.begin(), r.own_environments.end(),
+                                   [&](const auto& own) { return own.source == source; });
+        if (cached != r.own_environments.end()) {
+            kept.push_back(std::move(*cached));
+            r.own_environments.erase(cached);
+            continue;
+        }
+        GlRenderer::Resources::OwnEnvironment own;
+        own.source = source;
+        own.map = std::make_unique<EnvironmentMap>(*source);
+        create_level_textures(own.map.get(), own.levels);
+        kept.push_back(std::move(own));
     }
+    for (auto& dropped : r.own_environments) glDeleteTextures(EnvironmentMap::kLevels, dropped.levels);
+    r.own_environments = std::move(kept);
 }
 
 std::string describe_context(int gpu) {

@@ -47,8 +47,6 @@ public:
 
     const GlInfo& info() const { return context_->info(); }
     double upload_ms() const { return upload_ms_; }
-    // What this scene uses that the backend does not draw yet (empty when it draws all of it).
-    const std::vector<std::string>& unsupported() const { return unsupported_; }
 
     struct Resources;  // the GL objects (gl_renderer.cpp)
 
@@ -58,7 +56,6 @@ private:
     std::shared_ptr<GlContext> context_;
     std::unique_ptr<Resources> gl_;
     double upload_ms_ = 0;
-    std::vector<std::string> unsupported_;
 };
 
 // The text of `senca info --gl`: the platform, vendor, renderer and version a context gets.
