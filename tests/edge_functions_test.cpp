@@ -258,13 +258,13 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
             tiny_triangle_covers<2, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
         ASSERT_EQ(covers_2, small_bounds ? scan_covers : true) << "trial " << trial;
         // The same triangle on every lane of a part.
-        PartInts lx[3], ly[3], lat[3], la[3], lb[3], lbias[3];
-        for (int k = 0; k < 3; ++k) lx[k] = PartInts{} + x[k], ly[k] = PartInts{} + y[k];
-        edges_at_corner<PartInts>(lx, ly, PartInts{} + px0 * kSubpixelScale, PartInts{} + py0 * kSubpixelScale, lat, la,
+        NativeInts lx[3], ly[3], lat[3], la[3], lb[3], lbias[3];
+        for (int k = 0; k < 3; ++k) lx[k] = NativeInts{} + x[k], ly[k] = NativeInts{} + y[k];
+        edges_at_corner<NativeInts>(lx, ly, NativeInts{} + px0 * kSubpixelScale, NativeInts{} + py0 * kSubpixelScale, lat, la,
                                   lb, lbias);
-        const PartInts lanes = tiny_triangle_covers<3, PartInts>(lat, la, lb, lbias, PartInts{} + px0, PartInts{} + px1,
-                                                                 PartInts{} + py0, PartInts{} + py1, sample_x, sample_y);
-        for (int l = 0; l < kPartLanes; ++l) ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
+        const NativeInts lanes = tiny_triangle_covers<3, NativeInts>(lat, la, lb, lbias, NativeInts{} + px0, NativeInts{} + px1,
+                                                                 NativeInts{} + py0, NativeInts{} + py1, sample_x, sample_y);
+        for (int l = 0; l < kNativeLanes; ++l) ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
         ++tested;
         (scan_covers ? covering : empty) += 1;
     }

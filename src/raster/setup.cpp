@@ -53,7 +53,7 @@ struct EmitContext {
 
 // The pixels with a sample point inside a bounding box [min_x, max_x] x [min_y, max_y]
 // (1/256 pixel), clipped to the viewport: px*256 + offset in [min_x, max_x] (arithmetic
-// shift = floor). For one triangle (I = int32_t) or a register's worth (I = PartInts).
+// shift = floor). For one triangle (I = int32_t) or a register's worth (I = NativeInts).
 template <class I>
 void pixel_bounds(const EmitContext& context, I min_x, I max_x, I min_y, I max_y, I& px0, I& px1, I& py0,
                          I& py1) {
@@ -147,7 +147,7 @@ __attribute__((always_inline)) inline void emit(const EmitContext& context, Chun
     store_triangle(context, chunk, t, r, inv_area, inv_w, swapped, front, bary, x, y, flat_done);
 }
 
-// Sets up kPartLanes triangles from t at once on SIMD lanes: emit's arithmetic for a group
+// Sets up kNativeLanes triangles from t at once on SIMD lanes: emit's arithmetic for a group
 // whose every triangle either lies outside one view-volume plane or needs no clipping and
 // spreads less than kSmallTriangleExtent (so twice its area fits int32); the same records,
 // bit for bit (the same integers, the same float operations), stored in the same order.
@@ -156,14 +156,14 @@ __attribute__((always_inline)) inline void emit(const EmitContext& context, Chun
 // branches that data decides.)
 bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chunk& chunk, size_t t) {
     const Frame& frame = context.frame;
-    using I = PartInts;
-    using F = PartFloats;
+    using I = NativeInts;
+    using F = NativeFloats;
     I corner_of_lane;  // where lane l's vertex indices start, from triangle t's
-    for (int l = 0; l < kPartLanes; ++l) corner_of_lane[l] = 3 * l;
+    for (int l = 0; l < kNativeLanes; ++l) corner_of_lane[l] = 3 * l;
     const int32_t* const first = reinterpret_cast<const int32_t*>(frame.mesh.indices.data() + 3 * t);
     // The index stream, four groups ahead: gathers do not set the hardware prefetcher going.
-    if (t + 5 * kPartLanes <= frame.triangle_count)
-        for (int line = 0; line < 3 * kPartLanes; line += 16) __builtin_prefetch(first + 12 * kPartLanes + line);
+    if (t + 5 * kNativeLanes <= frame.triangle_count)
+        for (int line = 0; line < 3 * kNativeLanes; line += 16) __builtin_prefetch(first + 12 * kNativeLanes + line);
     I vertex[3];
     for (int k = 0; k < 3; ++k) vertex[k] = gather_lanes(first + k, corner_of_lane);
     // Lanes not wholly outside one plane. In a frame where no vertex needs clipping every
@@ -217,7 +217,7 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     if (context.one_sample)
         keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
                                                    context.offset_min_x, context.offset_min_y);
-    for (int l = 0; l < kPartLanes; ++l) {
+    for (int l = 0; l < kNativeLanes; ++l) {
         if (!keep[l]) continue;
         RasterTriangle r;
         const int32_t lane_at[3] = {at_corner[0][l], at_corner[1][l], at_corner[2][l]};
@@ -260,9 +260,9 @@ void set_up_chunk(const Frame& frame, const VertexBuffers& vertices, std::vector
     const ScreenVertex* const screen = vertices.screen.data();
     size_t group_end = t_begin;  // triangles before it were set up on lanes
     for (size_t t = t_begin; t < t_end; ++t) {
-        if (t == group_end && frame.lane_setup && t + kPartLanes <= t_end) {
+        if (t == group_end && frame.lane_setup && t + kNativeLanes <= t_end) {
             // A group on lanes where it can be; otherwise its triangles one by one below.
-            group_end = t + kPartLanes;
+            group_end = t + kNativeLanes;
             if (set_up_lanes(context, vertices, chunk, t)) {
                 t = group_end - 1;
                 continue;

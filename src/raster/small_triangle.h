@@ -15,32 +15,24 @@
 
 #include "raster/edge_functions.h"
 #include "raster/sample_pattern.h"
+#include "shading/lanes.h"
 
 namespace senca {
 
 constexpr int kBlockLanes = 16;  // sample points per block, for every pattern
-// The block is held in parts of the target's native vector width: GCC lowers a vector
-// comparison wider than the hardware's to scalar code.
-#if defined(__AVX512F__)
-constexpr int kPartLanes = 16;
-#elif defined(__AVX2__)
-constexpr int kPartLanes = 8;
-#else
-constexpr int kPartLanes = 4;
-#endif
-constexpr int kBlockParts = kBlockLanes / kPartLanes;
-typedef int32_t PartInts __attribute__((vector_size(kPartLanes * sizeof(int32_t))));
-typedef float PartFloats __attribute__((vector_size(kPartLanes * sizeof(float))));
+// The block is held in parts of the target's native vector width (shading/lanes.h's NativeInts):
+// GCC lowers a vector comparison wider than the hardware's to scalar code.
+constexpr int kBlockParts = kBlockLanes / kNativeLanes;
 
-// kBlockLanes values, lane l in part l / kPartLanes.
+// kBlockLanes values, lane l in part l / kNativeLanes.
 template <class Part>
 struct BlockOf {
     Part part[kBlockParts];
-    auto operator[](int lane) const { return part[lane / kPartLanes][lane % kPartLanes]; }
-    void set(int lane, decltype(Part{}[0]) value) { part[lane / kPartLanes][lane % kPartLanes] = value; }
+    auto operator[](int lane) const { return part[lane / kNativeLanes][lane % kNativeLanes]; }
+    void set(int lane, decltype(Part{}[0]) value) { part[lane / kNativeLanes][lane % kNativeLanes] = value; }
 };
-using BlockInts = BlockOf<PartInts>;
-using BlockFloats = BlockOf<PartFloats>;
+using BlockInts = BlockOf<NativeInts>;
+using BlockFloats = BlockOf<NativeFloats>;
 
 // Vertices spread over less than this many 1/256-pixel units (64 pixels) in x and in y keep
 // every edge value at a block's sample points within int32: |A|, |B| < 2^14 and the points
@@ -78,13 +70,13 @@ struct BlockLayout {
 
 // -1 where a condition holds, 0 elsewhere: a comparison's result on lanes already is one.
 inline int32_t as_mask(bool condition) { return -int32_t(condition); }
-inline PartInts as_mask(const PartInts& condition) { return condition; }
+inline NativeInts as_mask(const NativeInts& condition) { return condition; }
 
 // Edge k of a triangle (vertices x, y in 1/256 pixel, positive area, spread less than
 // kSmallTriangleExtent) relative to a corner (1/256 pixel) no farther from the vertices than
 // the bounding box widened by a block: A_k, B_k and E_k at the corner, exact in int32, and
 // the top-left rule's bias (EdgeFunctions'). For one triangle (I = int32_t) or a register's
-// worth (I = PartInts, as setup computes them), with the same integer operations.
+// worth (I = NativeInts, as setup computes them), with the same integer operations.
 template <class I>
 inline void edges_at_corner(const I x[3], const I y[3], I corner_x, I corner_y, I at_corner[3], I a[3], I b[3],
                             I bias[3]) {
@@ -169,11 +161,11 @@ inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_co
     const BlockInts& rows = layout.rows[row_lo][row_hi];
     BlockCoverage cover;
     for (int p = 0; p < kBlockParts; ++p) {
-        const PartInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
-        const PartInts e0 = at_corner[0] + edges.a[0] * ox + edges.b[0] * oy;
-        const PartInts e1 = at_corner[1] + edges.a[1] * ox + edges.b[1] * oy;
-        const PartInts e2 = at_corner[2] + edges.a[2] * ox + edges.b[2] * oy;
-        const PartInts biased_or = (e0 + edges.bias[0]) | (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
+        const NativeInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
+        const NativeInts e0 = at_corner[0] + edges.a[0] * ox + edges.b[0] * oy;
+        const NativeInts e1 = at_corner[1] + edges.a[1] * ox + edges.b[1] * oy;
+        const NativeInts e2 = at_corner[2] + edges.a[2] * ox + edges.b[2] * oy;
+        const NativeInts biased_or = (e0 + edges.bias[0]) | (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
         cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
         cover.e1.part[p] = e1;
         cover.e2.part[p] = e2;
@@ -218,48 +210,6 @@ inline void for_each_block(const int32_t x[3], const int32_t y[3], const BlockLa
                            int y1, int end_x, int end_y, Block&& block) {
     const BlockEdges edges(x, y, x0, y0);
     for_each_block(edges, x0, y0, layout, x0, x1, y0, y1, end_x, end_y, block);
-}
-
-// Whether any lane of a mask part is set.
-inline bool any_lane(const PartInts& mask) {
-#if defined(__AVX512F__)
-    return _mm512_test_epi32_mask(__m512i(mask), __m512i(mask)) != 0;
-#elif defined(__AVX2__)
-    return !_mm256_testz_si256(__m256i(mask), __m256i(mask));
-#else
-    return _mm_movemask_epi8(__m128i(mask)) != 0;
-#endif
-}
-
-// Lane l = base[index[l]] (a gather: one instruction where the target has one; in the masked
-// form with every lane selected, as GCC 12 warns of the plain form's undefined operand).
-inline PartInts gather_lanes(const int32_t* base, const PartInts& index) {
-#if defined(__AVX512F__)
-    return PartInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 4));
-#elif defined(__AVX2__)
-    return PartInts(
-        _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, __m256i(index), _mm256_set1_epi32(-1), 4));
-#else
-    PartInts lanes;
-    for (int l = 0; l < kPartLanes; ++l) lanes[l] = base[index[l]];
-    return lanes;
-#endif
-}
-// Lane l = base[index[l]] for bytes; reads up to 3 bytes past each, so the array needs 3
-// bytes of padding after its last entry.
-inline PartInts gather_bytes(const uint8_t* base, const PartInts& index) {
-#if defined(__AVX512F__)
-    return PartInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 1)) &
-           0xff;
-#elif defined(__AVX2__)
-    return PartInts(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(base),
-                                                __m256i(index), _mm256_set1_epi32(-1), 1)) &
-           0xff;
-#else
-    PartInts lanes;
-    for (int l = 0; l < kPartLanes; ++l) lanes[l] = base[index[l]];
-    return lanes;
-#endif
 }
 
 }  // namespace senca

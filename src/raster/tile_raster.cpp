@@ -10,7 +10,7 @@ namespace {
 // block's rows are kRowEntries consecutive entries, kRowStride apart.
 template <int kRowEntries, size_t kRowStride>
 size_t part_offset(int p) {
-    const int lane = p * kPartLanes;
+    const int lane = p * kNativeLanes;
     return size_t(lane / kRowEntries) * kRowStride + size_t(lane % kRowEntries);
 }
 // A part's lanes from the buffer and back: whole rows, or a piece of one row. A part of
@@ -19,7 +19,7 @@ size_t part_offset(int p) {
 // the pending narrow stores and waits for them to reach the cache, for every small triangle.
 template <int kRowEntries, size_t kRowStride, class V, class T>
 V load_part(const T* at) {
-    constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
+    constexpr int kRows = kNativeLanes > kRowEntries ? kNativeLanes / kRowEntries : 1;
     constexpr size_t kRowBytes = sizeof(V) / kRows;
     if constexpr (kRows > 1 && kRowBytes == 16 && sizeof(V) == 64) {
 #if defined(__AVX512F__)
@@ -44,7 +44,7 @@ V load_part(const T* at) {
 // (Stores need no such care: narrow loads of a wide store are served from it.)
 template <int kRowEntries, size_t kRowStride, class V, class T>
 void store_part(const V& lanes, T* at) {
-    constexpr int kRows = kPartLanes > kRowEntries ? kPartLanes / kRowEntries : 1;
+    constexpr int kRows = kNativeLanes > kRowEntries ? kNativeLanes / kRowEntries : 1;
     constexpr size_t kRowBytes = sizeof(V) / kRows;
     for (int r = 0; r < kRows; ++r)
         __builtin_memcpy(at + r * kRowStride, reinterpret_cast<const char*>(&lanes) + r * kRowBytes, kRowBytes);
@@ -133,25 +133,25 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
                                rect.y0 + kTileSize, [&](const BlockCoverage& cover, int bx, int by) {
                     const size_t first = (size_t(by - rect.y0) * kTileSize + size_t(bx - rect.x0)) * kSamples;
                     for (int p = 0; p < kBlockParts; ++p) {
-                        const PartInts inside = cover.inside.part[p];
+                        const NativeInts inside = cover.inside.part[p];
                         if (!any_lane(inside)) continue;
-                        const PartFloats e1 = __builtin_convertvector(cover.e1.part[p], PartFloats);
-                        const PartFloats e2 = __builtin_convertvector(cover.e2.part[p], PartFloats);
-                        const PartFloats z = depth_at(s, e1, e2);
+                        const NativeFloats e1 = __builtin_convertvector(cover.e1.part[p], NativeFloats);
+                        const NativeFloats e2 = __builtin_convertvector(cover.e2.part[p], NativeFloats);
+                        const NativeFloats z = depth_at(s, e1, e2);
                         const size_t at = first + part_offset<kRowEntries, kRowStride>(p);
-                        const PartFloats old_depth = load_part<kRowEntries, kRowStride, PartFloats>(depth + at);
-                        const PartInts pass = inside & (z < old_depth);
+                        const NativeFloats old_depth = load_part<kRowEntries, kRowStride, NativeFloats>(depth + at);
+                        const NativeInts pass = inside & (z < old_depth);
                         if (!any_lane(pass)) continue;
                         // The shade stage reads this triangle's record soon after: fetch it now.
                         __builtin_prefetch(&chunk.shade[local]);
-                        store_part<kRowEntries, kRowStride>(PartFloats(pass ? z : old_depth), depth + at);
-                        const PartInts old_triangle = load_part<kRowEntries, kRowStride, PartInts>(triangle + at);
-                        store_part<kRowEntries, kRowStride>(PartInts(pass ? PartInts{} + int32_t(id) : old_triangle),
+                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? z : old_depth), depth + at);
+                        const NativeInts old_triangle = load_part<kRowEntries, kRowStride, NativeInts>(triangle + at);
+                        store_part<kRowEntries, kRowStride>(NativeInts(pass ? NativeInts{} + int32_t(id) : old_triangle),
                                                              triangle + at);
-                        const PartFloats old_e1 = load_part<kRowEntries, kRowStride, PartFloats>(e1_of + at);
-                        store_part<kRowEntries, kRowStride>(PartFloats(pass ? e1 : old_e1), e1_of + at);
-                        const PartFloats old_e2 = load_part<kRowEntries, kRowStride, PartFloats>(e2_of + at);
-                        store_part<kRowEntries, kRowStride>(PartFloats(pass ? e2 : old_e2), e2_of + at);
+                        const NativeFloats old_e1 = load_part<kRowEntries, kRowStride, NativeFloats>(e1_of + at);
+                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e1 : old_e1), e1_of + at);
+                        const NativeFloats old_e2 = load_part<kRowEntries, kRowStride, NativeFloats>(e2_of + at);
+                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e2 : old_e2), e2_of + at);
                     }
                 });
                 continue;

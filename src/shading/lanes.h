@@ -1,6 +1,8 @@
-// Eight shading points at once (sixteen with AVX-512): the vocabulary the lighting formulas
-// are written in, so the one copy of each formula runs on a single float (tests, flat
-// shading) and on SIMD lanes (Gouraud vertices, Phong samples).
+// senca's SIMD vocabulary. FloatLanes: eight shading points at once (sixteen with AVX-512), what
+// the lighting formulas are written in, so the one copy of each formula runs on a single float
+// (tests, flat shading) and on SIMD lanes (Gouraud vertices, Phong samples). NativeInts and
+// NativeFloats: one register of the target, what the rasterizer's coverage and setup code is
+// written in (raster/small_triangle.h), with its gathers and lane tests.
 #pragma once
 
 #include <immintrin.h>
@@ -20,6 +22,20 @@ constexpr int kLanes = 8;
 // (two SSE registers each on baseline x86-64, one AVX or AVX-512 register where available).
 typedef float FloatLanes __attribute__((vector_size(kLanes * sizeof(float))));
 typedef int32_t MaskLanes __attribute__((vector_size(kLanes * sizeof(int32_t))));
+
+// One register of the target, for integer and coverage code that must stay in whole registers
+// (GCC lowers a vector comparison wider than the hardware's to scalar code): four lanes on
+// baseline x86-64, eight with AVX2, sixteen with AVX-512. (With AVX2 and AVX-512 these are the
+// same types as MaskLanes and FloatLanes.)
+#if defined(__AVX512F__)
+constexpr int kNativeLanes = 16;
+#elif defined(__AVX2__)
+constexpr int kNativeLanes = 8;
+#else
+constexpr int kNativeLanes = 4;
+#endif
+typedef int32_t NativeInts __attribute__((vector_size(kNativeLanes * sizeof(int32_t))));
+typedef float NativeFloats __attribute__((vector_size(kNativeLanes * sizeof(float))));
 
 // The mask type of a scalar type: bool for float, MaskLanes for FloatLanes.
 template <class F>
@@ -206,6 +222,48 @@ inline void store_interleaved4(FloatLanes x, FloatLanes y, FloatLanes z, FloatLa
         v[k] = shuffle_lanes(shuffle_lanes(x, y, m.to4_low[k]), shuffle_lanes(z, w, m.to4_high[k]),
                                  m.to4_pick[k]);
     __builtin_memcpy(at, v, sizeof v);
+}
+
+// Whether any lane of a native mask is set.
+inline bool any_lane(const NativeInts& mask) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi32_mask(__m512i(mask), __m512i(mask)) != 0;
+#elif defined(__AVX2__)
+    return !_mm256_testz_si256(__m256i(mask), __m256i(mask));
+#else
+    return _mm_movemask_epi8(__m128i(mask)) != 0;
+#endif
+}
+
+// Lane l = base[index[l]] (a gather: one instruction where the target has one; in the masked
+// form with every lane selected, as GCC 12 warns of the plain form's undefined operand).
+inline NativeInts gather_lanes(const int32_t* base, const NativeInts& index) {
+#if defined(__AVX512F__)
+    return NativeInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 4));
+#elif defined(__AVX2__)
+    return NativeInts(
+        _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), base, __m256i(index), _mm256_set1_epi32(-1), 4));
+#else
+    NativeInts lanes;
+    for (int l = 0; l < kNativeLanes; ++l) lanes[l] = base[index[l]];
+    return lanes;
+#endif
+}
+// Lane l = base[index[l]] for bytes; reads up to 3 bytes past each, so the array needs 3
+// bytes of padding after its last entry.
+inline NativeInts gather_bytes(const uint8_t* base, const NativeInts& index) {
+#if defined(__AVX512F__)
+    return NativeInts(_mm512_mask_i32gather_epi32(_mm512_setzero_si512(), __mmask16(0xffff), __m512i(index), base, 1)) &
+           0xff;
+#elif defined(__AVX2__)
+    return NativeInts(_mm256_mask_i32gather_epi32(_mm256_setzero_si256(), reinterpret_cast<const int*>(base),
+                                                __m256i(index), _mm256_set1_epi32(-1), 1)) &
+           0xff;
+#else
+    NativeInts lanes;
+    for (int l = 0; l < kNativeLanes; ++l) lanes[l] = base[index[l]];
+    return lanes;
+#endif
 }
 
 }  // namespace senca
