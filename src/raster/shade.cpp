@@ -123,11 +123,15 @@ inline void keep(const Frame& frame, const Shaded& shaded, Color* color, Lightin
 }  // namespace
 
 Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& material, Material* parameters) {
+    if (!parameters && !material.textures.empty()) {
+        // A copy to write the textured parameters into, made only here: a Material is costly to
+        // make and destroy (and an empty std::optional<Material> on the hot path is not free).
+        Material copy = material;
+        return shade(frame, point, material, &copy);
+    }
     const Material* lit = &material;
     Vec3 n = point.normal;
-    std::optional<Material> copy;  // made only when needed: a Material is costly to make and destroy
     if (!material.textures.empty()) {
-        if (!parameters) parameters = &copy.emplace(material);
         material_at(material, point.texture, *parameters);
         lit = parameters;
         if (point.has_frame && material.textures.perturbs_normal())
