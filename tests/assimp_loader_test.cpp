@@ -128,6 +128,21 @@ TEST(AssimpLoader, WindowsSeparatorsInAnObjsMaps) {
     EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
 }
 
+// A material with a specular colour but no shininess (PLY's and STL's defaults: specular white,
+// no exponent) has no highlight: with f = 0 it would paint the whole lit side white.
+TEST(AssimpLoader, NoShininessNoHighlight) {
+    for (const char* file : {"PLY/Wuson.ply", "STL/Spider_binary.stl"}) {
+        const AssimpModel model = load_assimp(kModels + file);
+        ASSERT_FALSE(model.materials.empty()) << file;
+        EXPECT_EQ(model.materials[0].specular, Color(0.0f)) << file;
+        EXPECT_EQ(model.materials[0].shininess, 0.0f) << file;
+    }
+    // A material that gives one keeps its specular colour.
+    const AssimpModel box = load_assimp(kModels + "FBX/box.fbx");
+    EXPECT_GT(box.materials[0].specular.x, 0.0f);
+    EXPECT_GT(box.materials[0].shininess, 1.0f);
+}
+
 TEST(AssimpLoader, CommandRendersAPly) {
     const std::string out = test::scratch_dir() + "/wuson.png";
     const test::CommandResult r = test::run_senca("render " + kModels + "PLY/Wuson.ply -o " + out + " --size 64x48 --quiet");

@@ -168,6 +168,11 @@ AssimpModel load_assimp(const std::string& path) {
         float shininess = 0;
         if (source.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) && shininess >= 0)
             m.shininess = std::min(shininess, 1e4f);
+        else
+            // No exponent, no Phong highlight: the default materials of PLY and STL (and assimp's
+            // own) give a white specular colour without one, which with f = 0 would paint the
+            // whole lit side white; the specular stays senca's default black.
+            m.specular = Color(0.0f);
         m.maps.diffuse = texture(source, aiTextureType_DIFFUSE, folder, path, m.name, model.warnings);
         m.maps.specular = texture(source, aiTextureType_SPECULAR, folder, path, m.name, model.warnings);
         m.maps.emission = texture(source, aiTextureType_EMISSIVE, folder, path, m.name, model.warnings);

@@ -7,7 +7,8 @@
 // root), triangulated; points and lines are dropped (a warning says how many); normals where
 // every mesh has them (else the loader computes them); the first texture-coordinate channel;
 // each material's diffuse, specular, ambient and emissive colours and shininess (assimp's
-// AI_MATKEY_* keys; a format without materials gets assimp's default grey), and its diffuse,
+// AI_MATKEY_* keys; a format without materials gets assimp's default grey; a material with a
+// specular colour but no shininess, as PLY's and STL's default ones, has no highlight), and its diffuse,
 // specular, emissive, normal and bump texture files as the same image nodes an MTL file's maps
 // become (scene/mtl_textures.h). Not yet: vertex colours and embedded textures (a warning each).
 #pragma once
