@@ -50,6 +50,7 @@
 #include "render/renderer.h"
 #include "render/scene_overrides.h"
 #include "scene/scene_loader.h"
+#include "scene/vertex_colors.h"
 #include "shading/environment_map.h"
 #include "shading/fog.h"
 #include "shading/lighting.h"
@@ -586,6 +587,60 @@ TEST(GlImages, ChangesBetweenFramesAreDrawn) {
         changed += !(after.color.pixels[i].x == before.color.pixels[i].x && after.color.pixels[i].y == before.color.pixels[i].y);
     }
     EXPECT_GT(changed, after.color.pixels.size() / 4);
+}
+
+// Vertex colours (scene/vertex_colors.h) are a vertex attribute: the demo scene with a colour
+// per vertex made of its position (every material, the textured ones too, gets its coloured
+// variant), drawn by raster and gl in each method, the flat one at the centroid and at the
+// provoking vertex, and with screen-linear interpolation: the image test's criterion.
+TEST(GlImages, VertexColoursAgreeWithTheRasterizer) {
+    REQUIRE_GL_CONTEXT(context);
+    Scene scene = load_scene(test::source_dir() + "/scenes/demo.toml");
+    SceneOverrides size;
+    size.width = 192, size.height = 108, size.samples = 1;
+    apply_overrides(scene, size);
+    scene.shadows.enabled = false;
+    scene.output.background = {0, 1, 0};
+    scene.fog.mode = FogMode::None;
+    const size_t materials = scene.materials.size();
+    for (const Vec3& p : scene.mesh.positions)
+        scene.mesh.colors.push_back({0.5f + 0.5f * std::sin(2.0f * p.x), 0.5f + 0.5f * std::cos(3.0f * p.y),
+                                     0.5f + 0.5f * std::sin(1.5f * p.z + 1.0f)});
+    apply_vertex_colors(scene.mesh, scene.materials);
+    ASSERT_GT(scene.materials.size(), materials);
+    struct Case {
+        const char* name;
+        ShadingMethod method;
+        FlatSource flat;
+        Interpolation interpolation;
+    };
+    for (const Case& c : {Case{"flat", ShadingMethod::Flat, FlatSource::Centroid, Interpolation::Perspective},
+                          Case{"flat provoking-vertex", ShadingMethod::Flat, FlatSource::ProvokingVertex, Interpolation::Perspective},
+                          Case{"gouraud", ShadingMethod::Gouraud, FlatSource::Centroid, Interpolation::Perspective},
+                          Case{"phong", ShadingMethod::Phong, FlatSource::Centroid, Interpolation::Perspective},
+                          Case{"gouraud screen", ShadingMethod::Gouraud, FlatSource::Centroid, Interpolation::Screen},
+                          Case{"phong screen", ShadingMethod::Phong, FlatSource::Centroid, Interpolation::Screen}}) {
+        scene.shading.method = c.method;
+        scene.shading.flat = c.flat;
+        scene.shading.interpolation = c.interpolation;
+        const Image cpu = Rasterizer(scene).render(RenderOptions{}).color;
+        const Image gpu = gl::GlRenderer(scene, context).render(RenderOptions{}).color;
+        const Agreement r = compare_images(cpu, gpu, scene);
+        std::printf("gl vertex colours: demo %s psnr=%.1f dB within2=%.3f%% max=%d\n", c.name, r.psnr, 100 * r.within,
+                    r.max_difference);
+        EXPECT_GE(r.within, 0.99) << c.name;
+        EXPECT_EQ(r.beyond_edges, 0) << c.name << r.listed_examples();
+    }
+    // And the colours count: without them the image differs.
+    Scene plain = load_scene(test::source_dir() + "/scenes/demo.toml");
+    apply_overrides(plain, size);
+    plain.shadows.enabled = false;
+    plain.output.background = {0, 1, 0};
+    plain.fog.mode = FogMode::None;
+    plain.shading.method = ShadingMethod::Phong;
+    const Agreement colours = compare_images(gl::GlRenderer(scene, context).render(RenderOptions{}).color,
+                                             gl::GlRenderer(plain, context).render(RenderOptions{}).color, plain);
+    EXPECT_LT(colours.within, 0.5);
 }
 
 // ---- The command line -----------------------------------------------------------------------

@@ -18,19 +18,22 @@ layout(std430, binding = 5) readonly buffer SencaPositions { float senca_positio
 layout(std430, binding = 6) readonly buffer SencaNormals { float senca_normals[]; };
 layout(std430, binding = 11) readonly buffer SencaTexcoords { float senca_texcoords[]; };
 layout(std430, binding = 12) readonly buffer SencaTriangleTexcoords { uint senca_triangle_textured[]; };
+layout(std430, binding = 14) readonly buffer SencaColors { float senca_colors[]; };
 uniform int u_first_triangle;  // this draw's first triangle in the index buffer
 
 uint senca_vertex_index(int triangle, int i) { return senca_indices[3 * triangle + i]; }
 vec3 senca_position_of(uint v) { return vec3(senca_positions[3 * v], senca_positions[3 * v + 1], senca_positions[3 * v + 2]); }
 vec3 senca_normal_of(uint v) { return vec3(senca_normals[3 * v], senca_normals[3 * v + 1], senca_normals[3 * v + 2]); }
 vec2 senca_texcoord_of(uint v) { return vec2(senca_texcoords[2 * v], senca_texcoords[2 * v + 1]); }
+vec3 senca_color_of(uint v) { return vec3(senca_colors[3 * v], senca_colors[3 * v + 1], senca_colors[3 * v + 2]); }
 )glsl";
 
 // Shading points of textured materials (texture/lookup.h ShadingPoint), as the rasterizer makes
 // them: at a vertex (Gouraud) or one point of a triangle (flat), a point sample with no footprint;
 // at a fragment (Phong), the uv and its derivatives per pixel from the triangle's own screen
 // positions and 1/w (raster/rasterizer.cpp textured_point), the object footprint the longer of the
-// position's two derivatives.
+// position's two derivatives. The vertex colour is the vertex's, the flat point's (the centroid's
+// mean or the provoking vertex's) or the fragment's interpolated one (white: the mesh has none).
 constexpr const char* kShadingPoints = R"glsl(
 SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
     SencaShadingPoint p;
@@ -39,6 +42,11 @@ SencaShadingPoint senca_point_sample(vec2 uv, vec3 position) {
     p.duv_dy = vec2(0.0);
     p.object_position = position;
     p.object_footprint = 0.0;
+    p.vertex_color = vec3(1.0);
+    return p;
+}
+SencaShadingPoint senca_colored(SencaShadingPoint p, vec3 vertex_color) {
+    p.vertex_color = vertex_color;
     return p;
 }
 )glsl";
@@ -120,11 +128,13 @@ layout(location = 2) in vec2 a_texcoord;
 layout(location = 3) in vec3 a_dp_du;    // the mean dP/du, dP/dv of the vertex's triangles
 layout(location = 4) in vec3 a_dp_dv;
 layout(location = 5) in vec4 a_tangent;  // the mesh's (u_has_tangents)
+layout(location = 6) in vec3 a_color;    // the mesh's vertex colour (white: none)
 uniform mat4 u_view_projection;
 
 out SENCA_INTERP vec3 v_position;
 out SENCA_INTERP vec3 v_normal;
 out SENCA_INTERP vec2 v_texcoord;
+out SENCA_INTERP vec3 v_vertex_color;
 #ifdef SENCA_GOURAUD
 out SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -137,11 +147,12 @@ void main() {
     v_position = a_position;
     v_normal = a_normal;
     v_texcoord = a_texcoord;
+    v_vertex_color = a_color;
 #ifdef SENCA_GOURAUD
     SencaMaterial m = senca_materials[u_material];
     vec3 n = a_normal;
 #ifdef SENCA_TEXTURED
-    SencaShadingPoint point = senca_point_sample(a_texcoord, a_position);
+    SencaShadingPoint point = senca_colored(senca_point_sample(a_texcoord, a_position), a_color);
     senca_material_at(m, point);
 #ifdef SENCA_PERTURBS_NORMAL
     // The normal and bump maps at the vertex, in its own frame (raster: vertex_mapped_normal).
@@ -180,6 +191,7 @@ layout(triangle_strip, max_vertices = 3) out;
 in vec3 v_position[];
 in vec3 v_normal[];
 in vec2 v_texcoord[];
+in vec3 v_vertex_color[];
 out SENCA_INTERP vec3 f_position;
 out SENCA_INTERP vec2 f_texcoord;
 flat out vec3 f_color[2];
@@ -202,12 +214,14 @@ void main() {
     // triangle has no texture coordinates).
 #ifdef SENCA_PROVOKING_VERTEX
     vec2 uv = v_texcoord[2];
+    vec3 vertex_color = v_vertex_color[2];
 #else
     vec2 uv = (v_texcoord[0] + v_texcoord[1] + v_texcoord[2]) * (1.0 / 3.0);
+    vec3 vertex_color = (v_vertex_color[0] + v_vertex_color[1] + v_vertex_color[2]) * (1.0 / 3.0);
 #endif
     bool has_texcoords = senca_triangle_textured[u_first_triangle + gl_PrimitiveIDIn] != 0u;
     if (!has_texcoords) uv = vec2(0.0);
-    senca_material_at(m, senca_point_sample(uv, p));
+    senca_material_at(m, senca_colored(senca_point_sample(uv, p), vertex_color));
 #ifdef SENCA_PERTURBS_NORMAL
 #ifdef SENCA_PROVOKING_VERTEX
     vec3 lambda = vec3(0.0, 0.0, 1.0);
@@ -276,6 +290,7 @@ flat in vec3 f_terms[10];
 in SENCA_INTERP vec3 v_position;
 in SENCA_INTERP vec3 v_normal;
 in SENCA_INTERP vec2 v_texcoord;
+in SENCA_INTERP vec3 v_vertex_color;
 #ifdef SENCA_GOURAUD
 in SENCA_INTERP vec3 v_color[2];
 #ifdef SENCA_PASSES
@@ -434,7 +449,8 @@ void main() {
             vec3 p = senca_vertex(i, false), n = senca_vertex(i, true);
             SencaMaterial m = senca_materials[u_material];
 #ifdef SENCA_TEXTURED
-            senca_material_at(m, senca_point_sample(senca_texcoord_of(senca_vertex_of(i)), p));
+            senca_material_at(m, senca_colored(senca_point_sample(senca_texcoord_of(senca_vertex_of(i)), p),
+                                               senca_color_of(senca_vertex_of(i))));
 #endif
             SencaTerms t = senca_evaluate(p, side == 0 ? n : -n, m);
             position += p * b[i];
@@ -466,6 +482,13 @@ void main() {
 #ifdef SENCA_TEXTURED
     vec3 lambda;
     SencaShadingPoint point = senca_fragment_point(position, v_texcoord, duv_dx, duv_dy, footprint, lambda);
+    // The vertex colour interpolated as the rasterizer does (perspective-correct, or the
+    // triangle's own screen weights).
+    point.vertex_color = v_vertex_color;
+#ifdef SENCA_SCREEN
+    if (exact) point.vertex_color = senca_color_of(senca_vertex_of(0)) * b.x + senca_color_of(senca_vertex_of(1)) * b.y +
+                                    senca_color_of(senca_vertex_of(2)) * b.z;
+#endif
     senca_material_at(m, point);
 #ifdef SENCA_PERTURBS_NORMAL
     if (senca_triangle_textured[u_first_triangle + gl_PrimitiveID] != 0u)

@@ -102,7 +102,7 @@ int fog_mode_code(FogMode mode) {
 }  // namespace
 
 struct GlRenderer::Resources {
-    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0;
+    GLuint vao = 0, positions = 0, normals = 0, texcoords = 0, indices = 0, triangle_texcoords = 0, tangents = 0, colors = 0;
     GLuint dp_du = 0, dp_dv = 0;  // per vertex: the mean dP/du, dP/dv of its triangles (Gouraud's frames)
     // Per material: its texture nodes as GLSL and images (null: untextured), and the nodes they
     // were made of, to make them again when an edit replaces a node.
@@ -133,8 +133,8 @@ struct GlRenderer::Resources {
                 if (p) glDeleteProgram(p);
         glDeleteTextures(EnvironmentMap::kLevels, environment_levels);
         material_textures.clear();
-        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, dp_du, dp_dv, lights, materials};
-        glDeleteBuffers(10, buffers);
+        GLuint buffers[] = {positions, normals, texcoords, indices, triangle_texcoords, tangents, colors, dp_du, dp_dv, lights, materials};
+        glDeleteBuffers(11, buffers);
         glDeleteVertexArrays(1, &vao);
         if (timer) glDeleteQueries(1, &timer);
         if (shadow_timer) glDeleteQueries(1, &shadow_timer);
@@ -185,7 +185,10 @@ void GlRenderer::upload_mesh() {
         split.normals.assign(mesh.vertex_count(), Vec3{});
         split.texcoords = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
         split.indices = mesh.indices;
+        if (mesh.has_colors()) split.colors = mesh.colors;
     }
+    // The vertex colours, white where the mesh has none (scene/mesh.h colors).
+    if (split.colors.empty()) split.colors.assign(std::max<size_t>(1, split.vertex_count()), Color(1.0f));
     bool perturbs = false;
     for (const Material& m : scene_.materials) perturbs |= m.textures.perturbs_normal();
     VertexDerivatives derivatives;
@@ -205,6 +208,7 @@ void GlRenderer::upload_mesh() {
     storage(r.normals, sizeof(Vec3), split.normals.empty() ? nullptr : split.normals.data());
     storage(r.texcoords, sizeof(Vec2), split.texcoords.empty() ? nullptr : split.texcoords.data());
     storage(r.tangents, sizeof(Vec4), split.tangents.empty() ? nullptr : split.tangents.data());
+    storage(r.colors, sizeof(Color), split.colors.data());
     storage(r.dp_du, sizeof(Vec3), derivatives.dp_du.empty() ? nullptr : derivatives.dp_du.data());
     storage(r.dp_dv, sizeof(Vec3), derivatives.dp_dv.empty() ? nullptr : derivatives.dp_dv.data());
     glCreateBuffers(1, &r.indices);
@@ -234,7 +238,8 @@ void GlRenderer::upload_mesh() {
     glVertexArrayVertexBuffer(r.vao, 3, r.dp_du, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 4, r.dp_dv, 0, sizeof(Vec3));
     glVertexArrayVertexBuffer(r.vao, 5, r.tangents, 0, sizeof(Vec4));
-    for (GLuint a = 0; a < 6; ++a) {
+    glVertexArrayVertexBuffer(r.vao, 6, r.colors, 0, sizeof(Color));
+    for (GLuint a = 0; a < 7; ++a) {
         glEnableVertexArrayAttrib(r.vao, a);
         glVertexArrayAttribFormat(r.vao, a, a == 2 ? 2 : a == 5 ? 4 : 3, GL_FLOAT, GL_FALSE, 0);
         glVertexArrayAttribBinding(r.vao, a, a);
@@ -288,6 +293,7 @@ void GlRenderer::render(const RenderOptions& options, RenderOutput& output) {
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 11, r.texcoords);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 12, r.triangle_texcoords);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 13, r.tangents);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 14, r.colors);
 
     // The shadow maps of this frame's lights, then the lights with their maps' layers.
     std::vector<GlShadowMaps::MaterialRange> ranges(scene_.materials.size());

@@ -12,6 +12,7 @@ MaterialVertexSplit split_vertices_by_material(const Mesh& mesh) {
     split.normals = mesh.normals;
     split.texcoords = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
     if (mesh.has_tangents()) split.tangents = mesh.tangents;
+    if (mesh.has_colors()) split.colors = mesh.colors;
     split.indices = mesh.indices;
     split.vertex_material.assign(mesh.vertex_count(), MaterialVertexSplit::kNoMaterial);
     // Split vertices shared by triangles of different materials.
@@ -29,6 +30,7 @@ MaterialVertexSplit split_vertices_by_material(const Mesh& mesh) {
                 split.normals.push_back(split.normals[v]);
                 split.texcoords.push_back(split.texcoords[v]);
                 if (!split.tangents.empty()) split.tangents.push_back(split.tangents[v]);
+                if (!split.colors.empty()) split.colors.push_back(split.colors[v]);
                 split.vertex_material.push_back(material);
             }
             v = it->second;

@@ -17,6 +17,7 @@ struct MaterialVertexSplit {
     std::vector<Vec3> normals;
     std::vector<Vec2> texcoords;  // per vertex; (0, 0) where the mesh has none
     std::vector<Vec4> tangents;   // per vertex, or empty when the mesh has none
+    std::vector<Color> colors;    // per vertex, or empty when the mesh has none
     // The material of each vertex (the mesh's material id), kNoMaterial for a vertex of no triangle.
     std::vector<uint32_t> vertex_material;
     std::vector<uint32_t> indices;  // three per triangle, the mesh's triangles in the mesh's order

@@ -9,12 +9,16 @@ namespace senca::raster {
 namespace {
 
 // A texture lookup at one point with no footprint (Gouraud's vertices, flat's one point).
-ShadingPoint point_sample(Vec2 uv, const Vec3& position) {
+ShadingPoint point_sample(Vec2 uv, const Vec3& position, const Color& vertex_color) {
     ShadingPoint point;
     point.lookup.uv = uv;
     point.object_position = position;
+    point.vertex_color = vertex_color;
     return point;
 }
+
+// The mesh's vertex colours (the split's), or null where it has none.
+const Color* vertex_colors(const Frame& frame) { return frame.mesh.colors.empty() ? nullptr : frame.mesh.colors.data(); }
 
 // Phong on a textured material: the sample's texture coordinate, interpolated as every other
 // attribute, with its derivatives per pixel step in x and y taken exactly from the same
@@ -236,6 +240,7 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
                 point.normal = n;
                 point.back = back;
                 point.texture = textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
+                point.texture.vertex_color = vertex_color_at(vertex_colors(frame), tri, lambda);
                 const Material& constants = frame.scene.materials[material];
                 if (constants.textures.perturbs_normal() && frame.scene.mesh.triangle_has_texcoords(t))
                     set_triangle_frame(frame, tri, lambda, point);
@@ -370,7 +375,8 @@ void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3
         point.position = positions[v];
         point.normal = normals[v];
         if (frame.textured[vertex_material[v]]) {
-            point.texture = point_sample(frame.mesh.texcoords[v], positions[v]);
+            point.texture = point_sample(frame.mesh.texcoords[v], positions[v],
+                                         frame.mesh.colors.empty() ? Color(1.0f) : frame.mesh.colors[v]);
             if (material.textures.perturbs_normal() && !frame.vertex_derivatives.dp_du.empty())
                 set_vertex_frame(frame, v, point);
         }
@@ -408,7 +414,11 @@ void light_flat(const Frame& frame, size_t t, bool front, LitColors& lit) {
             const auto& tc = frame.mesh.texcoords;
             uv = provoking ? tc[tri[2]] : (tc[tri[0]] + tc[tri[1]] + tc[tri[2]]) * (1.0f / 3.0f);
         }
-        point.texture = point_sample(uv, point.position);
+        // The vertex colour where the texture is looked up: the provoking vertex's, or the centroid's.
+        Color color(1.0f);
+        if (const Color* c = vertex_colors(frame))
+            color = provoking ? c[tri[2]] : (c[tri[0]] + c[tri[1]] + c[tri[2]]) * (1.0f / 3.0f);
+        point.texture = point_sample(uv, point.position, color);
         if (material.textures.perturbs_normal() && has_texcoords)
             set_triangle_frame(frame, tri, provoking ? Vec3{0, 0, 1} : Vec3{1, 1, 1} * (1.0f / 3.0f), point);
     }

@@ -156,11 +156,16 @@ AssimpModel load_assimp(const std::string& path) {
     }
     AssimpModel model;
     const fs::path folder = fs::path(path).parent_path();
+    // Materials that give no diffuse colour of their own (assimp's default one included): white
+    // where a mesh with vertex colours uses them, so that the colours show as they are.
+    std::vector<bool> own_diffuse;
     for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
         const aiMaterial& source = *scene->mMaterials[i];
         Material m;
         aiString name;
         m.name = source.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length ? name.C_Str() : "material " + std::to_string(i);
+        aiColor3D given;
+        own_diffuse.push_back(source.Get(AI_MATKEY_COLOR_DIFFUSE, given) == AI_SUCCESS && m.name != AI_DEFAULT_MATERIAL_NAME);
         m.diffuse = colour(source, AI_MATKEY_COLOR_DIFFUSE, m.diffuse);
         m.ambient = colour(source, AI_MATKEY_COLOR_AMBIENT, m.ambient);
         m.specular = colour(source, AI_MATKEY_COLOR_SPECULAR, m.specular);
@@ -183,8 +188,9 @@ AssimpModel load_assimp(const std::string& path) {
         model.materials.push_back(std::move(m));
     }
     if (model.materials.empty()) model.materials.push_back(Material{});
+    own_diffuse.resize(model.materials.size(), false);
 
-    bool all_normals = true, any_colours = false;
+    bool all_normals = true;
     std::function<void(const aiNode&, const Mat4&)> visit = [&](const aiNode& node, const Mat4& parent) {
         const Mat4 transform = parent * to_mat4(node.mTransformation);
         for (unsigned k = 0; k < node.mNumMeshes; ++k) {
@@ -206,7 +212,14 @@ AssimpModel load_assimp(const std::string& path) {
                 for (unsigned v = 0; v < source.mNumVertices; ++v)
                     mesh.texcoords[v] = {source.mTextureCoords[0][v].x, source.mTextureCoords[0][v].y};
             }
-            any_colours |= source.HasVertexColors(0);
+            // The first colour set, linear RGB (its alpha is not read).
+            if (source.HasVertexColors(0)) {
+                mesh.colors.resize(source.mNumVertices);
+                for (unsigned v = 0; v < source.mNumVertices; ++v)
+                    mesh.colors[v] = {source.mColors[0][v].r, source.mColors[0][v].g, source.mColors[0][v].b};
+                const unsigned id = std::min(source.mMaterialIndex, unsigned(model.materials.size() - 1));
+                if (!own_diffuse[id]) model.materials[id].diffuse = Color(1.0f);
+            }
             for (unsigned f = 0; f < source.mNumFaces; ++f) {
                 const aiFace& face = source.mFaces[f];
                 if (face.mNumIndices != 3) continue;
@@ -232,7 +245,6 @@ AssimpModel load_assimp(const std::string& path) {
                 break;
             }
     if (!model.normals_from_file) model.mesh.normals.clear();
-    if (any_colours) model.warnings.push_back("vertex colours are not drawn yet (the materials' colours are)");
     return model;
 }
 

@@ -10,7 +10,10 @@
 // AI_MATKEY_* keys; a format without materials gets assimp's default grey; a material with a
 // specular colour but no shininess, as PLY's and STL's default ones, has no highlight), and its diffuse,
 // specular, emissive, normal and bump texture files as the same image nodes an MTL file's maps
-// become (scene/mtl_textures.h). Not yet: vertex colours and embedded textures (a warning each).
+// become (scene/mtl_textures.h); the first vertex-colour set (linear RGB, alpha not read:
+// Mesh::colors, drawn as scene/vertex_colors.h says), a material without a diffuse colour of
+// its own white where a mesh with colours uses it, so that the colours show as they are. Not
+// yet: embedded textures (a warning).
 #pragma once
 
 #include <string>

@@ -126,7 +126,7 @@ PositionGroups group_by_position(const std::vector<Vec3>& positions) {
 }
 
 void subdivide_once(Mesh& mesh) {
-    const bool normals = mesh.has_normals(), texcoords = mesh.has_texcoords();
+    const bool normals = mesh.has_normals(), texcoords = mesh.has_texcoords(), colors = mesh.has_colors();
     const size_t triangles = mesh.triangle_count();
     // At most 3 edges per triangle (separate triangles); a closed mesh has 3/2, a load of 1/2 or less.
     MidpointTable midpoints(3 * triangles);
@@ -147,6 +147,7 @@ void subdivide_once(Mesh& mesh) {
             const Vec2 uv = (mesh.texcoords[a] + mesh.texcoords[b]) * 0.5f;
             mesh.texcoords.push_back(uv);
         }
+        if (colors) mesh.colors.push_back((mesh.colors[a] + mesh.colors[b]) * 0.5f);
         return m;
     };
     std::vector<uint32_t> indices;
@@ -175,7 +176,7 @@ template <class Keep>
 Mesh extract_triangles(const Mesh& mesh, Keep keep) {
     Mesh out;
     const bool normals = mesh.has_normals(), texcoords = mesh.has_texcoords(), tangents = mesh.has_tangents();
-    const bool flags = texcoords && !mesh.textured_triangles.empty();
+    const bool flags = texcoords && !mesh.textured_triangles.empty(), colors = mesh.has_colors();
     constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
     std::vector<uint32_t> remap(mesh.vertex_count(), kUnused);
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
@@ -188,6 +189,7 @@ Mesh extract_triangles(const Mesh& mesh, Keep keep) {
                 if (normals) out.normals.push_back(mesh.normals[v]);
                 if (texcoords) out.texcoords.push_back(mesh.texcoords[v]);
                 if (tangents) out.tangents.push_back(mesh.tangents[v]);
+                if (colors) out.colors.push_back(mesh.colors[v]);
             }
             out.indices.push_back(remap[v]);
         }

@@ -301,6 +301,19 @@ private:
                 warn("mesh '" + gltf_mesh.name + "': a primitive lacks the " + texcoord_name + " its material '" +
                      out_.materials[size_t(prim.material)].name + "' reads (drawn without texture coordinates)");
             }
+            // COLOR_0 (glTF 2.0 section 3.7.2.1): linear RGB, VEC3 or VEC4 (its alpha is not read),
+            // float or normalized unsigned byte or short; it multiplies the base colour.
+            if (const int a = attribute("COLOR_0"); a >= 0) {
+                const tinygltf::Accessor& c = accessor(a, ("COLOR_0" + of_mesh).c_str());
+                const int components = c.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+                if (c.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !c.normalized)
+                    fail("COLOR_0" + of_mesh + ": accessor " + std::to_string(a) +
+                         " is of integers that are not normalized (the specification requires float or normalized unsigned byte or short)");
+                const std::vector<float> v = floats(a, components, ("COLOR_0" + of_mesh).c_str());
+                if (v.size() / size_t(components) != n) fail("mesh '" + gltf_mesh.name + "': COLOR_0 and POSITION counts differ");
+                for (size_t i = 0; i < n; ++i)
+                    part.colors.push_back({v[components * i], v[components * i + 1], v[components * i + 2]});
+            }
             std::vector<uint32_t> order;
             if (prim.indices >= 0) {
                 order = indices(prim.indices);
@@ -360,7 +373,7 @@ private:
     // Every triangle gets its own three vertices with its face normal.
     static void flat_normals(Mesh& m) {
         Mesh flat;
-        const bool uv = m.has_texcoords();
+        const bool uv = m.has_texcoords(), colors = m.has_colors();
         for (size_t t = 0; t < m.triangle_count(); ++t) {
             const uint32_t a = m.indices[3 * t], b = m.indices[3 * t + 1], c = m.indices[3 * t + 2];
             Vec3 n = cross(m.positions[b] - m.positions[a], m.positions[c] - m.positions[a]);
@@ -370,6 +383,7 @@ private:
                 flat.positions.push_back(m.positions[v]);
                 flat.normals.push_back(n);
                 if (uv) flat.texcoords.push_back(m.texcoords[v]);
+                if (colors) flat.colors.push_back(m.colors[v]);
             }
         }
         flat.material_ids = m.material_ids;

@@ -16,7 +16,9 @@ uint32_t copy_vertex(Mesh& mesh, uint32_t v) {
     const uint32_t copy = static_cast<uint32_t>(mesh.positions.size());
     // Attributes are checked before the positions grow, since has_*() compares sizes.
     const bool normals = mesh.has_normals(), texcoords = mesh.has_texcoords(), tangents = mesh.has_tangents();
+    const bool colors = mesh.has_colors();
     mesh.positions.push_back(mesh.positions[v]);
+    if (colors) mesh.colors.push_back(mesh.colors[v]);
     if (normals) mesh.normals.push_back(mesh.normals[v]);
     if (texcoords) mesh.texcoords.push_back(mesh.texcoords[v]);
     if (tangents) mesh.tangents.push_back(mesh.tangents[v]);
@@ -87,6 +89,13 @@ void append_mesh(Mesh& a, const Mesh& b) {
         a.tangents.clear();
     }
 
+    if (a.has_colors() || b.has_colors()) {
+        if (!a.has_colors()) a.colors.assign(a.positions.size(), Color(1.0f));
+        if (b.has_colors()) a.colors.insert(a.colors.end(), b.colors.begin(), b.colors.end());
+        else a.colors.resize(a.colors.size() + b.positions.size(), Color(1.0f));
+    } else {
+        a.colors.clear();
+    }
     if (!normals) a.normals.clear();
     a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
     if (normals) a.normals.insert(a.normals.end(), b.normals.begin(), b.normals.end());

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/color.h"
 #include "core/math.h"
 
 namespace senca {
@@ -26,11 +27,17 @@ namespace senca {
 // A tangent is (t, w): t the unit tangent along increasing u, orthogonal to the normal, and
 // w = +1 or -1 the handedness, so that the bitangent (along increasing v) is w cross(n, t), the
 // MikkTSpace convention glTF uses. Tangents exist only with normals; see scene/tangents.h.
+//
+// A vertex colour colors[i] is a linear RGB colour (PLY's red/green/blue, glTF's COLOR_0, OBJ's
+// `v x y z r g b`), or the list is empty when the mesh has none; meshes appended to one with
+// colours get white. The colours count only where a material reads them (the vertex-color
+// texture node, scene/vertex_colors.h): they multiply its diffuse and ambient reflectance.
 struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
     std::vector<Vec2> texcoords;
     std::vector<Vec4> tangents;
+    std::vector<Color> colors;
     std::vector<uint32_t> indices;
     std::vector<uint32_t> material_ids;
     std::vector<uint8_t> textured_triangles;  // per triangle 1 or 0, or empty: all textured
@@ -40,6 +47,7 @@ struct Mesh {
     bool has_normals() const { return !normals.empty() && normals.size() == positions.size(); }
     bool has_texcoords() const { return !texcoords.empty() && texcoords.size() == positions.size(); }
     bool has_tangents() const { return !tangents.empty() && tangents.size() == positions.size(); }
+    bool has_colors() const { return !colors.empty() && colors.size() == positions.size(); }
     bool triangle_has_texcoords(size_t t) const {
         return has_texcoords() && (textured_triangles.empty() || textured_triangles[t] != 0);
     }
@@ -65,13 +73,14 @@ uint32_t copy_vertex(Mesh& mesh, uint32_t v);
 // tangents by M's linear part (renormalised; a surface direction, so still orthogonal to the
 // normal). A mirroring transform (negative determinant) also reverses the winding so fronts
 // stay fronts, and flips the tangents' w, since the bitangent mirrors with the surface while
-// cross(n, t) does not. Texture coordinates are unchanged.
+// cross(n, t) does not. Texture coordinates and colours are unchanged.
 void transform_mesh(Mesh& mesh, const Mat4& object_to_world);
 
 // Appends b to a, offsetting b's indices. Normals stay only when both have them. Texture
 // coordinates stay when either has them: the other's vertices get (0, 0) and its triangles are
 // marked untextured. Tangents stay when the result has normals and either had tangents: the
 // other's vertices get an arbitrary unit tangent orthogonal to their normal, with w = +1.
+// Colours stay when either has them: the other's vertices get white.
 void append_mesh(Mesh& a, const Mesh& b);
 
 }  // namespace senca

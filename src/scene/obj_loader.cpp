@@ -364,6 +364,20 @@ Material convert_material(const std::string& path, const tinyobj::material_t& m)
     return out;
 }
 
+// The line of the OBJ text's vertex `index` (0-based, in the order of its v lines), 0 if none.
+int line_of_vertex(const std::string& text, size_t index) {
+    std::istringstream lines(text);
+    int number = 0;
+    size_t seen = 0;
+    for (std::string line; std::getline(lines, line);) {
+        ++number;
+        const size_t start = line.find_first_not_of(" \t");
+        if (start == std::string::npos || line.compare(start, 2, "v ") != 0) continue;
+        if (seen++ == index) return number;
+    }
+    return 0;
+}
+
 }  // namespace
 
 ObjModel load_obj(const std::string& path) {
@@ -420,6 +434,17 @@ ObjModel load_obj(const std::string& path) {
         }
     }
 
+    // Vertex colours, the common `v x y z r g b` extension: tinyobjloader keeps them only when
+    // every v has them (default_vcols_fallback off). Linear RGB, finite and >= 0.
+    const bool use_colors = !attrib.colors.empty() && attrib.colors.size() == attrib.vertices.size();
+    if (use_colors)
+        for (size_t i = 0; i + 2 < attrib.colors.size(); i += 3) {
+            const Color c{attrib.colors[i], attrib.colors[i + 1], attrib.colors[i + 2]};
+            if (!is_finite(c) || c.x < 0 || c.y < 0 || c.z < 0 || std::max({c.x, c.y, c.z}) > 1e6f)
+                throw InputError(path, line_of_vertex(text, i / 3),
+                                 "the colour of vertex " + std::to_string(i / 3 + 1) + " must be finite, >= 0 and <= 1e6");
+        }
+
     // Texcoords are kept when any corner names a vt; triangles with a corner that does not are
     // marked untextured (Mesh::textured_triangles), their vt-less vertices at (0, 0).
     bool use_texcoords = false;
@@ -461,6 +486,7 @@ ObjModel load_obj(const std::string& path) {
                 }
                 mesh.texcoords.push_back(uv);
             }
+            if (use_colors) mesh.colors.push_back({attrib.colors[p], attrib.colors[p + 1], attrib.colors[p + 2]});
         }
         return it->second;
     };

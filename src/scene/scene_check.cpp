@@ -110,6 +110,12 @@ void check_world_scene(Scene& scene, bool passes) {
             for (float c : {mesh.texcoords[i].x, mesh.texcoords[i].y})
                 if (auto problem = coordinate_problem(c))
                     fail(scene, "a texture coordinate of vertex " + std::to_string(i) + " " + *problem);
+    if (mesh.has_colors())
+        for (size_t i = 0; i < mesh.colors.size(); ++i)
+            for (float c : {mesh.colors[i].x, mesh.colors[i].y, mesh.colors[i].z})
+                if (!(c >= 0 && c <= kMaxColour))
+                    fail(scene, "the colour of vertex " + std::to_string(i) + " of the world-space mesh is " +
+                                    point_text(mesh.colors[i]) + ", not a colour (each channel finite, in [0, 1e6])");
     if (mesh.has_tangents())
         for (size_t i = 0; i < mesh.tangents.size(); ++i) {
             const Vec4& t = mesh.tangents[i];

@@ -30,6 +30,7 @@
 #include "scene/scene_check.h"
 #include "scene/tangents.h"
 #include "scene/texcoords.h"
+#include "scene/vertex_colors.h"
 #include "scene/toml_text.h"
 #include "scene/vertex_normals.h"
 #include "texture/node_parser.h"
@@ -64,7 +65,7 @@ constexpr std::string_view kMaterialKeys[] = {"name",     "ambient", "diffuse", 
 constexpr std::string_view kObjectKeys[] = {"mesh",     "material", "translate", "rotate",       "scale",
                                             "normals",  "crease",   "subdivisions", "segments", "rings",
                                             "divisions", "major",   "minor",     "sides",        "tessellation",
-                                            "texcoords", "uv_scale", "uv_axis"};
+                                            "texcoords", "uv_scale", "uv_axis", "vertex_colors"};
 constexpr std::string_view kPrimitives[] = {"sphere", "uv-sphere", "plane", "cube", "torus", "teapot"};
 
 // Output size limits: a 16384-pixel side, and 8192^2 = 64 Mi pixels in all.
@@ -829,6 +830,7 @@ private:
         if (s.has("uv_axis") && texcoords == Texcoords::Own)
             s.fail("uv_axis", s.label("uv_axis") + " only applies with texcoords = \"planar\", \"spherical\" or \"cylindrical\"");
         std::optional<Vec2> uv_scale = texcoord_scale(s);
+        const bool vertex_colors = s.boolean("vertex_colors", true);
 
         Mesh mesh;
         if (given) {
@@ -841,6 +843,11 @@ private:
         } else {
             mesh = load_file_mesh(s, *mesh_name, material);
         }
+
+        // The mesh's vertex colours multiply its materials' diffuse and ambient (scene/vertex_colors.h),
+        // or are dropped with vertex_colors = false.
+        if (vertex_colors) apply_vertex_colors(mesh, scene_.materials);
+        else mesh.colors.clear();
 
         // Projections work in object space, about the mesh's own bounds, so they move with the object.
         switch (texcoords) {
@@ -1049,6 +1056,7 @@ Scene load_mesh_as_scene(const std::string& path, const LoadOptions& options) {
     scene.mesh = std::move(model.mesh);
     scene.materials = std::move(model.materials);
     if (scene.materials.empty()) scene.materials.push_back(default_material());
+    apply_vertex_colors(scene.mesh, scene.materials);
     if (!model.normals_from_file) compute_vertex_normals(scene.mesh, NormalWeighting::Angle, 60.0f);
     compute_tangents(scene.mesh);
     scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
@@ -1067,6 +1075,7 @@ Scene load_gltf_as_scene(const std::string& path, const LoadOptions& options) {
     for (const std::string& w : model.warnings) scene.warnings.push_back(path + ": " + w);
     scene.mesh = std::move(model.mesh);
     scene.materials = std::move(model.materials);
+    apply_vertex_colors(scene.mesh, scene.materials);
     scene.shading.global_ambient = {0.05f, 0.05f, 0.05f};
     scene.shading.two_sided = model.double_sided;
     if (model.aspect) scene.output.height = std::max(1, int(std::lround(scene.output.width / *model.aspect)));

@@ -147,6 +147,8 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
     const bool texcoords = mesh.has_texcoords();
     std::vector<Vec3> positions = mesh.positions;
     std::vector<Vec2> uvs = texcoords ? mesh.texcoords : std::vector<Vec2>{};
+    const bool colors = mesh.has_colors();
+    std::vector<Color> vertex_colors = colors ? mesh.colors : std::vector<Color>{};
     std::vector<Vec3> normals(vertex_count);
     std::vector<bool> assigned(vertex_count, false);
     std::vector<std::vector<uint32_t>> copies(vertex_count);
@@ -174,6 +176,7 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
             copy = static_cast<uint32_t>(positions.size());
             positions.push_back(mesh.positions[v]);
             if (texcoords) uvs.push_back(mesh.texcoords[v]);
+            if (colors) vertex_colors.push_back(mesh.colors[v]);
             normals.push_back(n);
             copies[v].push_back(copy);
         }
@@ -192,6 +195,8 @@ void compute_vertex_normals(Mesh& mesh, NormalWeighting weighting, float crease_
     mesh.normals = std::move(normals);
     if (texcoords) mesh.texcoords = std::move(uvs);
     else mesh.texcoords.clear();
+    if (colors) mesh.colors = std::move(vertex_colors);
+    else mesh.colors.clear();
     mesh.tangents.clear();  // they were orthogonal to the old normals: compute_tangents again
 }
 

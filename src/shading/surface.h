@@ -79,6 +79,12 @@ inline TriangleMeshView view_of(const Mesh& mesh) {
             mesh.has_texcoords() ? mesh.texcoords.data() : nullptr, mesh.has_tangents() ? mesh.tangents.data() : nullptr};
 }
 
+// The vertex colour (scene/mesh.h colors) at weights w of the triangle with vertices tri: the
+// ShadingPoint's vertex_color in every backend; white where there are none (colors null).
+inline Color vertex_color_at(const Color* colors, const uint32_t tri[3], const Vec3& w) {
+    return colors ? barycentric(colors[tri[0]], colors[tri[1]], colors[tri[2]], w) : Color(1.0f);
+}
+
 // What the triangle with vertices tri is at weights w: the position, the interpolated vertex
 // normal made unit (the zero vector without normals, and where they cancel), and the texture
 // coordinate ((0, 0) without texcoords).

@@ -42,13 +42,14 @@ enum Piece {
 
 // The shading point and the helpers every program has.
 constexpr std::string_view kCommonSource = R"(// texture/lookup.h ShadingPoint: uv with its per-pixel differences, the object-space point
-// and its footprint width (0: a point sample).
+// and its footprint width (0: a point sample), the interpolated vertex colour (white: none).
 struct SencaShadingPoint {
     vec2 uv;
     vec2 duv_dx;
     vec2 duv_dy;
     vec3 object_position;
     float object_footprint;
+    vec3 vertex_color;
 };
 
 // std::clamp(x, 0, 1), NaN passing through as there.
@@ -466,6 +467,8 @@ private:
                     key = kind;
                     if (d.kind == TextureNodeKind::Scale) {
                         body = "    return " + call(in[0]) + " * " + call(in[1]) + ";\n";
+                    } else if (d.kind == TextureNodeKind::VertexColor) {
+                        body = "    return p.vertex_color;\n";
                     } else if (d.kind == TextureNodeKind::Mix) {
                         body = "    float t = " + scalar(in[2]) + ";\n    vec3 a = " + call(in[0]) + ";\n    return a + (" +
                                call(in[1]) + " - a) * t;\n";
@@ -637,6 +640,7 @@ void main() {
     p.duv_dy = dFdy(senca_uv);
     p.object_position = senca_object_position;
     p.object_footprint = max(length(dFdx(senca_object_position)), length(dFdy(senca_object_position)));
+    p.vertex_color = vec3(1.0);
     vec3 c = vec3(0.0);
 )";
     for (const auto& e : program.entries) s += "    c += " + e.function + "(p) * " + e.scalar_function + "(p);\n";
@@ -665,6 +669,7 @@ void main() {
     p.duv_dy = vec2(senca_points[b + 4u], senca_points[b + 5u]);
     p.object_position = vec3(senca_points[b + 6u], senca_points[b + 7u], senca_points[b + 8u]);
     p.object_footprint = senca_points[b + 9u];
+    p.vertex_color = vec3(senca_points[b + 10u], senca_points[b + 11u], senca_points[b + 12u]);
 )";
     s += "    senca_colors[i] = vec4(" + e->function + "(p), " + e->scalar_function + "(p));\n}\n";
     return s;
@@ -676,7 +681,8 @@ std::vector<float> pack_glsl_shading_points(std::span<const ShadingPoint> points
     for (const ShadingPoint& p : points) {
         const TextureLookup& l = p.lookup;
         out.insert(out.end(), {l.uv.x, l.uv.y, l.duv_dx.x, l.duv_dx.y, l.duv_dy.x, l.duv_dy.y, p.object_position.x,
-                               p.object_position.y, p.object_position.z, p.object_footprint});
+                               p.object_position.y, p.object_position.z, p.object_footprint,
+                               p.vertex_color.x, p.vertex_color.y, p.vertex_color.z});
     }
     return out;
 }

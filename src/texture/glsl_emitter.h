@@ -128,8 +128,9 @@ std::string texture_glsl_fragment_shader(const GlslTextureProgram& program);
 // TextureNode::evaluate and evaluate_scalar at the same points. Throws GlslEmitError for an unknown entry.
 std::string texture_glsl_compute_shader(const GlslTextureProgram& program, std::string_view entry);
 
-// A shading point as floats: uv (2), duv_dx (2), duv_dy (2), object_position (3), object_footprint (1).
-inline constexpr int kGlslShadingPointFloats = 10;
+// A shading point as floats: uv (2), duv_dx (2), duv_dy (2), object_position (3), object_footprint (1),
+// vertex_color (3).
+inline constexpr int kGlslShadingPointFloats = 13;
 std::vector<float> pack_glsl_shading_points(std::span<const ShadingPoint> points);
 
 // A float as GLSL source that reads back as exactly the same float ("0.5", "8.0", "1e-06").

@@ -15,11 +15,14 @@ struct TextureLookup {
 
 // Everything a texture node may depend on: the 2-D lookup for image and procedural 2-D
 // textures, and for solid textures the object-space position with the width of the pixel's
-// footprint there (object_footprint, in object-space units; 0 is a point sample).
+// footprint there (object_footprint, in object-space units; 0 is a point sample), and the
+// mesh's vertex colour there (scene/mesh.h colors), interpolated as the texture coordinate is:
+// white where the mesh has none.
 struct ShadingPoint {
     TextureLookup lookup;
     Vec3 object_position;
     float object_footprint = 0.0f;
+    Vec3 vertex_color{1.0f, 1.0f, 1.0f};
 };
 
 }  // namespace senca

@@ -148,6 +148,7 @@ std::string_view texture_node_kind_name(TextureNodeKind kind) {
         case TextureNodeKind::Ramp: return "ramp";
         case TextureNodeKind::Channel: return "channel";
         case TextureNodeKind::ImageAlpha: return "image-alpha";
+        case TextureNodeKind::VertexColor: return "vertex-color";
         case TextureNodeKind::Custom: return "custom";
     }
     return "custom";
@@ -176,6 +177,8 @@ TextureNodeDescription SolidNode::description() const {
 TextureNodeDescription ScaleNode::description() const { return {TextureNodeKind::Scale, std::monostate{}, {{"a", a_}, {"b", b_}}}; }
 
 TextureNodeDescription ChannelNode::description() const { return {TextureNodeKind::Channel, p_, {{"input", input_}}}; }
+
+TextureNodeDescription VertexColorNode::description() const { return {TextureNodeKind::VertexColor, std::monostate{}, {}}; }
 
 TextureNodeDescription MixNode::description() const {
     return {TextureNodeKind::Mix, std::monostate{}, {{"a", a_}, {"b", b_}, {"factor", factor_}}};

@@ -75,9 +75,10 @@ struct SolidTransform {
 // library, which only the CPU can evaluate (its description has no parameters or inputs).
 enum class TextureNodeKind {
     Constant, Image, Checker, Stripes, Grid, Bricks, Noise, Fbm, Turbulence, Marble, Wood, Granite,
-    Scale, Mix, Ramp, Channel, ImageAlpha, Custom
+    Scale, Mix, Ramp, Channel, ImageAlpha, VertexColor, Custom
 };
-// The kind's name: the `texture = ...` of a node table ("checker"), or "channel", "image-alpha", "custom".
+// The kind's name: the `texture = ...` of a node table ("checker"), or "channel", "image-alpha",
+// "vertex-color", "custom".
 std::string_view texture_node_kind_name(TextureNodeKind kind);
 
 struct ConstantParameters {
@@ -266,6 +267,15 @@ public:
 private:
     TextureNodePtr input_;
     ChannelParameters p_;
+};
+
+// The mesh's vertex colour at the point (ShadingPoint::vertex_color): white where the mesh has
+// none. The loaders build it for meshes with colours (scene/vertex_colors.h); it has no
+// parameters and no inputs.
+class VertexColorNode final : public TextureNode {
+public:
+    Color evaluate(const ShadingPoint& point) const override { return point.vertex_color; }
+    TextureNodeDescription description() const override;
 };
 
 // a + (b - a) factor, the factor a scalar node (not clamped: a factor outside [0, 1] extrapolates).

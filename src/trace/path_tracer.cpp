@@ -203,6 +203,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
             point.object_position = p;
             const bool has_uv = mesh.triangle_has_texcoords(tri);
             if (has_uv) point.lookup.uv = surface.uv;
+            point.vertex_color = vertex_color_at(mesh.has_colors() ? mesh.colors.data() : nullptr, vertices, weights);
             textured_bsdf = bsdf_for(material_at(material, point));
             bsdf_here = &textured_bsdf;
             if (material.textures.perturbs_normal() && has_uv) {
