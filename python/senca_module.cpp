@@ -73,12 +73,13 @@ std::vector<T> flat(const py::object& object, const char* what, int columns) {
 }
 
 api::MeshData mesh_data(const py::object& positions, const py::object& indices, const py::object& normals,
-                        const py::object& texcoords) {
+                        const py::object& texcoords, const py::object& colors) {
     api::MeshData mesh;
     mesh.positions = flat<float>(positions, "positions", 3);
     mesh.indices = flat<uint32_t>(indices, "indices", 3);
     mesh.normals = flat<float>(normals, "normals", 3);
     mesh.texcoords = flat<float>(texcoords, "texcoords", 2);
+    mesh.colors = flat<float>(colors, "colors", 3);
     return mesh;
 }
 
@@ -161,11 +162,11 @@ PYBIND11_MODULE(_senca, m) {
         .def(
             "add_mesh",
             [](api::Scene& scene, const std::string& name, const py::object& positions, const py::object& indices,
-               const py::object& normals, const py::object& texcoords) {
-                scene.add_mesh(name, mesh_data(positions, indices, normals, texcoords));
+               const py::object& normals, const py::object& texcoords, const py::object& colors) {
+                scene.add_mesh(name, mesh_data(positions, indices, normals, texcoords, colors));
             },
             py::arg("name"), py::arg("positions"), py::arg("indices"), py::arg("normals") = py::none(),
-            py::arg("texcoords") = py::none())
+            py::arg("texcoords") = py::none(), py::arg("colors") = py::none())
         .def("toml", &api::Scene::toml)
         .def("summary", [](const api::Scene& scene) {
             const api::Scene::Summary s = scene.summary();

@@ -124,6 +124,52 @@ TEST(Library, SceneBuiltInCodeIsLitByTheModel) {
     EXPECT_EQ(pixel(result.passes.at("ambient"), 16, 12)[0], 0.0f);
 }
 
+// A mesh's colours multiply the object's diffuse colour (k_d c I n.l; k_d c / pi in the path
+// tracer); vertex_colors = false ignores them; a count that does not match is refused.
+TEST(Library, MeshColoursMultiplyTheDiffuse) {
+    api::Scene scene;
+    scene.set("output", api::Table{{"width", 32}, {"height", 24}, {"background", {0, 0, 0}}});
+    scene.set("camera", api::Table{{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}});
+    scene.set("shading.global_ambient", {0, 0, 0});
+    scene.set("shadows.enabled", false);
+    scene.add("light", api::Table{{"type", "directional"}, {"direction", {0, 0, -1}}, {"diffuse", {1, 1, 1}}, {"specular", {0, 0, 0}}});
+    scene.add("material", api::Table{{"name", "paint"}, {"ambient", {0, 0, 0}}, {"diffuse", {0.5, 0.25, 1.0}}, {"specular", {0, 0, 0}}});
+    api::MeshData square;
+    square.positions = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    square.indices = {0, 1, 2, 0, 2, 3};
+    for (int v = 0; v < 4; ++v) square.colors.insert(square.colors.end(), {0.5f, 1.0f, 0.25f});
+    scene.add_mesh("square", square);
+    const size_t object = scene.add("object", api::Table{{"mesh", "square"}, {"material", "paint"}});
+    for (const std::string backend : {"raster", "trace"}) {
+        api::RenderSettings settings;
+        settings.backend = backend;
+        settings.spp = 4;
+        settings.max_depth = 0;
+        const api::Image image = api::render(scene, settings).color;
+        const float scale = backend == "raster" ? 1.0f : float(1 / M_PI);
+        const float* centre = pixel(image, 16, 12);
+        EXPECT_NEAR(centre[0], 0.25f * scale, 1e-5f) << backend;
+        EXPECT_NEAR(centre[1], 0.25f * scale, 1e-5f) << backend;
+        EXPECT_NEAR(centre[2], 0.25f * scale, 1e-5f) << backend;
+    }
+    scene.set("object[" + std::to_string(object) + "].vertex_colors", false);
+    const api::Image without = api::render(scene).color;
+    const float* plain = pixel(without, 16, 12);
+    EXPECT_NEAR(plain[0], 0.5f, 1e-5f);
+    EXPECT_NEAR(plain[1], 0.25f, 1e-5f);
+    EXPECT_NEAR(plain[2], 1.0f, 1e-5f);
+    square.colors.resize(9);
+    try {
+        scene.add_mesh("short", square);
+        FAIL() << "not refused";
+    } catch (const senca::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("3 colours for 4 vertices"), std::string::npos) << e.what();
+    }
+    square.colors.assign(12, 0.5f);
+    square.colors[4] = -1;
+    EXPECT_THROW(scene.add_mesh("negative", square), senca::InputError);
+}
+
 // set() by the scene file's names edits the document; the render sees the edit.
 TEST(Library, SetEditsByKeyPath) {
     api::Scene scene = lit_square(api::Table{{"name", "paint"}, {"ambient", {0, 0, 0}}, {"diffuse", {0.5, 0.5, 0.5}}, {"specular", {0, 0, 0}}});

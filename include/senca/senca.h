@@ -90,14 +90,16 @@ private:
 };
 
 // A triangle mesh in object space, for Scene::add_mesh. Vertex i has position positions[3i..3i+2],
-// and, where given, normal normals[3i..] and texture coordinate texcoords[2i..] (OBJ's
-// convention: (0, 0) the image's bottom-left corner); triangle t is indices[3t..3t+2],
-// counter-clockwise seen from its front. Without normals they are computed as for a mesh file
-// (the object's `normals` and `crease` keys).
+// and, where given, normal normals[3i..], texture coordinate texcoords[2i..] (OBJ's
+// convention: (0, 0) the image's bottom-left corner) and linear RGB colour colors[3i..] (which
+// multiplies the object's diffuse and ambient colours, as a mesh file's vertex colours do;
+// finite and >= 0); triangle t is indices[3t..3t+2], counter-clockwise seen from its front.
+// Without normals they are computed as for a mesh file (the object's `normals` and `crease` keys).
 struct MeshData {
     std::vector<float> positions;
     std::vector<float> normals;
     std::vector<float> texcoords;
+    std::vector<float> colors;
     std::vector<uint32_t> indices;
 };
 

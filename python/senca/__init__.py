@@ -55,15 +55,17 @@ class Picture(np.ndarray):
 
 class Mesh:
     """A triangle mesh in object space: positions (n, 3), indices (m, 3) of counter-clockwise
-    triangles, and optionally normals (n, 3) and texcoords (n, 2) (OBJ's convention: (0, 0) is
-    the image's bottom-left corner). Without normals they are computed as for a mesh file
-    (the object's `normals` and `crease` keys)."""
+    triangles, and optionally normals (n, 3), texcoords (n, 2) (OBJ's convention: (0, 0) is
+    the image's bottom-left corner) and colors (n, 3), linear RGB vertex colours that multiply
+    the object's diffuse and ambient colours (an object's `vertex_colors = False` ignores them).
+    Without normals they are computed as for a mesh file (the object's `normals` and `crease` keys)."""
 
-    def __init__(self, positions, indices, normals=None, texcoords=None):
+    def __init__(self, positions, indices, normals=None, texcoords=None, colors=None):
         self.positions = np.ascontiguousarray(positions, dtype=np.float32)
         self.indices = np.ascontiguousarray(indices, dtype=np.uint32)
         self.normals = None if normals is None else np.ascontiguousarray(normals, dtype=np.float32)
         self.texcoords = None if texcoords is None else np.ascontiguousarray(texcoords, dtype=np.float32)
+        self.colors = None if colors is None else np.ascontiguousarray(colors, dtype=np.float32)
 
     def __repr__(self):
         return f"senca.Mesh({len(self.positions)} vertices, {len(self.indices)} triangles)"
@@ -147,7 +149,7 @@ class Scene:
 
     def add_mesh(self, name: str, mesh: Mesh) -> "Scene":
         """Names a senca.Mesh for objects to take (`mesh=name`)."""
-        self._core.add_mesh(name, mesh.positions, mesh.indices, mesh.normals, mesh.texcoords)
+        self._core.add_mesh(name, mesh.positions, mesh.indices, mesh.normals, mesh.texcoords, mesh.colors)
         return self
 
     def toml(self) -> str:

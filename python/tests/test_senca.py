@@ -71,6 +71,36 @@ def test_numpy_mesh_is_lit_by_the_model_on_every_backend(backend):
     assert np.all(image[0, 0] == 0)
 
 
+@pytest.mark.parametrize("backend", ["raster", "trace", "gl"])
+def test_numpy_mesh_colours_multiply_the_diffuse(backend):
+    # Colours varying along x: the pixel at the centre (x = 0) has their mean there, times k_d.
+    colors = np.array([[0.2, 1.0, 0.5], [1.0, 0.2, 0.5], [1.0, 0.2, 0.5], [0.2, 1.0, 0.5]], dtype=np.float64)
+    square = senca.Mesh(positions=[[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]], indices=[[0, 1, 2], [0, 2, 3]],
+                        colors=colors)
+    scene = lit_square()
+    scene.add_object(square, material="paint", translate=[0, 0, 0.01])
+    try:
+        image = senca.render(scene, backend, spp=4, max_depth=0)
+    except senca.RenderError as e:
+        if backend == "gl" and "OpenGL" in str(e):
+            pytest.skip(f"no OpenGL 4.5 context here: {e}")
+        raise
+    scale = 1 / math.pi if backend == "trace" else 1.0
+    # Pixel 16 of 32 is centred at x = +1/32 of the view's half width (4/3 * tan 15 deg * 5).
+    x = (16.5 / 16 - 1) * (32 / 24) * math.tan(math.radians(15)) * 5
+    mean = colors[0] + (colors[1] - colors[0]) * (x + 1) / 2
+    assert image[12, 16] == pytest.approx(np.array([0.5, 0.25, 1.0]) * mean * scale, abs=1e-4)
+    # vertex_colors=False draws the material alone.
+    plain = lit_square()
+    plain.add_object(square, material="paint", translate=[0, 0, 0.01], vertex_colors=False)
+    assert senca.render(plain, "raster")[12, 16] == pytest.approx([0.5, 0.25, 1.0], abs=1e-5)
+    triangle = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    with pytest.raises(ValueError, match=r"colors: expected an array of shape \(n, 3\)"):
+        senca.Scene(objects=[dict(mesh=senca.Mesh(triangle, [[0, 1, 2]], colors=np.zeros((3, 4))))])
+    with pytest.raises(senca.InputError, match="2 colours for 3 vertices"):
+        senca.Scene(objects=[dict(mesh=senca.Mesh(triangle, [[0, 1, 2]], colors=np.zeros((2, 3))))])
+
+
 def test_teapot_built_in_code():
     scene = senca.Scene(
         output=dict(width=80, height=60, background=[0.1, 0.1, 0.1]),

@@ -195,7 +195,16 @@ senca::Mesh mesh_of(const std::string& name, MeshData data) {
     if (!data.texcoords.empty() && data.texcoords.size() != 2 * vertices)
         throw InputError(where + ": " + std::to_string(data.texcoords.size() / 2) + " texture coordinates for " +
                          std::to_string(vertices) + " vertices (one per vertex, or none)");
+    if (!data.colors.empty() && data.colors.size() != data.positions.size())
+        throw InputError(where + ": " + std::to_string(data.colors.size() / 3) + " colours for " + std::to_string(vertices) +
+                         " vertices (one per vertex, or none)");
     senca::Mesh mesh;
+    for (size_t i = 0; i < data.colors.size() / 3; ++i) {
+        const Vec3 c{data.colors[3 * i], data.colors[3 * i + 1], data.colors[3 * i + 2]};
+        if (!is_finite(c) || c.x < 0 || c.y < 0 || c.z < 0 || std::max({c.x, c.y, c.z}) > 1e6f)
+            throw InputError(where + ": the colour of vertex " + std::to_string(i) + " must be finite, >= 0 and <= 1e6");
+        mesh.colors.push_back(c);
+    }
     for (size_t i = 0; i < vertices; ++i) mesh.positions.push_back({data.positions[3 * i], data.positions[3 * i + 1], data.positions[3 * i + 2]});
     for (size_t i = 0; i < data.normals.size() / 3; ++i)
         mesh.normals.push_back(normalize(Vec3{data.normals[3 * i], data.normals[3 * i + 1], data.normals[3 * i + 2]}));
