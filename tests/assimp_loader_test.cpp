@@ -3,6 +3,9 @@
 // line, the one that claims 3.5e11 vertices before anything is allocated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+
 #include <chrono>
 #include <cmath>
 
@@ -126,6 +129,67 @@ TEST(AssimpLoader, WindowsSeparatorsInAnObjsMaps) {
     for (const Material& m : scene.materials) textured += bool(m.textures.diffuse);
     EXPECT_EQ(textured, 5);
     EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+}
+
+// FBX holds its images: box.FBX's 512 x 512 PNG ("*0") is its diffuse map, drawn: the texture's
+// corners are orange, red, green and blue around a black "1", and the visible face shows them.
+TEST(AssimpLoader, EmbeddedTexturesAreRead) {
+    LoadOptions larger;
+    larger.width = 160, larger.height = 120;
+    const Scene scene = load_scene(kModels + "FBX/embedded_ascii/box.FBX", larger);
+    for (const std::string& w : scene.warnings) ADD_FAILURE() << w;
+    int textured = 0;
+    for (const Material& m : scene.materials) textured += bool(m.textures.diffuse);
+    EXPECT_EQ(textured, 1);
+    const Image image = Rasterizer(scene).render(RenderOptions{}).color;
+    int red = 0, green = 0, blue = 0, dark = 0;
+    for (const Color& c : image.pixels) {
+        if (c.x + c.y + c.z == 0) continue;  // the background
+        red += c.x > 0.3f && c.x > 2 * c.y && c.x > 2 * c.z;
+        green += c.y > 0.3f && c.y > 1.5f * c.x && c.y > 1.5f * c.z;
+        blue += c.z > 0.3f && c.z > 2 * c.x && c.z > 1.5f * c.y;
+        dark += c.x + c.y + c.z < 0.15f;
+    }
+    EXPECT_GT(red, 20);
+    EXPECT_GT(green, 20);
+    EXPECT_GT(blue, 20);
+    EXPECT_GT(dark, 20);  // the digit
+    // An embedded TGA named by its file name (the file says it is TGA data): read too.
+    const Scene grid = load_scene(kModels + "FBX/box_orphant_embedded_texture.fbx", small());
+    for (const std::string& w : grid.warnings) ADD_FAILURE() << w;
+    textured = 0;
+    for (const Material& m : grid.materials) textured += bool(m.textures.diffuse);
+    EXPECT_EQ(textured, 1);
+}
+
+// A reference to an image the file does not hold, and an embedded image that is not one: a
+// warning each naming the file and the material, and the model drawn without that map.
+TEST(AssimpLoader, BadEmbeddedTexturesAreWarnings) {
+    const std::string dir = test::scratch_dir();
+    std::string duck = test::read_bytes(kModels + "Collada/duck.dae");
+    duck.replace(duck.find("./duckCM.tga"), std::strlen("./duckCM.tga"), "*3");
+    const std::string missing = test::write_file(dir, "duck.dae", duck);
+    const Scene scene = load_scene(missing, small());
+    ASSERT_EQ(scene.warnings.size(), 1u);
+    EXPECT_EQ(scene.warnings[0], missing + ": material 'blinn3': embedded texture '*3' is not in the file (it holds 0 images); "
+                                           "the map is left out");
+    for (const Material& m : scene.materials) EXPECT_FALSE(m.textures.diffuse);
+
+    std::string box = test::read_bytes(kModels + "FBX/embedded_ascii/box.FBX");
+    const size_t png = box.find("\"iVBORw0KGgo");  // the PNG signature, base64
+    ASSERT_NE(png, std::string::npos);
+    box.replace(png + 1, 11, "AAAAAAAAAAA");
+    const std::string corrupt = test::write_file(dir, "box.fbx", box);
+    const test::CommandResult r = test::run_senca("render " + corrupt + " -o " + dir + "/box.png --size 64x48");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    // The file names the image by the name it had, "..\\..\\..\\Desktop\\uv_test.png".
+    const std::string warning = "senca: warning: " + corrupt + ": material '03 - Default': cannot read texture map "
+                                "'embedded texture ..\\..\\..\\Desktop\\uv_test.png' (cannot read image: not PNG, JPEG or "
+                                "Radiance HDR data); the map is left out\n";
+    EXPECT_NE(r.output.find(warning), std::string::npos) << r.output;
+    size_t warnings = 0;
+    for (size_t at = r.output.find("warning"); at != std::string::npos; at = r.output.find("warning", at + 1)) ++warnings;
+    EXPECT_EQ(warnings, 1u) << r.output;
 }
 
 // A material with a specular colour but no shininess (PLY's and STL's defaults: specular white,

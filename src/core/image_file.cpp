@@ -423,13 +423,16 @@ ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding enc
 }
 
 ImageWithAlpha read_image_with_alpha_from_memory(std::span<const unsigned char> bytes, const std::string& name,
-                                                 OutputEncoding encoding) {
+                                                 OutputEncoding encoding, std::string_view type) {
     if (bytes.empty()) throw InputError(name, 0, "cannot read image: it has no data");
     // stb counts bytes in an int; no image within kMaxReadPixels needs more than 1 GiB encoded.
     if (bytes.size() > size_t(1) << 30) throw InputError(name, 0, "cannot read image: over 1 GiB of encoded data");
-    if (!has_stb_signature(bytes)) throw InputError(name, 0, "cannot read image: not PNG, JPEG or Radiance HDR data");
+    const bool eight_bit = type == "tga" || type == "bmp";  // no signature of their own: only when named
+    if (!eight_bit && !has_stb_signature(bytes))
+        throw InputError(name, 0, "cannot read image: not PNG, JPEG or Radiance HDR data");
     ImageWithAlpha result;
-    result.color = read_with_stb(StbSource(bytes), name, std::nullopt, encoding, &result.alpha);
+    result.color = read_with_stb(StbSource(bytes), name, eight_bit ? std::optional(ReadFormat::EightBit) : std::nullopt, encoding,
+                                 &result.alpha);
     check_finite_pixels(name, result.color, &result.alpha);
     return result;
 }

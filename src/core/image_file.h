@@ -7,6 +7,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/image.h"
@@ -62,8 +63,10 @@ ImageWithAlpha read_image_with_alpha(const std::string& path, OutputEncoding enc
 // channel), recognised by its content, decoded as read_image_with_alpha decodes the same file;
 // Radiance HDR data as the floats it stores. `name` stands for the file in messages: InputError
 // (name, 0, "cannot read image: ...") for empty, corrupt or unknown data or an absurd size.
+// `type`, what the container says the data is (assimp's format hint of an embedded texture):
+// "tga" or "bmp" reads 8-bit TGA or BMP data too, which have no signature to recognise.
 ImageWithAlpha read_image_with_alpha_from_memory(std::span<const unsigned char> bytes, const std::string& name,
-                                                 OutputEncoding encoding);
+                                                 OutputEncoding encoding, std::string_view type = {});
 
 // The largest image read_image accepts: 2^27 pixels (e.g. 16384 x 8192, 1.5 GiB as floats),
 // and at most 65536 on a side, so a corrupt or hostile header cannot ask for absurd memory.

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
+#include <cstring>
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
@@ -14,6 +16,7 @@
 #include <assimp/scene.h>
 
 #include "core/error.h"
+#include "core/image_file.h"
 #include "scene/asset_path.h"
 #include "scene/mtl_textures.h"
 #include "scene/toml_text.h"
@@ -44,17 +47,51 @@ Color colour(const aiMaterial& material, const char* key, unsigned type, unsigne
     return std::isfinite(result.x) && std::isfinite(result.y) && std::isfinite(result.z) ? result : fallback;
 }
 
-// A texture file the material names, as an MTL map would be (relative to the model's folder;
-// Windows separators accepted); a warning and nothing for an embedded or missing one.
-std::optional<TextureReference> texture(const aiMaterial& material, aiTextureType type, const fs::path& folder,
-                                        const std::string& path, const std::string& material_name,
+// An image the model file holds (aiScene::mTextures): compressed (mHeight 0: the mWidth bytes
+// of a PNG or JPEG file) or mWidth x mHeight aiTexels (b, g, r, a), as the reference's image.
+TextureReference embedded_reference(const aiTexture& t, const std::string& path, const std::string& file,
+                                    const std::string& material_name) {
+    auto image = std::make_shared<EmbeddedImage>();
+    if (t.mHeight == 0) {
+        const auto* bytes = reinterpret_cast<const unsigned char*>(t.pcData);
+        if (bytes) image->bytes.assign(bytes, bytes + t.mWidth);
+        image->type = lower(std::string(t.achFormatHint, strnlen(t.achFormatHint, sizeof t.achFormatHint)));
+    } else {
+        image->width = int(std::min<unsigned>(t.mWidth, 1u << 30));
+        image->height = int(std::min<unsigned>(t.mHeight, 1u << 30));
+        const size_t texels = size_t(t.mWidth) * size_t(t.mHeight);
+        if (t.pcData && texels <= size_t(kMaxReadPixels)) {
+            image->bytes.resize(4 * texels);
+            for (size_t i = 0; i < texels; ++i) {
+                const aiTexel& x = t.pcData[i];
+                image->bytes[4 * i] = x.r, image->bytes[4 * i + 1] = x.g, image->bytes[4 * i + 2] = x.b, image->bytes[4 * i + 3] = x.a;
+            }
+        }
+    }
+    TextureReference reference;
+    reference.path = "embedded texture " + file;  // the model file names it in messages
+    (void)path;
+    reference.embedded = std::move(image);
+    reference.source = "material '" + material_name + "'";
+    return reference;
+}
+
+// A texture the material names, as an MTL map would be: an image the file holds ("*0", "*1",
+// ... or a name the file gives one of its embedded images), or a file relative to the model's
+// folder (Windows separators accepted); a warning and nothing for a missing one.
+std::optional<TextureReference> texture(const aiScene& scene, const aiMaterial& material, aiTextureType type,
+                                        const fs::path& folder, const std::string& path, const std::string& material_name,
                                         std::vector<std::string>& warnings) {
     aiString name;
     if (material.GetTexture(type, 0, &name) != AI_SUCCESS) return std::nullopt;
     std::string file = name.C_Str();
     if (file.empty()) return std::nullopt;
+    if (const aiTexture* embedded = scene.GetEmbeddedTexture(file.c_str()))
+        return embedded_reference(*embedded, path, file, material_name);
     if (file[0] == '*') {
-        warnings.push_back("material '" + material_name + "': embedded textures are not read yet (" + file + ")");
+        warnings.push_back("material '" + material_name + "': embedded texture '" + file + "' is not in the file (it holds " +
+                           std::to_string(scene.mNumTextures) + (scene.mNumTextures == 1 ? " image" : " images") +
+                           "); the map is left out");
         return std::nullopt;
     }
     std::string looked_for;
@@ -178,11 +215,11 @@ AssimpModel load_assimp(const std::string& path) {
             // own) give a white specular colour without one, which with f = 0 would paint the
             // whole lit side white; the specular stays senca's default black.
             m.specular = Color(0.0f);
-        m.maps.diffuse = texture(source, aiTextureType_DIFFUSE, folder, path, m.name, model.warnings);
-        m.maps.specular = texture(source, aiTextureType_SPECULAR, folder, path, m.name, model.warnings);
-        m.maps.emission = texture(source, aiTextureType_EMISSIVE, folder, path, m.name, model.warnings);
-        m.maps.normal = texture(source, aiTextureType_NORMALS, folder, path, m.name, model.warnings);
-        m.maps.bump = texture(source, aiTextureType_HEIGHT, folder, path, m.name, model.warnings);
+        m.maps.diffuse = texture(*scene, source, aiTextureType_DIFFUSE, folder, path, m.name, model.warnings);
+        m.maps.specular = texture(*scene, source, aiTextureType_SPECULAR, folder, path, m.name, model.warnings);
+        m.maps.emission = texture(*scene, source, aiTextureType_EMISSIVE, folder, path, m.name, model.warnings);
+        m.maps.normal = texture(*scene, source, aiTextureType_NORMALS, folder, path, m.name, model.warnings);
+        m.maps.bump = texture(*scene, source, aiTextureType_HEIGHT, folder, path, m.name, model.warnings);
         if (m.maps.bump) m.maps.bump->channel = 'l';
         bind_mtl_maps(m, model.warnings);
         model.materials.push_back(std::move(m));

@@ -6,14 +6,17 @@
 // What is taken: every mesh of every node under its node transforms (the product down from the
 // root), triangulated; points and lines are dropped (a warning says how many); normals where
 // every mesh has them (else the loader computes them); the first texture-coordinate channel;
-// each material's diffuse, specular, ambient and emissive colours and shininess (assimp's
-// AI_MATKEY_* keys; a format without materials gets assimp's default grey; a material with a
-// specular colour but no shininess, as PLY's and STL's default ones, has no highlight), and its diffuse,
-// specular, emissive, normal and bump texture files as the same image nodes an MTL file's maps
-// become (scene/mtl_textures.h); the first vertex-colour set (linear RGB, alpha not read:
-// Mesh::colors, drawn as scene/vertex_colors.h says), a material without a diffuse colour of
-// its own white where a mesh with colours uses it, so that the colours show as they are. Not
-// yet: embedded textures (a warning).
+// the first vertex-colour set (linear RGB, alpha not read: Mesh::colors, drawn as
+// scene/vertex_colors.h says); each material's diffuse, specular, ambient and emissive colours
+// and shininess (assimp's AI_MATKEY_* keys; a format without materials gets assimp's default
+// grey; a material with a specular colour but no shininess, as PLY's and STL's default ones, has
+// no highlight; a material without a diffuse colour of its own is white where a mesh with vertex
+// colours uses it, so that the colours show as they are), and its diffuse, specular, emissive,
+// normal and bump textures as the same image nodes an MTL file's maps become
+// (scene/mtl_textures.h): image files, or images the file holds (assimp's embedded textures,
+// "*0" or by name: PNG or JPEG bytes, TGA or BMP ones where the file says so, or uncompressed
+// BGRA texels). An embedded reference to an image the file lacks, or one that cannot be decoded,
+// is a warning and the map is left out.
 #pragma once
 
 #include <string>

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/color.h"
 #include "core/math.h"
@@ -52,12 +53,23 @@ enum class ScatteringModel { Auto, Lambert, Phong, Mirror, Glass, Conductor, Pla
 
 enum class ReflectionMode { Mix, Add, Multiply };
 
+// An image held inside a model file (assimp's embedded textures: FBX and others) in place of an
+// image file: the file's encoded bytes (PNG, JPEG; width 0), or width x height 8-bit RGBA texels
+// (row 0 the image's top), decoded as an image file of the same codes would be.
+struct EmbeddedImage {
+    std::vector<unsigned char> bytes;  // encoded, or 4 a texel (r, g, b, a)
+    int width = 0, height = 0;         // 0 for encoded bytes
+    std::string type;                  // what the file says encoded bytes are ("png", "jpg", "tga"), or empty
+};
+
 // A texture map an MTL file names, kept as a reference: the path and the options, not the image.
 // The shading step binds these to loaded textures (src/texture); until then the renderers draw
 // the material's constant colours and ignore the maps. The options are the MTL spec's
 // (Wavefront, "MTL material format", Alias 1995), as tinyobjloader parses them.
 struct TextureReference {
-    std::string path;        // the image file, resolved against the MTL file's folder (exists when loaded)
+    std::string path;        // the image file, resolved against the MTL file's folder (exists when loaded);
+                             // for an embedded image its name in messages ("embedded texture *0")
+    std::shared_ptr<const EmbeddedImage> embedded;  // the image itself where the model file holds it
     Vec2 scale{1, 1};        // -s u v w: the texture lookup is at (u, v) * scale + offset (w unused)
     Vec2 offset{0, 0};       // -o u v w
     bool clamp = false;      // -clamp on: (u, v) outside [0, 1] take the edge texel; off (default): repeat

@@ -41,6 +41,31 @@ TextureNodePtr scalar_channel(TextureNodePtr image, char channel) {
     }
 }
 
+// The pyramid of an image a model file holds (scene/material.h EmbeddedImage), decoded as the
+// same file would be; InputError naming it when it cannot be.
+std::shared_ptr<const MipPyramid> embedded_pyramid(const EmbeddedImage& e, const std::string& name, TextureColorSpace space) {
+    const OutputEncoding encoding = space == TextureColorSpace::Srgb ? OutputEncoding::Srgb : OutputEncoding::Linear;
+    if (e.width == 0) {
+        ImageWithAlpha decoded = read_image_with_alpha_from_memory(e.bytes, name, encoding, e.type);
+        return std::make_shared<const MipPyramid>(decoded.color, &decoded.alpha, space);
+    }
+    if (e.width < 0 || e.height <= 0 || int64_t(e.width) * e.height > kMaxReadPixels ||
+        e.bytes.size() != size_t(e.width) * size_t(e.height) * 4)
+        throw InputError(name, 0, "cannot read image: " + std::to_string(e.width) + " x " + std::to_string(e.height) +
+                                      " texels in " + std::to_string(e.bytes.size()) + " bytes");
+    Image image(e.width, e.height);
+    std::vector<float> alpha(size_t(e.width) * size_t(e.height));
+    auto decode = [&](unsigned char k) { return space == TextureColorSpace::Srgb ? srgb_to_linear(k / 255.0f) : k / 255.0f; };
+    for (int y = 0; y < e.height; ++y)
+        for (int x = 0; x < e.width; ++x) {
+            const size_t i = size_t(y) * size_t(e.width) + size_t(x);
+            const unsigned char* t = &e.bytes[4 * i];
+            image.at(x, y) = {decode(t[0]), decode(t[1]), decode(t[2])};
+            alpha[i] = t[3] / 255.0f;
+        }
+    return std::make_shared<const MipPyramid>(image, &alpha, space);
+}
+
 class MapBinder {
 public:
     explicit MapBinder(std::vector<std::string>& warnings) : warnings_(warnings) {}
@@ -53,7 +78,7 @@ public:
             if (!pyramid) return nullptr;
         } else {
             try {
-                pyramid = load_mip_pyramid(ref.path, space);
+                pyramid = ref.embedded ? embedded_pyramid(*ref.embedded, ref.path, space) : load_mip_pyramid(ref.path, space);
             } catch (const InputError& e) {
                 // As for a missing map file: the material is drawn without this map.
                 warnings_.push_back(where(ref) + ": cannot read texture map '" + ref.path +
