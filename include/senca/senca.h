@@ -99,8 +99,8 @@ struct MeshData {
     std::vector<float> positions;
     std::vector<float> normals;
     std::vector<float> texcoords;
-    std::vector<float> colors;
     std::vector<uint32_t> indices;
+    std::vector<float> colors;  // last, so that {positions, normals, texcoords, indices} still builds one
 };
 
 class SENCA_API Scene {

@@ -80,16 +80,18 @@ def test_numpy_mesh_colours_multiply_the_diffuse(backend):
     scene = lit_square()
     scene.add_object(square, material="paint", translate=[0, 0, 0.01])
     try:
-        image = senca.render(scene, backend, spp=4, max_depth=0)
+        image = senca.render(scene, backend, spp=16, max_depth=0)
     except senca.RenderError as e:
         if backend == "gl" and "OpenGL" in str(e):
             pytest.skip(f"no OpenGL 4.5 context here: {e}")
         raise
     scale = 1 / math.pi if backend == "trace" else 1.0
+    # (The path tracer's 16 samples spread over the pixel, across which the colour changes by
+    # about 0.01: their mean is the centre's to about 1e-4.)
     # Pixel 16 of 32 is centred at x = +1/32 of the view's half width (4/3 * tan 15 deg * 5).
     x = (16.5 / 16 - 1) * (32 / 24) * math.tan(math.radians(15)) * 5
     mean = colors[0] + (colors[1] - colors[0]) * (x + 1) / 2
-    assert image[12, 16] == pytest.approx(np.array([0.5, 0.25, 1.0]) * mean * scale, abs=1e-4)
+    assert image[12, 16] == pytest.approx(np.array([0.5, 0.25, 1.0]) * mean * scale, abs=1e-4 if backend != "trace" else 3e-4)
     # vertex_colors=False draws the material alone.
     plain = lit_square()
     plain.add_object(square, material="paint", translate=[0, 0, 0.01], vertex_colors=False)
