@@ -5,13 +5,17 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 
 #include <chrono>
 #include <cmath>
 
+#include "core/color.h"
 #include "core/error.h"
 #include "raster/rasterizer.h"
 #include "scene/assimp_loader.h"
+#include "scene/mtl_textures.h"
+#include "texture/node.h"
 #include "scene/scene_loader.h"
 #include "test_support.h"
 
@@ -160,6 +164,44 @@ TEST(AssimpLoader, EmbeddedTexturesAreRead) {
     textured = 0;
     for (const Material& m : grid.materials) textured += bool(m.textures.diffuse);
     EXPECT_EQ(textured, 1);
+}
+
+// Uncompressed embedded texels (assimp's aiTexel arrays, here already RGBA) are 8-bit codes in
+// the map's colour space: map_Kd's sRGB; a size that does not match the data is a warning.
+TEST(AssimpLoader, UncompressedEmbeddedTexels) {
+    auto image = std::make_shared<EmbeddedImage>();
+    image->width = 2, image->height = 1;
+    image->bytes = {255, 0, 0, 255, 0, 128, 255, 255};
+    Material m;
+    m.diffuse = {1, 1, 1};
+    TextureReference ref;
+    ref.path = "embedded texture *0";
+    ref.source = "material 'm'";
+    ref.embedded = image;
+    m.maps.diffuse = ref;
+    std::vector<std::string> warnings;
+    bind_mtl_maps(m, warnings);
+    EXPECT_TRUE(warnings.empty());
+    ASSERT_TRUE(m.textures.diffuse);
+    ShadingPoint left, right;
+    left.lookup.uv = {0.25f, 0.5f};
+    right.lookup.uv = {0.75f, 0.5f};
+    EXPECT_EQ(m.textures.diffuse->evaluate(left), (Color{1, 0, 0}));
+    const Color c = m.textures.diffuse->evaluate(right);
+    EXPECT_EQ(c.x, 0.0f);
+    EXPECT_NEAR(c.y, srgb_to_linear(128 / 255.0f), 1e-6f);
+    EXPECT_EQ(c.z, 1.0f);
+
+    auto short_image = std::make_shared<EmbeddedImage>(*image);
+    short_image->bytes.resize(5);
+    Material bad;
+    ref.embedded = short_image;
+    bad.maps.diffuse = ref;
+    bind_mtl_maps(bad, warnings);
+    EXPECT_FALSE(bad.textures.diffuse);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("material 'm': cannot read texture map 'embedded texture *0' (cannot read image: 2 x 1 texels in 5 bytes)"),
+              std::string::npos) << warnings[0];
 }
 
 // A reference to an image the file does not hold, and an embedded image that is not one: a

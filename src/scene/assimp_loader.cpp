@@ -49,7 +49,7 @@ Color colour(const aiMaterial& material, const char* key, unsigned type, unsigne
 
 // An image the model file holds (aiScene::mTextures): compressed (mHeight 0: the mWidth bytes
 // of a PNG or JPEG file) or mWidth x mHeight aiTexels (b, g, r, a), as the reference's image.
-TextureReference embedded_reference(const aiTexture& t, const std::string& path, const std::string& file,
+TextureReference embedded_reference(const aiTexture& t, const std::string& file,
                                     const std::string& material_name) {
     auto image = std::make_shared<EmbeddedImage>();
     if (t.mHeight == 0) {
@@ -70,7 +70,6 @@ TextureReference embedded_reference(const aiTexture& t, const std::string& path,
     }
     TextureReference reference;
     reference.path = "embedded texture " + file;  // the model file names it in messages
-    (void)path;
     reference.embedded = std::move(image);
     reference.source = "material '" + material_name + "'";
     return reference;
@@ -87,7 +86,7 @@ std::optional<TextureReference> texture(const aiScene& scene, const aiMaterial& 
     std::string file = name.C_Str();
     if (file.empty()) return std::nullopt;
     if (const aiTexture* embedded = scene.GetEmbeddedTexture(file.c_str()))
-        return embedded_reference(*embedded, path, file, material_name);
+        return embedded_reference(*embedded, file, material_name);
     if (file[0] == '*') {
         warnings.push_back("material '" + material_name + "': embedded texture '" + file + "' is not in the file (it holds " +
                            std::to_string(scene.mNumTextures) + (scene.mNumTextures == 1 ? " image" : " images") +
