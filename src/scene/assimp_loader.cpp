@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <sstream>
+#include <cstring>
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>
@@ -14,6 +16,7 @@
 #include <assimp/scene.h>
 
 #include "core/error.h"
+#include "core/image_file.h"
 #include "scene/asset_path.h"
 #include "scene/mtl_textures.h"
 #include "scene/toml_text.h"
@@ -44,17 +47,50 @@ Color colour(const aiMaterial& material, const char* key, unsigned type, unsigne
     return std::isfinite(result.x) && std::isfinite(result.y) && std::isfinite(result.z) ? result : fallback;
 }
 
-// A texture file the material names, as an MTL map would be (relative to the model's folder;
-// Windows separators accepted); a warning and nothing for an embedded or missing one.
-std::optional<TextureReference> texture(const aiMaterial& material, aiTextureType type, const fs::path& folder,
-                                        const std::string& path, const std::string& material_name,
+// An image the model file holds (aiScene::mTextures): compressed (mHeight 0: the mWidth bytes
+// of a PNG or JPEG file) or mWidth x mHeight aiTexels (b, g, r, a), as the reference's image.
+TextureReference embedded_reference(const aiTexture& t, const std::string& file,
+                                    const std::string& material_name) {
+    auto image = std::make_shared<EmbeddedImage>();
+    if (t.mHeight == 0) {
+        const auto* bytes = reinterpret_cast<const unsigned char*>(t.pcData);
+        if (bytes) image->bytes.assign(bytes, bytes + t.mWidth);
+        image->type = lower(std::string(t.achFormatHint, strnlen(t.achFormatHint, sizeof t.achFormatHint)));
+    } else {
+        image->width = int(std::min<unsigned>(t.mWidth, 1u << 30));
+        image->height = int(std::min<unsigned>(t.mHeight, 1u << 30));
+        const size_t texels = size_t(t.mWidth) * size_t(t.mHeight);
+        if (t.pcData && texels <= size_t(kMaxReadPixels)) {
+            image->bytes.resize(4 * texels);
+            for (size_t i = 0; i < texels; ++i) {
+                const aiTexel& x = t.pcData[i];
+                image->bytes[4 * i] = x.r, image->bytes[4 * i + 1] = x.g, image->bytes[4 * i + 2] = x.b, image->bytes[4 * i + 3] = x.a;
+            }
+        }
+    }
+    TextureReference reference;
+    reference.path = "embedded texture " + file;  // the model file names it in messages
+    reference.embedded = std::move(image);
+    reference.source = "material '" + material_name + "'";
+    return reference;
+}
+
+// A texture the material names, as an MTL map would be: an image the file holds ("*0", "*1",
+// ... or a name the file gives one of its embedded images), or a file relative to the model's
+// folder (Windows separators accepted); a warning and nothing for a missing one.
+std::optional<TextureReference> texture(const aiScene& scene, const aiMaterial& material, aiTextureType type,
+                                        const fs::path& folder, const std::string& path, const std::string& material_name,
                                         std::vector<std::string>& warnings) {
     aiString name;
     if (material.GetTexture(type, 0, &name) != AI_SUCCESS) return std::nullopt;
     std::string file = name.C_Str();
     if (file.empty()) return std::nullopt;
+    if (const aiTexture* embedded = scene.GetEmbeddedTexture(file.c_str()))
+        return embedded_reference(*embedded, file, material_name);
     if (file[0] == '*') {
-        warnings.push_back("material '" + material_name + "': embedded textures are not read yet (" + file + ")");
+        warnings.push_back("material '" + material_name + "': embedded texture '" + file + "' is not in the file (it holds " +
+                           std::to_string(scene.mNumTextures) + (scene.mNumTextures == 1 ? " image" : " images") +
+                           "); the map is left out");
         return std::nullopt;
     }
     std::string looked_for;
@@ -156,11 +192,16 @@ AssimpModel load_assimp(const std::string& path) {
     }
     AssimpModel model;
     const fs::path folder = fs::path(path).parent_path();
+    // Materials that give no diffuse colour of their own (assimp's default one included): white
+    // where a mesh with vertex colours uses them, so that the colours show as they are.
+    std::vector<bool> own_diffuse;
     for (unsigned i = 0; i < scene->mNumMaterials; ++i) {
         const aiMaterial& source = *scene->mMaterials[i];
         Material m;
         aiString name;
         m.name = source.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length ? name.C_Str() : "material " + std::to_string(i);
+        aiColor3D given;
+        own_diffuse.push_back(source.Get(AI_MATKEY_COLOR_DIFFUSE, given) == AI_SUCCESS && m.name != AI_DEFAULT_MATERIAL_NAME);
         m.diffuse = colour(source, AI_MATKEY_COLOR_DIFFUSE, m.diffuse);
         m.ambient = colour(source, AI_MATKEY_COLOR_AMBIENT, m.ambient);
         m.specular = colour(source, AI_MATKEY_COLOR_SPECULAR, m.specular);
@@ -168,18 +209,24 @@ AssimpModel load_assimp(const std::string& path) {
         float shininess = 0;
         if (source.Get(AI_MATKEY_SHININESS, shininess) == AI_SUCCESS && std::isfinite(shininess) && shininess >= 0)
             m.shininess = std::min(shininess, 1e4f);
-        m.maps.diffuse = texture(source, aiTextureType_DIFFUSE, folder, path, m.name, model.warnings);
-        m.maps.specular = texture(source, aiTextureType_SPECULAR, folder, path, m.name, model.warnings);
-        m.maps.emission = texture(source, aiTextureType_EMISSIVE, folder, path, m.name, model.warnings);
-        m.maps.normal = texture(source, aiTextureType_NORMALS, folder, path, m.name, model.warnings);
-        m.maps.bump = texture(source, aiTextureType_HEIGHT, folder, path, m.name, model.warnings);
+        else
+            // No exponent, no Phong highlight: the default materials of PLY and STL (and assimp's
+            // own) give a white specular colour without one, which with f = 0 would paint the
+            // whole lit side white; the specular stays senca's default black.
+            m.specular = Color(0.0f);
+        m.maps.diffuse = texture(*scene, source, aiTextureType_DIFFUSE, folder, path, m.name, model.warnings);
+        m.maps.specular = texture(*scene, source, aiTextureType_SPECULAR, folder, path, m.name, model.warnings);
+        m.maps.emission = texture(*scene, source, aiTextureType_EMISSIVE, folder, path, m.name, model.warnings);
+        m.maps.normal = texture(*scene, source, aiTextureType_NORMALS, folder, path, m.name, model.warnings);
+        m.maps.bump = texture(*scene, source, aiTextureType_HEIGHT, folder, path, m.name, model.warnings);
         if (m.maps.bump) m.maps.bump->channel = 'l';
         bind_mtl_maps(m, model.warnings);
         model.materials.push_back(std::move(m));
     }
     if (model.materials.empty()) model.materials.push_back(Material{});
+    own_diffuse.resize(model.materials.size(), false);
 
-    bool all_normals = true, any_colours = false;
+    bool all_normals = true;
     std::function<void(const aiNode&, const Mat4&)> visit = [&](const aiNode& node, const Mat4& parent) {
         const Mat4 transform = parent * to_mat4(node.mTransformation);
         for (unsigned k = 0; k < node.mNumMeshes; ++k) {
@@ -201,7 +248,14 @@ AssimpModel load_assimp(const std::string& path) {
                 for (unsigned v = 0; v < source.mNumVertices; ++v)
                     mesh.texcoords[v] = {source.mTextureCoords[0][v].x, source.mTextureCoords[0][v].y};
             }
-            any_colours |= source.HasVertexColors(0);
+            // The first colour set, linear RGB (its alpha is not read).
+            if (source.HasVertexColors(0)) {
+                mesh.colors.resize(source.mNumVertices);
+                for (unsigned v = 0; v < source.mNumVertices; ++v)
+                    mesh.colors[v] = {source.mColors[0][v].r, source.mColors[0][v].g, source.mColors[0][v].b};
+                const unsigned id = std::min(source.mMaterialIndex, unsigned(model.materials.size() - 1));
+                if (!own_diffuse[id]) model.materials[id].diffuse = Color(1.0f);
+            }
             for (unsigned f = 0; f < source.mNumFaces; ++f) {
                 const aiFace& face = source.mFaces[f];
                 if (face.mNumIndices != 3) continue;
@@ -227,7 +281,6 @@ AssimpModel load_assimp(const std::string& path) {
                 break;
             }
     if (!model.normals_from_file) model.mesh.normals.clear();
-    if (any_colours) model.warnings.push_back("vertex colours are not drawn yet (the materials' colours are)");
     return model;
 }
 
