@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
-
 #include "core/image_file.h"
+#include "core/parallel.h"
 #include "texture/node_parser.h"
 
 namespace senca {
@@ -95,7 +94,7 @@ int run_texture_command(const TextureCommandFlags& flags) {
         }
         return node->evaluate(p);
     };
-    tbb::parallel_for(0, n, [&](int y) {
+    parallel::parallel_for(0, n, [&](int y) {
         for (int x = 0; x < n; ++x) {
             if (!sphere) {
                 image.at(x, y) = shade(square_point(x, y, n));

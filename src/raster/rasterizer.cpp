@@ -1,13 +1,13 @@
 #include "raster/rasterizer.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "raster/frame.h"
 #include "raster/resolve.h"
 #include "raster/setup.h"
@@ -237,7 +237,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
     auto ms_since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
     RenderStats& stats = output.stats;
     stats = {};
-    buffers.arena->execute([&] {
+    parallel::execute(*buffers.arena, [&] {
         auto start = Clock::now();
         if (scene_.shadows.enabled)
             buffers.shadows.build(scene_, mesh.positions, mesh.indices, mesh.texcoords, scene_.mesh.material_ids);
@@ -254,7 +254,7 @@ void Rasterizer::render(const RenderOptions& options, RenderOutput& output) cons
 
         start = Clock::now();
         std::atomic<int> tiles_done{0};
-        tbb::parallel_for(tbb::blocked_range<int>(0, frame.tile_count, 1), [&](const tbb::blocked_range<int>& r) {
+        parallel::parallel_for(tbb::blocked_range<int>(0, frame.tile_count, 1), [&](const tbb::blocked_range<int>& r) {
             raster::TileBuffers& buffer = buffers.tile_buffers.local();
             raster::prepare(frame, buffer);
             for (int tile = r.begin(); tile != r.end(); ++tile) {

@@ -1,10 +1,10 @@
 #include "raster/setup.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 
+#include "core/parallel.h"
 #include "raster/shade.h"
 #include "raster/vertex_stage.h"
 
@@ -299,7 +299,7 @@ void run_setup_stage(const Frame& frame, const VertexBuffers& vertices, std::vec
         if (frame.passes) lit.flat_terms.resize(frame.triangle_count);
     }
     chunks.resize(frame.chunk_count);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, frame.chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
+    parallel::parallel_for(tbb::blocked_range<size_t>(0, frame.chunk_count, 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t c = r.begin(); c != r.end(); ++c) set_up_chunk(frame, vertices, chunks, c, lit);
     });
 }

@@ -1,11 +1,11 @@
 #include "raster/shadow_maps.h"
 
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "core/parallel.h"
 #include "shading/surface.h"
 
 namespace senca {
@@ -304,7 +304,7 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
 
     // Every view: the vertices in its frame, then its rows in bands of kBandRows, all in parallel.
     std::vector<std::vector<ViewVertex>> vertices(all_views.size());
-    tbb::parallel_for(size_t(0), all_views.size(), [&](size_t k) {
+    parallel::parallel_for(size_t(0), all_views.size(), [&](size_t k) {
         View& v = *all_views[k];
         v.depth.assign(size_t(v.size) * size_t(v.size), kInfinity);
         vertices[k].resize(positions.size());
@@ -321,7 +321,7 @@ void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, c
     std::vector<Band> bands;
     for (size_t k = 0; k < all_views.size(); ++k)
         for (int row = 0; row < all_views[k]->size; row += kBandRows) bands.push_back({k, row});
-    tbb::parallel_for(size_t(0), bands.size(), [&](size_t b) {
+    parallel::parallel_for(size_t(0), bands.size(), [&](size_t b) {
         View& v = *all_views[bands[b].view];
         draw_band(v, vertices[bands[b].view], indices, bands[b].row, std::min(v.size, bands[b].row + kBandRows), cut_out_of,
                   cut_outs);

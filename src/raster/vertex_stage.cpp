@@ -1,8 +1,8 @@
 #include "raster/vertex_stage.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 
+#include "core/parallel.h"
 #include "raster/shade.h"
 
 namespace senca::raster {
@@ -77,7 +77,7 @@ void run_vertex_stage(const Frame& frame, VertexBuffers& vertices, LitColors& li
     // Vertices go in blocks of kLanes at fixed offsets, so whether a vertex is lit in a
     // block or alone does not depend on how the work was split (the results are equal anyway).
     const size_t vertex_blocks = (frame.vertex_count + kLanes - 1) / kLanes;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
+    parallel::parallel_for(tbb::blocked_range<size_t>(0, vertex_blocks, 256), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t block = r.begin(); block != r.end(); ++block) process_vertex_block(frame, block, vertices, lit);
     });
 }

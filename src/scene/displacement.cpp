@@ -2,8 +2,6 @@
 // material's height map, then normals and tangents of the moved surface.
 #include "scene/displacement.h"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -14,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/memory_budget.h"
+#include "core/parallel.h"
 #include "scene/scene_check.h"
 #include "scene/tangents.h"
 #include "scene/vertex_normals.h"
@@ -216,7 +215,7 @@ void displace(Mesh& part, const Material& material, const MaterialSource& source
         if (part.triangle_has_texcoords(t))
             for (int k = 0; k < 3; ++k) textured[part.indices[3 * t + k]] = 1;
     std::vector<float> value(n);
-    tbb::parallel_for(size_t(0), n, size_t(4096), [&](size_t begin) {
+    parallel::parallel_for(size_t(0), n, size_t(4096), [&](size_t begin) {
         const size_t end = std::min(n, begin + 4096);
         for (size_t v = begin; v < end; ++v) {
             ShadingPoint point;

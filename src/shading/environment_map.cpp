@@ -4,7 +4,8 @@
 #include <cmath>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+
+#include "core/parallel.h"
 
 namespace senca {
 
@@ -56,7 +57,7 @@ Image convolved(const Image& source, double exponent) {
     const double row_angle = M_PI / h, column_angle = 2.0 * M_PI / w;
 
     Image out(w, h);
-    tbb::parallel_for(tbb::blocked_range<int>(0, h, 1), [&](const tbb::blocked_range<int>& rows) {
+    parallel::parallel_for(tbb::blocked_range<int>(0, h, 1), [&](const tbb::blocked_range<int>& rows) {
         std::vector<double> sum(static_cast<size_t>(w) * 3);
         std::vector<double> weights;
         for (int yo = rows.begin(); yo != rows.end(); ++yo) {

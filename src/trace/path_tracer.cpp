@@ -6,10 +6,10 @@
 #include <limits>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "shading/lighting.h"
 #include "shading/reflectance.h"
 #include "shading/surface.h"
@@ -375,8 +375,8 @@ void PathTracer::accumulate(const RenderOptions& options, int begin, int end, Im
     const int tiles = tiles_x * tiles_y;
     std::atomic<int> done{0};
     tbb::task_arena arena(options.threads > 0 ? options.threads : int(tbb::task_arena::automatic));
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
+    parallel::execute(arena, [&] {
+        parallel::parallel_for(tbb::blocked_range<int>(0, tiles, 1), [&](const tbb::blocked_range<int>& range) {
             for (int tile = range.begin(); tile != range.end(); ++tile) {
                 const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
                 for (int y = y0; y < std::min(h, y0 + kTile); ++y)
