@@ -162,6 +162,20 @@ Accelerator::Accelerator(const Mesh& mesh, const std::vector<Material>& material
         // Watertight ray/triangle tests: a ray through a shared edge hits one of its triangles
         // instead of slipping between them (paths inside closed meshes, glass, depend on it).
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+        // Embree builds the BVH on oneTBB's workers, in an arena of its own, all of it inside
+        // libembree3.so. In the ThreadSanitizer build (scripts/test.sh) that needs no annotation,
+        // unlike senca's loops (core/parallel.h): Embree is not instrumented and its calls into
+        // the C library are not checked (ignore_noninstrumented_modules), so TSan sees none of
+        // its accesses, neither the build's reads of the buffers filled above nor its writes of
+        // the BVH that the traversal reads; and no code of senca's runs on the build's threads
+        // (no progress or memory monitor; the cut-out filters run inside rtcIntersect1 and
+        // rtcOccluded1, on the tracing thread). So nothing passes between those threads and
+        // senca's that TSan could see (it reports nothing on Embree's memory, even with
+        // ignore_noninstrumented_modules=0); the reports in the path tracer's test were on
+        // oneTBB's own task objects, made on the workers that this first build starts, and
+        // are gone with the annotated loops. Not "threads=1": Embree makes that a process-wide
+        // tbb::global_control, which would run senca's own loops on one thread for as long as
+        // the device lives.
         rtcCommitScene(scene_);
         check("building the BVH");
     } catch (...) {
