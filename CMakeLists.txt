@@ -20,8 +20,8 @@ if(SENCA_FUZZ)
   set(SENCA_TESTS OFF CACHE BOOL "" FORCE)
   set(SENCA_BENCH OFF CACHE BOOL "" FORCE)
 endif()
-# ThreadSanitizer: the library and the tests that run threads (rasterizer tiles, the path
-# tracer, the progressive --time passes) and nothing else (scripts/test.sh runs them).
+# ThreadSanitizer: the tests that run threads (rasterizer tiles, the path tracer, the progressive
+# --time passes) and the part of the library they link, nothing else (scripts/test.sh runs them).
 option(SENCA_TSAN "Build the threaded tests only, with ThreadSanitizer" OFF)
 set(SENCA_THREADED_TESTS rasterizer_test path_tracer_test timed_render_test)
 if(SENCA_TSAN)
@@ -45,7 +45,9 @@ if(SENCA_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SENCA_TSAN)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -g1: line tables and inlined frames, all that a report and tests/tsan.supp need, and about a
+  # third less compile time than -g.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=thread)
 endif()
 if(SENCA_FUZZ)
@@ -76,6 +78,13 @@ pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 file(GLOB SENCA_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/scene/*.cpp src/shading/*.cpp src/raster/*.cpp src/trace/*.cpp
   src/texture/*.cpp src/render/*.cpp src/gl/*.cpp)
+if(SENCA_TSAN)
+  # The threaded tests link none of these (the GL backend's drawing, the backends' dispatch, the
+  # image comparisons, the sample parts and scene overrides of the command, the scene writer):
+  # left out, with the library's two slowest files to compile among them.
+  list(FILTER SENCA_SOURCES EXCLUDE REGEX
+    "src/gl/(gl_renderer|gl_programs|gl_shadows|gl_textures|glsl_library|gpu_scene)\\.cpp$|src/render/(comparison|frame_pattern|interruption|renderer|sample_parts|sample_passes|scene_overrides)\\.cpp$|src/scene/(scene_fields|scene_writer)\\.cpp$|src/texture/glsl_emitter\\.cpp$")
+endif()
 add_library(senca_lib STATIC ${SENCA_SOURCES})
 set_target_properties(senca_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(senca_lib PRIVATE -fno-semantic-interposition)
@@ -199,12 +208,17 @@ if(SENCA_TESTS)
       continue()
     endif()
     add_executable(${test_name} ${test_source} tests/test_support.cpp)
-    target_link_libraries(${test_name} PRIVATE senca_view senca_api GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
       SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}"
       SENCA_EXECUTABLE="$<TARGET_FILE:senca>")
-    # Tests run the built `senca` and read the bunny converted at build time.
-    add_dependencies(${test_name} senca bunny)
+    if(SENCA_TSAN)
+      # The threaded tests run neither the command nor the viewer, nor read the bunny.
+      target_link_libraries(${test_name} PRIVATE senca_lib GTest::gtest_main)
+    else()
+      target_link_libraries(${test_name} PRIVATE senca_view senca_api GTest::gtest_main)
+      # Tests run the built `senca` and read the bunny converted at build time.
+      add_dependencies(${test_name} senca bunny)
+    endif()
     if(test_name MATCHES "^docs_")
       # The documents' commands and examples (README.md, docs/*.md): `ctest -L docs` runs them alone.
       gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS docs TIMEOUT 300)
@@ -293,4 +307,15 @@ if(OSMESA_FOUND)
     SENCA_EXECUTABLE="$<TARGET_FILE:senca>" SENCA_GL_REFERENCE="$<TARGET_FILE:senca_gl_reference>"
     SENCA_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SENCA_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(versus_llvmpipe senca senca_gl_reference bunny)
+endif()
+
+if(SENCA_TSAN)
+  # The ThreadSanitizer build makes the threaded tests and what they link, nothing else (the
+  # command, the viewer, the shared library and the GL reference would not link without the
+  # sources left out of senca_lib above).
+  foreach(target senca senca_view senca_api senca_shared exr_agree senca_gl_reference versus_llvmpipe)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES EXCLUDE_FROM_ALL TRUE)
+    endif()
+  endforeach()
 endif()
