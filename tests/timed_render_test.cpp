@@ -16,15 +16,15 @@ using namespace senca;
 
 TEST(TimedRender, EqualsAnSppRenderOfTheCountReached) {
     LoadOptions load;
-    load.width = 20;
-    load.height = 16;
+    load.width = 48;  // six of the path tracer's 16x16 tiles: several for each of the two threads
+    load.height = 32;
     const Scene scene = load_scene(test::source_dir() + "/scenes/cornell-box.toml", load);
     trace::TraceSettings settings;
     settings.max_depth = 3;
     settings.samples_per_pixel = kMaxSamplesPerPixel;
     const trace::PathTracer timed_tracer(scene, settings);
     std::atomic<int> progress_calls = 0;
-    const TimedRender timed = render_for_time(timed_tracer, 20, 16, 0.3, std::chrono::steady_clock::now(), 2,
+    const TimedRender timed = render_for_time(timed_tracer, 48, 32, 0.3, std::chrono::steady_clock::now(), 2,
                                               [&](float, double) { ++progress_calls; });
     ASSERT_GE(timed.samples, 1);
     EXPECT_GT(progress_calls.load(), 0);

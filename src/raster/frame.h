@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/color.h"
+#include "core/parallel.h"
 #include "raster/clip.h"
 #include "raster/edge_functions.h"
 #include "raster/material_split.h"
@@ -38,10 +39,12 @@ class EnvironmentMap;
 
 namespace raster {
 
-constexpr int kTileBits = 7;
 // 128x128-pixel tiles: on the million-triangle sphere a Gouraud frame about 4 % faster than
 // with 64x64 (fewer triangles binned to two tiles, fewer bins to start per tile); Phong
-// frames within a few per cent either way.
+// frames within a few per cent either way. In the ThreadSanitizer build 32x32, and chunks of
+// 1024 triangles (below), so that the threaded tests' small scenes, which it runs 20-30 times
+// slower, still give every thread several tiles and chunks.
+constexpr int kTileBits = parallel::kThreadSanitizer ? 5 : 7;
 constexpr int kTileSize = 1 << kTileBits;
 constexpr uint32_t kNoTriangle = 0xffffffffu;
 // Setup drops triangles covering no sample when their bounds span at most this many pixels
@@ -49,7 +52,7 @@ constexpr uint32_t kNoTriangle = 0xffffffffu;
 constexpr int kTinySpan = 3;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.
-constexpr size_t kChunkTriangles = 16384;
+constexpr size_t kChunkTriangles = parallel::kThreadSanitizer ? 1024 : 16384;
 // A visible sample remembers its triangle as one 32-bit id: its chunk and its index in the
 // chunk (triangle_id, chunk_of, local_of). Clipping makes at most kMaxClipVertices - 2
 // triangles of one, so a chunk's indices stay below 2^kLocalBits.
