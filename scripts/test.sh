@@ -3,10 +3,11 @@
 # and UndefinedBehaviorSanitizer (skip that second pass with SENCA_NO_SANITIZE=1); then every
 # fuzz target for a fixed number of inputs from a fixed seed (SENCA_FUZZ_RUNS each, default
 # 3000, about 15 s for the slowest target on 2 cores; the same inputs on every machine, so the step
-# passes or fails alike everywhere; skip with SENCA_NO_FUZZ=1);
-# with SENCA_TSAN=1, the threaded tests under ThreadSanitizer too (not by default: Debian's
-# oneTBB and Embree are not instrumented, which gives false reports, and the rasterizer's
-# threaded tests take over six minutes each under it). Each step's time is printed at its end.
+# passes or fails alike everywhere; skip with SENCA_NO_FUZZ=1); then the tests that run threads
+# against each other (rasterizer tiles, concurrent frames, the path tracer's threads, the --time
+# passes) under ThreadSanitizer, in a build of their own with oneTBB's fork and join annotated
+# (src/core/parallel.h), about 5 minutes on 2 cores from a cold compiler cache; skip with
+# SENCA_NO_TSAN=1. Each step's time is printed at its end.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step_start=$SECONDS
@@ -28,14 +29,16 @@ if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then
   SENCA_FUZZ_JOBS="$(nproc)" SENCA_FUZZ_RUNS="${SENCA_FUZZ_RUNS:-3000}" bash scripts/fuzz.sh all
   step_done "the fuzz build and runs"
 fi
-if [ "${SENCA_TSAN:-0}" = 1 ]; then
+if [ "${SENCA_NO_TSAN:-0}" != 1 ]; then
   threaded_tests=(rasterizer_test path_tracer_test timed_render_test)  # SENCA_THREADED_TESTS in CMakeLists.txt
   cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_TSAN=ON >/dev/null
   cmake --build build-tsan --parallel "$(nproc)" --target "${threaded_tests[@]}"
   # The tests that run threads against each other (the rest of these files run single-threaded
-  # code, minutes each under TSan). ignore_noninstrumented_modules: libtbb and libembree's own
-  # allocations are not checked (tests/tsan.supp says why).
-  TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp ignore_noninstrumented_modules=1 halt_on_error=1" \
+  # code). tests/tsan.supp says what its few entries hide and why. ignore_noninstrumented_modules:
+  # the C library calls made inside libtbb and libembree3 (their allocations, copies, memsets)
+  # are not checked. history_size=7: the most history TSan keeps, so that both sides of a report
+  # are restored and matched against the suppressions.
+  TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp ignore_noninstrumented_modules=1 history_size=7 halt_on_error=1" \
     ctest --test-dir build-tsan --output-on-failure --parallel "$(nproc)" -R 'Rasterizer\.SameImageForAnyThreadCount|SameImageForOneAndTwoThreads|ConcurrentFramesOnOneRasterizer|TimedRender'
   step_done "the ThreadSanitizer build and tests"
 fi
