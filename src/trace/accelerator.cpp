@@ -163,19 +163,19 @@ Accelerator::Accelerator(const Mesh& mesh, const std::vector<Material>& material
         // instead of slipping between them (paths inside closed meshes, glass, depend on it).
         rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
         // Embree builds the BVH on oneTBB's workers, in an arena of its own, all of it inside
-        // libembree3.so. In the ThreadSanitizer build (scripts/test.sh) that needs no annotation,
-        // unlike senca's loops (core/parallel.h): Embree is not instrumented and its calls into
-        // the C library are not checked (ignore_noninstrumented_modules), so TSan sees none of
-        // its accesses, neither the build's reads of the buffers filled above nor its writes of
-        // the BVH that the traversal reads; and no code of senca's runs on the build's threads
-        // (no progress or memory monitor; the cut-out filters run inside rtcIntersect1 and
-        // rtcOccluded1, on the tracing thread). So nothing passes between those threads and
-        // senca's that TSan could see (it reports nothing on Embree's memory, even with
-        // ignore_noninstrumented_modules=0); the reports in the path tracer's test were on
-        // oneTBB's own task objects, made on the workers that this first build starts, and
-        // are gone with the annotated loops. Not "threads=1": Embree makes that a process-wide
-        // tbb::global_control, which would run senca's own loops on one thread for as long as
-        // the device lives.
+        // libembree3.so. In the ThreadSanitizer build (scripts/test.sh) that is left to TSan's
+        // ignore_noninstrumented_modules, not annotated like senca's loops (core/parallel.h):
+        // Embree is not instrumented, so TSan sees its heap only through the C library calls
+        // it makes, and those are what the option skips. Without it TSan reports Embree's own
+        // blocks, allocated inside libembree3.so by a build worker and freed by this thread
+        // (here, or in rtcReleaseScene), handed over in Embree's wait for its build, which TSan
+        // cannot see either; no code of senca's touches them. Nothing else passes between the
+        // build's threads and senca's: the buffers filled above are written before the commit
+        // on this thread and only read by Embree, and no code of senca's runs on the build's
+        // threads (no progress or memory monitor; the cut-out filters run inside rtcIntersect1
+        // and rtcOccluded1, on the tracing thread). Not "threads=1" for that build: Embree makes
+        // it a process-wide tbb::global_control, which would run senca's own loops on one
+        // thread for as long as the device lives (the path tracer's threads would never meet).
         rtcCommitScene(scene_);
         check("building the BVH");
     } catch (...) {
