@@ -218,6 +218,7 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
     no_uv.texcoords = nullptr;
     Material scratch;
     uint32_t scratch_material = MaterialVertexSplit::kNoMaterial;
+    SurfacePoint point;  // a textured sample's, made once: each sample sets what it uses
     for (size_t v = 0; v < visible_count; ++v) {
         const uint32_t at = visible[v];
         const uint32_t id = triangle[at];
@@ -239,10 +240,10 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
             if (frame.any_textured && frame.textured[material]) {
                 // Every sample has its own parameters: shaded here, one at a time (light_samples
                 // takes the constant materials' samples a register's worth at a time).
-                SurfacePoint point;
                 point.position = buffer.position[at];
                 point.normal = n;
                 point.back = back;
+                point.has_frame = false;
                 point.texture = textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
                 point.texture.vertex_color = vertex_color_at(vertex_colors(frame), tri, lambda);
                 const Material& constants = frame.scene.materials[material];
