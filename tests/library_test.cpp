@@ -24,7 +24,16 @@ const std::string kSource = SENCA_SOURCE_DIR;
 // A square of two triangles at z = 0 facing +z, lit head-on by a white directional light, with
 // no ambient light and no specular: every pixel it covers is exactly its diffuse colour
 // (Lambert: k_d I_d max(0, n.l), n.l = 1).
-api::Scene lit_square(const api::Table& material) {
+// The square's two triangles (and, given, its vertices' colours).
+api::MeshData unit_square(std::vector<float> colors = {}) {
+    api::MeshData square;
+    square.positions = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    square.indices = {0, 1, 2, 0, 2, 3};
+    square.colors = std::move(colors);
+    return square;
+}
+
+api::Scene lit_square(const api::Table& material, std::vector<float> colors = {}) {
     api::Scene scene;
     scene.set("output", api::Table{{"width", 32}, {"height", 24}, {"background", {0, 0, 0}}});
     scene.set("camera", api::Table{{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}});
@@ -32,10 +41,7 @@ api::Scene lit_square(const api::Table& material) {
     scene.set("shadows.enabled", false);
     scene.add("light", api::Table{{"type", "directional"}, {"direction", {0, 0, -1}}, {"diffuse", {1, 1, 1}}, {"specular", {0, 0, 0}}});
     scene.add("material", material);
-    api::MeshData square;
-    square.positions = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
-    square.indices = {0, 1, 2, 0, 2, 3};
-    scene.add_mesh("square", square);
+    scene.add_mesh("square", unit_square(std::move(colors)));
     scene.add("object", api::Table{{"mesh", "square"}, {"material", "paint"}});
     return scene;
 }
@@ -127,19 +133,11 @@ TEST(Library, SceneBuiltInCodeIsLitByTheModel) {
 // A mesh's colours multiply the object's diffuse colour (k_d c I n.l; k_d c / pi in the path
 // tracer); vertex_colors = false ignores them; a count that does not match is refused.
 TEST(Library, MeshColoursMultiplyTheDiffuse) {
-    api::Scene scene;
-    scene.set("output", api::Table{{"width", 32}, {"height", 24}, {"background", {0, 0, 0}}});
-    scene.set("camera", api::Table{{"position", {0, 0, 5}}, {"look_at", {0, 0, 0}}, {"fov_y", 30}});
-    scene.set("shading.global_ambient", {0, 0, 0});
-    scene.set("shadows.enabled", false);
-    scene.add("light", api::Table{{"type", "directional"}, {"direction", {0, 0, -1}}, {"diffuse", {1, 1, 1}}, {"specular", {0, 0, 0}}});
-    scene.add("material", api::Table{{"name", "paint"}, {"ambient", {0, 0, 0}}, {"diffuse", {0.5, 0.25, 1.0}}, {"specular", {0, 0, 0}}});
-    api::MeshData square;
-    square.positions = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
-    square.indices = {0, 1, 2, 0, 2, 3};
-    for (int v = 0; v < 4; ++v) square.colors.insert(square.colors.end(), {0.5f, 1.0f, 0.25f});
-    scene.add_mesh("square", square);
-    const size_t object = scene.add("object", api::Table{{"mesh", "square"}, {"material", "paint"}});
+    std::vector<float> colors;
+    for (int v = 0; v < 4; ++v) colors.insert(colors.end(), {0.5f, 1.0f, 0.25f});
+    api::Scene scene = lit_square(
+        api::Table{{"name", "paint"}, {"ambient", {0, 0, 0}}, {"diffuse", {0.5, 0.25, 1.0}}, {"specular", {0, 0, 0}}}, colors);
+    const size_t object = 0;  // lit_square's one object
     for (const std::string backend : {"raster", "trace"}) {
         api::RenderSettings settings;
         settings.backend = backend;
@@ -158,6 +156,7 @@ TEST(Library, MeshColoursMultiplyTheDiffuse) {
     EXPECT_NEAR(plain[0], 0.5f, 1e-5f);
     EXPECT_NEAR(plain[1], 0.25f, 1e-5f);
     EXPECT_NEAR(plain[2], 1.0f, 1e-5f);
+    api::MeshData square = unit_square(colors);
     square.colors.resize(9);
     try {
         scene.add_mesh("short", square);

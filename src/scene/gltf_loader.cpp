@@ -212,21 +212,19 @@ private:
 
     // The node's local transform: its matrix (column-major) or T R S, the animated parts of T R S
     // taken from the pose.
-    Mat4 local_transform(const tinygltf::Node& written, int index) const {
-        const tinygltf::Node* posed_node = &written;
-        tinygltf::Node copy;
-        if (auto it = posed_.find(index); it != posed_.end()) {
-            copy = written;
-            if (!it->second.translation.empty()) copy.translation = it->second.translation;
-            if (!it->second.rotation.empty()) copy.rotation = it->second.rotation;
-            if (!it->second.scale.empty()) copy.scale = it->second.scale;
-            posed_node = &copy;
-        }
-        const tinygltf::Node& node = *posed_node;
+    Mat4 local_transform(const tinygltf::Node& node, int index) const {
+        const NodePose* pose = nullptr;
+        if (auto it = posed_.find(index); it != posed_.end()) pose = &it->second;
+        auto posed = [&](const std::vector<double> NodePose::*part, const std::vector<double>& written) -> const std::vector<double>& {
+            return pose && !(pose->*part).empty() ? pose->*part : written;
+        };
+        const std::vector<double>& translation = posed(&NodePose::translation, node.translation);
+        const std::vector<double>& rotation = posed(&NodePose::rotation, node.rotation);
+        const std::vector<double>& scale = posed(&NodePose::scale, node.scale);
         for (const auto& [name, values] : {std::pair<const char*, const std::vector<double>*>{"matrix", &node.matrix},
-                                           {"translation", &node.translation},
-                                           {"rotation", &node.rotation},
-                                           {"scale", &node.scale}})
+                                           {"translation", &translation},
+                                           {"rotation", &rotation},
+                                           {"scale", &scale}})
             for (size_t i = 0; i < values->size(); ++i)
                 if (!std::isfinite(float((*values)[i])))
                     fail("nodes[" + std::to_string(index) + "]." + name + "[" + std::to_string(i) + "] is " +
@@ -239,12 +237,12 @@ private:
         }
         if (!node.matrix.empty()) fail("node " + std::to_string(index) + ": 'matrix' needs 16 numbers");
         Mat4 t = Mat4::identity(), r = Mat4::identity(), s = Mat4::identity();
-        if (node.translation.size() == 3)
-            t = Mat4::translate({float(node.translation[0]), float(node.translation[1]), float(node.translation[2])});
-        if (node.scale.size() == 3) s = Mat4::scale({float(node.scale[0]), float(node.scale[1]), float(node.scale[2])});
-        if (node.rotation.size() == 4) {
+        if (translation.size() == 3)
+            t = Mat4::translate({float(translation[0]), float(translation[1]), float(translation[2])});
+        if (scale.size() == 3) s = Mat4::scale({float(scale[0]), float(scale[1]), float(scale[2])});
+        if (rotation.size() == 4) {
             // A unit quaternion (x, y, z, w) as a rotation matrix (glTF 2.0 section 3.5.2).
-            double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2], w = node.rotation[3];
+            double x = rotation[0], y = rotation[1], z = rotation[2], w = rotation[3];
             const double len = std::sqrt(x * x + y * y + z * z + w * w);
             if (!(len > 0) || !std::isfinite(len)) fail("node " + std::to_string(index) + ": its rotation is not a quaternion");
             x /= len, y /= len, z /= len, w /= len;
