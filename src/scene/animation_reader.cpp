@@ -44,23 +44,28 @@ AnimatableKeys animatable(std::string_view table) {
 }
 bool contains(Keys keys, std::string_view key) { return std::find(keys.begin(), keys.end(), key) != keys.end(); }
 
-// Whether an [[object]] is a glTF model whose own animation plays in the frames (its animation
-// key not false): an [animation] of frames alone then animates it.
-bool plays_a_model(const toml::table& root) {
+}  // namespace
+
+std::vector<const toml::table*> objects_playing_models(const toml::table& root) {
+    std::vector<const toml::table*> playing;
     const toml::array* objects = root["object"].as_array();
-    if (!objects) return false;
+    if (!objects) return playing;
     for (const toml::node& node : *objects) {
         const toml::table* object = node.as_table();
         if (!object) continue;
         const std::optional<std::string> mesh = (*object)["mesh"].value<std::string>();
-        if (!mesh || mesh->size() < 5) continue;
-        std::string ext = mesh->substr(mesh->find_last_of('.') == std::string::npos ? mesh->size() : mesh->find_last_of('.'));
+        if (!mesh) continue;
+        const size_t dot = mesh->find_last_of('.');
+        std::string ext = dot == std::string::npos ? "" : mesh->substr(dot);
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
         const toml::node* choice = object->get("animation");
-        if ((ext == ".gltf" || ext == ".glb") && !(choice && choice->is_boolean() && !choice->as_boolean()->get())) return true;
+        if ((ext == ".gltf" || ext == ".glb") && !(choice && choice->is_boolean() && !choice->as_boolean()->get()))
+            playing.push_back(object);
     }
-    return false;
+    return playing;
 }
+
+namespace {
 
 class Reader {
 public:
@@ -106,7 +111,7 @@ public:
             for (const toml::node& e : *array) a.tracks.push_back(track(*e.as_table(), fallback));
         }
         if (const toml::node* o = t->get("orbit")) a.orbit = orbit(*o, a);
-        if (a.tracks.empty() && !a.orbit && !plays_a_model(root_))
+        if (a.tracks.empty() && !a.orbit && objects_playing_models(root_).empty())
             fail(line_of(*t), "[animation] animates nothing: give it [[animation.track]] tables, an [animation.orbit] or an "
                               "[[object]] with a glTF model's own animation");
         return a;

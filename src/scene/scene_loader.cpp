@@ -1052,25 +1052,17 @@ ModelAnimation model_animation(const std::string& name, const GltfAnimation& ani
 
 // The glTF models of a scene file's [[object]] tables whose animations play in its frames.
 void add_object_model_animations(const toml::table& root, const std::string& path, Animation& animation) {
-    const toml::array* objects = root["object"].as_array();
-    if (!objects) return;
-    for (const toml::node& node : *objects) {
-        const toml::table* object = node.as_table();
-        if (!object) continue;
-        const std::optional<std::string> mesh = (*object)["mesh"].value<std::string>();
-        if (!mesh) continue;
-        const std::string ext = lowercase_extension(*mesh);
-        if (ext != ".gltf" && ext != ".glb") continue;
+    for (const toml::table* object : objects_playing_models(root)) {
+        const std::string mesh = *(*object)["mesh"].value<std::string>();
         const toml::node* choice = object->get("animation");
-        if (choice && choice->is_boolean() && !choice->as_boolean()->get()) continue;
-        const fs::path file = fs::path(path).parent_path() / *mesh;
+        const fs::path file = fs::path(path).parent_path() / mesh;
         std::error_code ec;
         if (!fs::is_regular_file(file, ec)) continue;  // the scene reader says so when it loads
         const std::vector<GltfAnimation> animations = load_gltf(file.string()).animations;
         for (size_t i = 0; i < animations.size(); ++i) {
             const bool chosen = choice && choice->is_string() ? animations[i].name == choice->as_string()->get()
                                                               : int64_t(i) == (choice && choice->is_integer() ? choice->as_integer()->get() : 0);
-            if (chosen) animation.models.push_back(model_animation(*mesh, animations[i]));
+            if (chosen) animation.models.push_back(model_animation(mesh, animations[i]));
         }
     }
 }
