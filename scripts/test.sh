@@ -21,7 +21,13 @@ step_done "the Release build and tests"
 if [ "${SENCA_NO_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENCA_SANITIZE=ON -DSENCA_BENCH=OFF >/dev/null
   cmake --build build-sanitize --parallel "$(nproc)"
-  ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1 \
+  # intercept_tls_get_addr=0: up to GCC 13 the sanitizer runtime takes a dynamic TLS block (the
+  # thread_local data of a dlopen'ed library, here LLVM inside Mesa's GL driver) whose address
+  # happens to lie 16 bytes into a page for one with a glibc 2.19 header, and reads a range from
+  # the words before it; the leak check at exit then crashes ("Tracer caught signal 11",
+  # "LeakSanitizer has encountered a fatal error") after the test has passed, in about one GL test
+  # process in a thousand. senca's own code has no dynamic TLS, so the check loses nothing of ours.
+  ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)" -LE docs  # the docs' commands: the Release run's
   step_done "the sanitizer build and tests"
 fi
