@@ -12,7 +12,10 @@ endif()
 option(SENCA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENCA_TESTS "Build the tests" ON)
 option(SENCA_BENCH "Build the benchmarks" ON)
-option(SENCA_NATIVE "Compile for this machine's processor (-march=native): wider SIMD lanes" ON)
+# The default build is portable: baseline x86-64, with the rasterizer's hot files compiled once
+# more per wider instruction set and chosen at run time (core/simd_path.h). SENCA_NATIVE=ON
+# compiles everything for this machine's processor instead, one path.
+option(SENCA_NATIVE "Compile for this machine's processor only (-march=native), no run-time SIMD dispatch" OFF)
 # libFuzzer targets (fuzz/*_fuzz.cpp, clang only): the library instrumented for coverage, with
 # AddressSanitizer and UndefinedBehaviorSanitizer; nothing else is built (scripts/fuzz.sh).
 option(SENCA_FUZZ "Build the libFuzzer targets and the library only (clang)" OFF)
@@ -92,9 +95,20 @@ target_compile_options(senca_lib PRIVATE -fno-semantic-interposition)
 # and the version header made from project(VERSION) above, the one place the version is written.
 configure_file(include/senca/version.h.in ${CMAKE_BINARY_DIR}/include/senca/version.h @ONLY)
 target_include_directories(senca_lib PUBLIC src include ${CMAKE_BINARY_DIR}/include)
-target_link_libraries(senca_lib PUBLIC
+set(SENCA_LIB_DEPENDENCIES
   tomlplusplus::tomlplusplus tinyobjloader::tinyobjloader OpenEXR::OpenEXR TBB::tbb PkgConfig::STB embree TinyGLTF::TinyGLTF PkgConfig::EPOXY PkgConfig::ASSIMP)
+target_link_libraries(senca_lib PUBLIC ${SENCA_LIB_DEPENDENCIES})
 set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
+# The files of the rasterizer's SIMD paths (core/simd_path.h): the frame (raster/draw_frame.h)
+# and every stage it calls, with the lighting model, fog, the surface at a point, environment
+# maps and texture lookups. In the portable build senca_lib holds them compiled for baseline
+# x86-64 (the sse2 path, and what everything else calls), and each wider path is a copy of them
+# compiled for its instruction set (below).
+set(SENCA_SIMD_SOURCES
+  src/raster/draw_frame.cpp src/raster/vertex_stage.cpp src/raster/setup.cpp src/raster/tile_raster.cpp
+  src/raster/shade.cpp src/raster/resolve.cpp src/raster/clip.cpp src/raster/shadow_maps.cpp src/raster/sample_pattern.cpp
+  src/shading/lighting.cpp src/shading/surface.cpp src/shading/fog.cpp src/shading/environment_map.cpp
+  src/texture/texture_image.cpp src/texture/node.cpp src/texture/noise.cpp src/texture/procedural.cpp src/texture/solid.cpp)
 # Code that computes one value along two paths must give the same bits both ways, and GCC
 # would otherwise fuse multiplies and adds into FMAs differently in each (where the target has
 # FMA): the lighting model on one float and on SIMD lanes (the image may not depend on how
@@ -104,11 +118,57 @@ set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 # colours in the fast path and the general one; and the surface of a triangle at a point
 # (shading/surface.h, inline), which the rasterizer and the path tracer compute alike. (Where
 # GCC fuses also depends on the code around an expression, so without this a change elsewhere
-# in a function could change an image's bits.)
-set_source_files_properties(src/shading/lighting.cpp
-  src/raster/vertex_stage.cpp src/raster/setup.cpp src/raster/tile_raster.cpp src/raster/shade.cpp
-  src/raster/resolve.cpp src/trace/path_tracer.cpp
+# in a function could change an image's bits.) The same holds for the SIMD paths: with no
+# fusing in any of their files, each path draws the same bits as the others.
+set_source_files_properties(${SENCA_SIMD_SOURCES} src/trace/path_tracer.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+
+# The SIMD paths. A native build has one (-march=native everywhere, above); the sanitizer,
+# thread-checking and fuzz builds one too, the baseline's (what they check is the code, not the
+# instruction sets, and a path more would double their longest compile). Otherwise each wider
+# path compiles SENCA_SIMD_SOURCES for its x86-64 level into one relocatable object in which
+# only its entry points (namespace senca::simd::PATH, raster/draw_frame.h) stay global: `ld -r`
+# joins the files (--force-group-allocation turns the inline functions' COMDAT groups into plain
+# sections, so the final link cannot swap in another path's copy of one), then objcopy makes
+# every other symbol local. -fno-gnu-unique: an inline function's static (lanes.h's shuffle
+# masks, made for the path's lane count) must be a symbol objcopy can make local, not a unique
+# one the final link would merge across paths.
+option(SENCA_SIMD_DISPATCH "Portable build: compile the rasterizer's hot files per instruction set, chosen at run time" ON)
+if(SENCA_NATIVE)
+  target_compile_definitions(senca_lib PRIVATE SENCA_SIMD_NAMESPACE=native SENCA_SIMD_NATIVE)
+else()
+  target_compile_definitions(senca_lib PRIVATE SENCA_SIMD_NAMESPACE=sse2)
+  if(SENCA_SIMD_DISPATCH AND NOT SENCA_SANITIZE AND NOT SENCA_TSAN AND NOT SENCA_FUZZ
+     AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set(SENCA_SIMD_PATHS sse4 avx2 avx512)
+    set(SENCA_SIMD_MARCH_sse4 x86-64-v2)
+    set(SENCA_SIMD_MARCH_avx2 x86-64-v3)
+    set(SENCA_SIMD_MARCH_avx512 x86-64-v4)
+    foreach(path ${SENCA_SIMD_PATHS})
+      add_library(senca_simd_${path} OBJECT ${SENCA_SIMD_SOURCES})
+      set_target_properties(senca_simd_${path} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      target_compile_options(senca_simd_${path} PRIVATE -march=${SENCA_SIMD_MARCH_${path}} -fno-gnu-unique
+                             -fno-semantic-interposition)
+      target_compile_definitions(senca_simd_${path} PRIVATE SENCA_SIMD_NAMESPACE=${path})
+      target_include_directories(senca_simd_${path} PRIVATE src include ${CMAKE_BINARY_DIR}/include)
+      target_link_libraries(senca_simd_${path} PRIVATE ${SENCA_LIB_DEPENDENCIES})
+      string(LENGTH ${path} path_length)
+      set(object ${CMAKE_BINARY_DIR}/simd/senca_simd_${path}.o)
+      add_custom_command(OUTPUT ${object}
+        COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/simd
+        COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${object}.joined $<TARGET_OBJECTS:senca_simd_${path}>
+        COMMAND ${CMAKE_OBJCOPY} --wildcard --keep-global-symbol=_ZN5senca4simd${path_length}${path}* ${object}.joined ${object}
+        COMMAND ${CMAKE_COMMAND} -DOBJECT=${object} -DREADELF=${CMAKE_READELF} -DPATH=${path}
+                -P ${CMAKE_SOURCE_DIR}/cmake/check_simd_object.cmake
+        DEPENDS senca_simd_${path} $<TARGET_OBJECTS:senca_simd_${path}> ${CMAKE_SOURCE_DIR}/cmake/check_simd_object.cmake
+        COMMENT "Joining the ${path} SIMD path"
+        COMMAND_EXPAND_LISTS VERBATIM)
+      target_sources(senca_lib PRIVATE ${object})
+      string(TOUPPER ${path} PATH_UPPER)
+      target_compile_definitions(senca_lib PRIVATE SENCA_SIMD_HAS_${PATH_UPPER})
+    endforeach()
+  endif()
+endif()
 
 # The viewer (src/view/): a GLFW window (Debian libglfw3-dev) with Dear ImGui panels (Debian
 # libimgui-dev, a static library with its GLFW and OpenGL 3 backends) over the GL backend.
@@ -218,6 +278,9 @@ if(SENCA_TESTS)
       target_link_libraries(${test_name} PRIVATE senca_view senca_api GTest::gtest_main)
       # Tests run the built `senca` and read the bunny converted at build time.
       add_dependencies(${test_name} senca bunny)
+    endif()
+    if(test_name STREQUAL "simd_path_test" AND SENCA_SIMD_PATHS)
+      target_compile_definitions(${test_name} PRIVATE SENCA_TEST_SIMD_DISPATCH)
     endif()
     if(test_name MATCHES "^docs_")
       # The documents' commands and examples (README.md, docs/*.md): `ctest -L docs` runs them alone.

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/simd_path.h"
 #include "raster/rasterizer.h"
 #include "scene/scene_loader.h"
 
@@ -97,6 +98,7 @@ int main(int argc, char** argv) {
     }
 
     std::printf("senca rasterizer, %d threads, median of %d frames after one warm-up frame\n", threads, frames);
+    std::printf("SIMD path: %s\n", describe_simd_path().c_str());
     std::printf("(shadows, vertex, setup, tiles: median ms of each stage)\n");
     std::printf("%-18s %-8s %9s %10s %9s %8s %8s %8s %8s %8s %11s\n", "scene", "method", "triangles", "size",
                 "median_ms", "min_ms", "shadows", "vertex", "setup", "tiles", "peak_rss_mb");

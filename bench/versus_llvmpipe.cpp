@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "core/image.h"
+#include "core/simd_path.h"
 #include "core/image_file.h"
 #include "scene/scene_loader.h"
 
@@ -159,6 +160,15 @@ std::string cpu_model() {
     return "unknown";
 }
 
+// The processor's widest x86-64 level, its instruction sets in a few words.
+const char* widest_level() {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("x86-64-v4")) return "AVX-512 (x86-64-v4)";
+    if (__builtin_cpu_supports("x86-64-v3")) return "AVX2 without AVX-512 (x86-64-v3)";
+    if (__builtin_cpu_supports("x86-64-v2")) return "SSE4.2 (x86-64-v2)";
+    return "SSE2 (x86-64)";
+}
+
 std::string now() {
     std::time_t t = std::time(nullptr);
     char text[64];
@@ -218,12 +228,12 @@ int main(int argc, char** argv) {
     const std::string source = SENCA_SOURCE_DIR, binary = SENCA_BINARY_DIR;
     const std::string sphere = source + "/bench/scenes/sphere-1m.toml", bunny = binary + "/bench/bunny.toml",
                       fill = source + "/bench/scenes/fill-bound.toml";
-    // The targets for senca / llvmpipe: 0.2 where a million triangles are drawn, 0.5 elsewhere.
-    std::vector<Case> all = {{"sphere-1m/gouraud", sphere, "gouraud", 0.2},
-                             {"sphere-1m/phong", sphere, "phong", 0.2},
-                             {"bunny/gouraud", bunny, "gouraud", 0.5},
-                             {"bunny/phong", bunny, "phong", 0.5},
-                             {"fill-bound/phong", fill, "phong", 0.5}};
+    // The targets for senca / llvmpipe, on AVX2 and on AVX-512 processors alike.
+    std::vector<Case> all = {{"sphere-1m/gouraud", sphere, "gouraud", 0.15},
+                             {"sphere-1m/phong", sphere, "phong", 0.1},
+                             {"bunny/gouraud", bunny, "gouraud", 0.35},
+                             {"bunny/phong", bunny, "phong", 0.25},
+                             {"fill-bound/phong", fill, "phong", 0.1}};
     std::vector<Case> cases;
     for (const Case& c : all)
         if (filters.empty() || std::any_of(filters.begin(), filters.end(), [&](const std::string& f) {
@@ -237,7 +247,9 @@ int main(int argc, char** argv) {
         return 2;
     }
 
-    std::printf("machine: %ld cores, %s\n", sysconf(_SC_NPROCESSORS_ONLN), cpu_model().c_str());
+    std::printf("machine: %ld cores, %s, %s\n", sysconf(_SC_NPROCESSORS_ONLN), cpu_model().c_str(), widest_level());
+    // senca's children inherit SENCA_SIMD, so this is the path they draw with.
+    std::printf("senca's SIMD path: %s\n", describe_simd_path().c_str());
     std::printf("started: %s\n", now().c_str());
     std::printf("senca vs llvmpipe (Mesa, OSMesa), %d threads each; %d rounds of --repeat %d, alternating;\n",
                 threads, rounds, frames);

@@ -24,6 +24,7 @@
 #include "cli/view_command.h"
 #include "core/error.h"
 #include "core/image_file.h"
+#include "core/simd_path.h"
 #include "core/text.h"
 #include "core/tone_map.h"
 #include "gl/gl_renderer.h"
@@ -301,6 +302,7 @@ int run_render(const RenderFlags& flags) {
             std::fprintf(stderr, "load_ms=%.3f\n", load_ms);
             if (upload_ms >= 0) std::fprintf(stderr, "upload_ms=%.3f\n", upload_ms);
             std::fprintf(stderr, "render_ms_median=%.3f\n", median(times));
+            if (frame.stats.simd_path) std::fprintf(stderr, "simd_path=%s\n", frame.stats.simd_path);
             if (upload_ms >= 0) std::fprintf(stderr, "gpu_ms_median=%.3f\n", median(gpu_times));
         }
     }
@@ -394,7 +396,11 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
         std::fputs(gl::describe_context(gpu).c_str(), stdout);
         if (input.empty()) return 0;
     }
-    if (input.empty()) throw InputError("senca info: a scene file is required (or --gl)");
+    if (input.empty()) {  // what this program runs on: its version and the rasterizer's SIMD path
+        std::printf("senca %s\n", SENCA_VERSION);
+        std::printf("simd:       %s\n", describe_simd_path().c_str());
+        return 0;
+    }
     Scene scene = load_scene(input);
     const Mesh& mesh = scene.mesh;
     Bounds b = mesh_bounds(mesh);
@@ -416,6 +422,7 @@ int run_info(const std::string& input, bool gl_context, int gpu) {
                 scene.output.samples, scene.output.samples == 1 ? "" : "s");
     if (const std::optional<Animation> animation = read_scene_animation(input))
         std::fputs(describe_animation(*animation).c_str(), stdout);
+    std::printf("simd:       %s\n", describe_simd_path().c_str());
     return 0;
 }
 
@@ -469,7 +476,8 @@ int run(int argc, char** argv) {
     add_trace_flags(*compare, compare_flags);
 
     std::string info_input;
-    CLI::App* info = app.add_subcommand("info", "triangles, vertices, materials, lights and bounds of a scene");
+    CLI::App* info = app.add_subcommand("info", "triangles, vertices, materials, lights and bounds of a scene; "
+                                                "with no scene the version and the rasterizer's SIMD path");
     bool info_gl = false;
     int info_gpu = -1;
     info->add_option("input", info_input, "scene file (.toml), mesh (.obj) or glTF model (.gltf, .glb)");

@@ -39,6 +39,7 @@ namespace senca {
 class EnvironmentMap;  // shading/environment_map.h
 namespace raster {
 struct FrameBuffers;
+struct FrameInputs;  // raster/draw_frame.h
 }
 
 class Rasterizer {
@@ -82,8 +83,7 @@ private:
         bool operator==(const EnvironmentKey&) const = default;
     };
     // What a frame reads besides the scene: taken under mutex_ at its start.
-    struct FrameInputs;
-    FrameInputs frame_inputs() const;
+    raster::FrameInputs frame_inputs() const;
 
     const Scene& scene_;
     mutable std::mutex mutex_;  // guards everything below

@@ -34,6 +34,8 @@ struct RenderStats {
     // The GL backend: the frame's GPU time by timer queries (0 elsewhere), and the read-back.
     double gpu_ms = 0;
     double readback_ms = 0;
+    // The rasterizer: the SIMD path that drew the frame (core/simd_path.h), null elsewhere.
+    const char* simd_path = nullptr;
 };
 
 struct RenderOutput {

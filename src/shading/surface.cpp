@@ -9,14 +9,14 @@ namespace senca {
 
 void material_at(const Material& material, const ShadingPoint& point, Material& m) {
     const MaterialTextures& t = material.textures;
-    if (t.ambient) m.ambient = t.ambient->evaluate(point);
-    if (t.diffuse) m.diffuse = t.diffuse->evaluate(point);
-    if (t.specular) m.specular = t.specular->evaluate(point);
-    if (t.emission) m.emission = t.emission->evaluate(point);
-    if (t.shininess) m.shininess = std::max(0.0f, t.shininess->evaluate_scalar(point));
-    if (t.roughness) m.roughness = std::clamp(t.roughness->evaluate_scalar(point), 0.0f, 1.0f);
-    if (t.metallic) m.metallic = std::clamp(t.metallic->evaluate_scalar(point), 0.0f, 1.0f);
-    if (t.reflectivity) m.reflectivity = clamp01(t.reflectivity->evaluate(point));  // a share: [0, 1]
+    if (t.ambient) m.ambient = evaluate_node(*t.ambient, point);
+    if (t.diffuse) m.diffuse = evaluate_node(*t.diffuse, point);
+    if (t.specular) m.specular = evaluate_node(*t.specular, point);
+    if (t.emission) m.emission = evaluate_node(*t.emission, point);
+    if (t.shininess) m.shininess = std::max(0.0f, evaluate_node_scalar(*t.shininess, point));
+    if (t.roughness) m.roughness = std::clamp(evaluate_node_scalar(*t.roughness, point), 0.0f, 1.0f);
+    if (t.metallic) m.metallic = std::clamp(evaluate_node_scalar(*t.metallic, point), 0.0f, 1.0f);
+    if (t.reflectivity) m.reflectivity = clamp01(evaluate_node(*t.reflectivity, point));  // a share: [0, 1]
 }
 
 Material material_at(const Material& material, const ShadingPoint& point) {
@@ -26,7 +26,7 @@ Material material_at(const Material& material, const ShadingPoint& point) {
 }
 
 float alpha_at(const Material& material, const ShadingPoint& point) {
-    return material.textures.opacity ? material.textures.opacity->evaluate_scalar(point) : material.opacity;
+    return material.textures.opacity ? evaluate_node_scalar(*material.textures.opacity, point) : material.opacity;
 }
 
 bool surface_present(const Material& material, const ShadingPoint& point) {
@@ -51,7 +51,7 @@ void position_derivatives(const Vec3& p0, const Vec3& p1, const Vec3& p2, Vec2 u
 namespace {
 
 float height_at(const MaterialTextures& t, const ShadingPoint& point) {
-    return t.bump_scale * t.bump->evaluate_scalar(point);
+    return t.bump_scale * evaluate_node_scalar(*t.bump, point);
 }
 
 }  // namespace
@@ -60,7 +60,7 @@ Vec3 perturbed_normal(const Material& material, const ShadingPoint& point, const
     const MaterialTextures& t = material.textures;
     Vec3 n = frame.normal;
     if (t.normal) {
-        const Color c = t.normal->evaluate(point);
+        const Color c = evaluate_node(*t.normal, point);
         const Vec3 m{(2.0f * c.x - 1.0f) * t.normal_scale, (2.0f * c.y - 1.0f) * t.normal_scale, 2.0f * c.z - 1.0f};
         const Vec3 bitangent = cross(n, frame.tangent) * frame.handedness;
         const Vec3 mapped = frame.tangent * m.x + bitangent * m.y + n * m.z;

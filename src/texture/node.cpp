@@ -70,16 +70,15 @@ float ImageAlphaChannelNode::evaluate_scalar(const ShadingPoint& point) const {
 }
 
 Color ChannelNode::evaluate(const ShadingPoint& point) const {
-    const Color c = input_->evaluate(point);
+    const Color c = evaluate_node(*input_, point);
     return Color(p_.channel == 0 ? c.x : p_.channel == 1 ? c.y : c.z);
 }
 
-Color PatternNode::evaluate(const ShadingPoint& point) const {
-    const float t = weight(point);
+Color PatternNode::blend(float t, const ShadingPoint& point) const {
     // Skip the input the weight does not use: inputs may be whole subgraphs.
-    if (t <= 0.0f) return a_->evaluate(point);
-    if (t >= 1.0f) return b_->evaluate(point);
-    return lerp(a_->evaluate(point), b_->evaluate(point), t);
+    if (t <= 0.0f) return evaluate_node(*a_, point);
+    if (t >= 1.0f) return evaluate_node(*b_, point);
+    return lerp(evaluate_node(*a_, point), evaluate_node(*b_, point), t);
 }
 
 float Pattern2DNode::weight(const ShadingPoint& point) const {
@@ -110,8 +109,8 @@ float SolidNode::weight(const ShadingPoint& point) const {
 }
 
 Color MixNode::evaluate(const ShadingPoint& point) const {
-    const float t = factor_->evaluate_scalar(point);
-    return lerp(a_->evaluate(point), b_->evaluate(point), t);
+    const float t = evaluate_node_scalar(*factor_, point);
+    return lerp(evaluate_node(*a_, point), evaluate_node(*b_, point), t);
 }
 
 Color RampNode::at(float t) const {
@@ -125,7 +124,45 @@ Color RampNode::at(float t) const {
     return span > 0.0f ? lerp(lo->color, hi->color, (t - lo->position) / span) : hi->color;
 }
 
-Color RampNode::evaluate(const ShadingPoint& point) const { return at(input_->evaluate_scalar(point)); }
+Color RampNode::evaluate(const ShadingPoint& point) const { return at(evaluate_node_scalar(*input_, point)); }
+
+// Each case is the class's own evaluate (the base class's evaluate_scalar, the mean of the
+// channels, for all but the image-alpha node), called by its qualified name.
+Color evaluate_node(const TextureNode& node, const ShadingPoint& point) {
+    switch (node.node_class()) {
+        case TextureNodeClass::Constant: return static_cast<const ConstantNode&>(node).ConstantNode::evaluate(point);
+        case TextureNodeClass::Image: return static_cast<const ImageNode&>(node).ImageNode::evaluate(point);
+        case TextureNodeClass::ImageAlpha:
+            return Color(static_cast<const ImageAlphaChannelNode&>(node).ImageAlphaChannelNode::evaluate_scalar(point));
+        case TextureNodeClass::Pattern2D: {
+            const auto& pattern = static_cast<const Pattern2DNode&>(node);
+            return pattern.blend(pattern.Pattern2DNode::weight(point), point);
+        }
+        case TextureNodeClass::Solid: {
+            const auto& solid = static_cast<const SolidNode&>(node);
+            return solid.blend(solid.SolidNode::weight(point), point);
+        }
+        case TextureNodeClass::Scale: return static_cast<const ScaleNode&>(node).ScaleNode::evaluate(point);
+        case TextureNodeClass::Channel: return static_cast<const ChannelNode&>(node).ChannelNode::evaluate(point);
+        case TextureNodeClass::VertexColor: return static_cast<const VertexColorNode&>(node).VertexColorNode::evaluate(point);
+        case TextureNodeClass::Mix: return static_cast<const MixNode&>(node).MixNode::evaluate(point);
+        case TextureNodeClass::Ramp: return static_cast<const RampNode&>(node).RampNode::evaluate(point);
+        case TextureNodeClass::Other: break;
+    }
+    return node.evaluate(point);
+}
+
+float evaluate_node_scalar(const TextureNode& node, const ShadingPoint& point) {
+    switch (node.node_class()) {
+        case TextureNodeClass::ImageAlpha:
+            return static_cast<const ImageAlphaChannelNode&>(node).ImageAlphaChannelNode::evaluate_scalar(point);
+        case TextureNodeClass::Other: return node.evaluate_scalar(point);
+        default: {
+            const Color c = evaluate_node(node, point);
+            return (c.x + c.y + c.z) / 3.0f;  // TextureNode::evaluate_scalar
+        }
+    }
+}
 
 // ---- Descriptions -------------------------------------------------------------------------
 

@@ -153,8 +153,13 @@ struct TextureNodeDescription {
 
 // ---- The nodes ----------------------------------------------------------------------------
 
+// The classes of this file, as TextureNode::node_class() names them; Other for any class defined
+// elsewhere.
+enum class TextureNodeClass { Constant, Image, ImageAlpha, Pattern2D, Solid, Scale, Channel, VertexColor, Mix, Ramp, Other };
+
 class TextureNode {
 public:
+    explicit TextureNode(TextureNodeClass node_class = TextureNodeClass::Other) : node_class_(node_class) {}
     virtual ~TextureNode() = default;
     virtual Color evaluate(const ShadingPoint& point) const = 0;
     // The node as a number (a mix factor, a ramp's input): the mean of its three channels.
@@ -163,11 +168,23 @@ public:
     virtual std::optional<Color> constant_value() const { return std::nullopt; }
     // The node's kind, parameters and inputs (see TextureNodeDescription); Custom by default.
     virtual TextureNodeDescription description() const { return {}; }
+    TextureNodeClass node_class() const { return node_class_; }
+
+private:
+    TextureNodeClass node_class_;
 };
+
+// node.evaluate(point) and node.evaluate_scalar(point), with the classes of this file called
+// directly rather than through their virtual functions (any other class through them): what
+// the renderers call. A virtual call goes to the copy of the code that built the node, the
+// loaders' baseline copy, while a direct call here stays within the calling copy of
+// SENCA_SIMD_SOURCES (core/simd_path.h), compiled for the processor's wider instructions.
+Color evaluate_node(const TextureNode& node, const ShadingPoint& point);
+float evaluate_node_scalar(const TextureNode& node, const ShadingPoint& point);
 
 class ConstantNode final : public TextureNode {
 public:
-    explicit ConstantNode(Color value) : value_(value) {}
+    explicit ConstantNode(Color value) : TextureNode(TextureNodeClass::Constant), value_(value) {}
     Color evaluate(const ShadingPoint&) const override { return value_; }
     std::optional<Color> constant_value() const override { return value_; }
     TextureNodeDescription description() const override;
@@ -180,7 +197,8 @@ private:
 // The lookup goes through the affine map first (its derivatives through the linear part).
 class ImageNode final : public TextureNode {
 public:
-    ImageNode(ImageTexture texture, const UvAffine& transform) : p_{std::move(texture), transform} {}
+    ImageNode(ImageTexture texture, const UvAffine& transform)
+        : TextureNode(TextureNodeClass::Image), p_{std::move(texture), transform} {}
     ImageNode(ImageTexture texture, const UvTransform& transform) : ImageNode(std::move(texture), transform.affine()) {}
     Color evaluate(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
@@ -195,7 +213,8 @@ private:
 // map as its colour (glTF's base colour alpha, for a mask).
 class ImageAlphaChannelNode final : public TextureNode {
 public:
-    explicit ImageAlphaChannelNode(std::shared_ptr<const ImageNode> image) : image_(std::move(image)) {}
+    explicit ImageAlphaChannelNode(std::shared_ptr<const ImageNode> image)
+        : TextureNode(TextureNodeClass::ImageAlpha), image_(std::move(image)) {}
     Color evaluate(const ShadingPoint& point) const override { return Color(evaluate_scalar(point)); }
     float evaluate_scalar(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
@@ -207,10 +226,13 @@ private:
 // The two-input patterns: the result is a + (b - a) t, t in [0, 1] the pattern's weight.
 class PatternNode : public TextureNode {
 public:
-    PatternNode(TextureNodePtr a, TextureNodePtr b) : a_(std::move(a)), b_(std::move(b)) {}
-    Color evaluate(const ShadingPoint& point) const override;
+    PatternNode(TextureNodePtr a, TextureNodePtr b, TextureNodeClass node_class = TextureNodeClass::Other)
+        : TextureNode(node_class), a_(std::move(a)), b_(std::move(b)) {}
+    Color evaluate(const ShadingPoint& point) const override { return blend(weight(point), point); }
     // The pattern's weight at the point, filtered over its footprint.
     virtual float weight(const ShadingPoint& point) const = 0;
+    // The result at weight t: a + (b - a) t.
+    Color blend(float t, const ShadingPoint& point) const;
 
 protected:
     TextureNodePtr a_, b_;
@@ -221,7 +243,7 @@ class Pattern2DNode final : public PatternNode {
 public:
     using Parameters = Pattern2DParameters;
     Pattern2DNode(Parameters parameters, TextureNodePtr a, TextureNodePtr b)
-        : PatternNode(std::move(a), std::move(b)), p_(parameters), uv_(parameters.transform.affine()) {}
+        : PatternNode(std::move(a), std::move(b), TextureNodeClass::Pattern2D), p_(parameters), uv_(parameters.transform.affine()) {}
     float weight(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
 
@@ -237,7 +259,7 @@ class SolidNode final : public PatternNode {
 public:
     using Parameters = SolidParameters;
     SolidNode(Parameters parameters, TextureNodePtr a, TextureNodePtr b)
-        : PatternNode(std::move(a), std::move(b)), p_(parameters) {}
+        : PatternNode(std::move(a), std::move(b), TextureNodeClass::Solid), p_(parameters) {}
     float weight(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
 
@@ -248,8 +270,8 @@ private:
 // a * b, channel by channel.
 class ScaleNode final : public TextureNode {
 public:
-    ScaleNode(TextureNodePtr a, TextureNodePtr b) : a_(std::move(a)), b_(std::move(b)) {}
-    Color evaluate(const ShadingPoint& point) const override { return a_->evaluate(point) * b_->evaluate(point); }
+    ScaleNode(TextureNodePtr a, TextureNodePtr b) : TextureNode(TextureNodeClass::Scale), a_(std::move(a)), b_(std::move(b)) {}
+    Color evaluate(const ShadingPoint& point) const override { return evaluate_node(*a_, point) * evaluate_node(*b_, point); }
     TextureNodeDescription description() const override;
 
 private:
@@ -260,7 +282,7 @@ private:
 // green and metalness in the blue channel of one texture, MTL's -imfchan picks one for a scalar map.
 class ChannelNode final : public TextureNode {
 public:
-    ChannelNode(TextureNodePtr input, int channel) : input_(std::move(input)), p_{channel} {}
+    ChannelNode(TextureNodePtr input, int channel) : TextureNode(TextureNodeClass::Channel), input_(std::move(input)), p_{channel} {}
     Color evaluate(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
 
@@ -274,6 +296,7 @@ private:
 // parameters and no inputs.
 class VertexColorNode final : public TextureNode {
 public:
+    VertexColorNode() : TextureNode(TextureNodeClass::VertexColor) {}
     Color evaluate(const ShadingPoint& point) const override { return point.vertex_color; }
     TextureNodeDescription description() const override;
 };
@@ -282,7 +305,7 @@ public:
 class MixNode final : public TextureNode {
 public:
     MixNode(TextureNodePtr a, TextureNodePtr b, TextureNodePtr factor)
-        : a_(std::move(a)), b_(std::move(b)), factor_(std::move(factor)) {}
+        : TextureNode(TextureNodeClass::Mix), a_(std::move(a)), b_(std::move(b)), factor_(std::move(factor)) {}
     Color evaluate(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
 
@@ -295,7 +318,8 @@ private:
 class RampNode final : public TextureNode {
 public:
     // stops: at least one, sorted by position.
-    RampNode(TextureNodePtr input, std::vector<RampStop> stops) : input_(std::move(input)), p_{std::move(stops)} {}
+    RampNode(TextureNodePtr input, std::vector<RampStop> stops)
+        : TextureNode(TextureNodeClass::Ramp), input_(std::move(input)), p_{std::move(stops)} {}
     Color evaluate(const ShadingPoint& point) const override;
     TextureNodeDescription description() const override;
     Color at(float t) const;
