@@ -57,6 +57,22 @@ TEST(PerlinNoise, IsZeroAtLatticePointsAndPeriodic) {
     }
 }
 
+// The lattice index of a cell is its floor mod 256 for every finite coordinate: far cells and
+// negative ones repeat the cells near the origin exactly (the fractional parts here are exact in
+// float), and from 2^31 on, where every float is a multiple of 256, the index is 0.
+TEST(PerlinNoise, FarAndNegativeCellsRepeatTheLatticeExactly) {
+    const Vec3 near{0.25f, 0.625f, 0.375f};
+    for (const float shift : {256.0f * 1000.0f, -256.0f, -256.0f * 4096.0f, 256.0f * 2048.0f}) {
+        EXPECT_EQ(perlin_noise({near.x + shift, near.y, near.z}), perlin_noise(near)) << shift;
+        EXPECT_EQ(perlin_noise({near.x, near.y, near.z + shift}), perlin_noise(near)) << shift;
+    }
+    for (const float far : {2147483648.0f, 2147483904.0f, -2147483648.0f, -3.0e9f, 1.0e20f, -3.4e38f}) {
+        EXPECT_EQ(perlin_noise({far, near.y, near.z}), perlin_noise({0.0f, near.y, near.z})) << far;
+        EXPECT_EQ(perlin_noise({near.x, far, near.z}), perlin_noise({near.x, 0.0f, near.z})) << far;
+    }
+    EXPECT_NE(perlin_noise({0.0f, near.y, near.z}), 0.0f);  // so the comparisons above say something
+}
+
 TEST(PerlinNoise, IsContinuous) {
     // |grad| is at most ~3 (12 unit-ish planes, fade slopes <= 1.875), so a step of 1e-3 moves
     // the value by < 3e-3; a discontinuity (a wrong corner) would jump by ~0.1 or more.

@@ -30,10 +30,12 @@ constexpr float kGradients[16][3] = {{1, 1, 0},  {-1, 1, 0}, {1, -1, 0}, {-1, -1
 int perm(int i) { return kPermutation[size_t(i & 255)]; }
 
 // The lattice repeats every 256 cells: a cell's index mod 256, from the floor of a coordinate.
-// Exact for every finite float (where int(floor) would overflow, beyond 2^31, the floor is a
-// multiple of 256 and the index 0).
+// Exact for every finite float: below 2^31 in magnitude the conversion to int is exact (and & 255
+// is mod 256 for negative values too, in two's complement); from 2^31 on a float's spacing is at
+// least 256, so the floor is a multiple of 256 and the index 0 (where the conversion would
+// overflow).
 int lattice_index(float floor_of_coordinate) {
-    return int(floor_of_coordinate - 256.0f * std::floor(floor_of_coordinate / 256.0f)) & 255;
+    return std::abs(floor_of_coordinate) < 2147483648.0f ? int(floor_of_coordinate) & 255 : 0;
 }
 
 // The quintic fade and its derivative.
