@@ -102,12 +102,14 @@ set_target_properties(senca_lib PROPERTIES OUTPUT_NAME senca)
 # alone (setup's clipped vertices), setup on lanes and one triangle at a time, depth_at on the
 # block path and the general scan (which must pick the same triangle on depth ties), Gouraud's
 # colours in the fast path and the general one; and the surface of a triangle at a point
-# (shading/surface.h, inline), which the rasterizer and the path tracer compute alike. (Where
+# (shading/surface.h, inline), which the rasterizer and the path tracer compute alike; and the fast
+# OBJ reader's numbers and quad splits, which must match those of tinyobjloader's library (built
+# without FMA) on the full OBJ path. (Where
 # GCC fuses also depends on the code around an expression, so without this a change elsewhere
 # in a function could change an image's bits.)
 set_source_files_properties(src/shading/lighting.cpp
   src/raster/vertex_stage.cpp src/raster/setup.cpp src/raster/tile_raster.cpp src/raster/shade.cpp
-  src/raster/resolve.cpp src/trace/path_tracer.cpp
+  src/raster/resolve.cpp src/trace/path_tracer.cpp src/scene/obj_parser.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The viewer (src/view/): a GLFW window (Debian libglfw3-dev) with Dear ImGui panels (Debian

@@ -1,6 +1,7 @@
 #include "scene/obj_loader.h"
 #include "scene/asset_path.h"
 #include "scene/mtl_textures.h"
+#include "scene/obj_parser.h"
 
 #include <tiny_obj_loader.h>
 
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <tuple>
@@ -380,7 +382,7 @@ int line_of_vertex(const std::string& text, size_t index) {
 
 }  // namespace
 
-ObjModel load_obj(const std::string& path) {
+ObjModel load_obj_in_full(const std::string& path) {
     const std::string text = read_whole_file(path);
     check_obj_text(path, text);
 
@@ -525,6 +527,218 @@ ObjModel load_obj(const std::string& path) {
         mesh.textured_triangles = std::move(textured);
     model.normals_from_file = use_normals;
     return model;
+}
+
+namespace {
+
+// The file names of an mtllib statement as tinyobjloader's SplitString cuts them: at spaces, a
+// backslash taking the next character as it is; the last name is kept even when empty.
+std::vector<std::string> mtllib_names(const std::string& text) {
+    std::vector<std::string> names;
+    std::string name;
+    bool escaping = false;
+    for (char c : text) {
+        if (escaping) {
+            escaping = false;
+        } else if (c == '\\') {
+            escaping = true;
+            continue;
+        } else if (c == ' ') {
+            if (!name.empty()) names.push_back(name);
+            name.clear();
+            continue;
+        }
+        name += c;
+    }
+    names.push_back(name);
+    return names;
+}
+
+// The model of geometry read by read_obj_geometry: the materials and mesh load_obj_in_full makes
+// of the same file, to the bit. Nothing where an MTL file has an error (the full path reports it).
+std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&& geometry) {
+    // The material statements as tinyobjloader's LoadObj meets them: mtllib reads the first of
+    // its files that opens (unless one was read before), usemtl looks the name up in the
+    // materials read so far; each is followed by the material of the faces after it (-1: none).
+    std::vector<tinyobj::material_t> materials;
+    std::map<std::string, int> material_map;
+    std::set<std::string> material_files;
+    std::string warn, err;
+    RecordingMaterialReader material_reader(fs::path(path).parent_path().string());
+    std::vector<int> material_after(geometry.material_statements.size());
+    int material = -1;
+    for (size_t i = 0; i < geometry.material_statements.size(); ++i) {
+        const ObjMaterialStatement& statement = geometry.material_statements[i];
+        if (statement.is_library) {
+            bool found = false;
+            for (const std::string& name : mtllib_names(statement.text)) {
+                if (material_files.count(name) > 0) {
+                    found = true;
+                    continue;
+                }
+                std::string mtl_warn, mtl_err;
+                const bool ok = material_reader(name, &materials, &material_map, &mtl_warn, &mtl_err);
+                warn += mtl_warn;
+                err += mtl_err;
+                if (ok) {
+                    found = true;
+                    material_files.insert(name);
+                    break;
+                }
+            }
+            if (!found) warn += "Failed to load material file(s). Use default material.\n";
+        } else {
+            auto it = material_map.find(statement.text);
+            if (it == material_map.end()) warn += "material [ '" + statement.text + "' ] not found in .mtl\n";
+            material = it != material_map.end() ? it->second : -1;
+        }
+        material_after[i] = material;
+    }
+    if (!err.empty()) return std::nullopt;
+
+    ObjModel model;
+    std::istringstream warnings(warn);
+    for (std::string line; std::getline(warnings, line);) {
+        line = first_message(line);
+        if (!line.empty()) model.warnings.push_back(line);
+    }
+    for (size_t i = 0; i < materials.size(); ++i) {
+        model.materials.push_back(convert_material(path, materials[i]));
+        model.materials.back().maps = convert_maps(material_reader.source(i), materials[i], model.warnings);
+        bind_mtl_maps(model.materials.back(), model.warnings);
+    }
+
+    // As load_obj_in_full: the file's normals when every corner names one and none is zero,
+    // texcoords when any corner names one, colours when every v has them (the reader refused
+    // colours out of range, which the full path reports).
+    bool use_normals = !geometry.normals.empty();
+    bool use_texcoords = false;
+    for (const ObjCorner& corner : geometry.corners) {
+        use_normals = use_normals && corner.vn >= 0;
+        use_texcoords = use_texcoords || corner.vt >= 0;
+    }
+    std::vector<float>& normals = geometry.normals;
+    if (use_normals) {
+        for (size_t i = 0; i + 2 < normals.size(); i += 3) {
+            Vec3 n{normals[i], normals[i + 1], normals[i + 2]};
+            // Scaled to a largest component of 1 first, so a long vn (1e30) does not overflow its length.
+            const float largest = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
+            if (largest > 0)
+                for (int c = 0; c < 3; ++c) normals[i + size_t(c)] /= largest;
+            if (!(largest > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
+        }
+    }
+    const bool use_colors = !geometry.colors.empty() && geometry.colors.size() == geometry.positions.size();
+
+    // One mesh vertex per distinct (v, vt, vn) the faces use, numbered in the order the
+    // triangles' corners first name them. The vertices of one v are chained, so a lookup compares
+    // the few (usually one) that share its position.
+    constexpr uint32_t kNone = UINT32_MAX;
+    std::vector<uint32_t> first_of_position(geometry.vertex_count(), kNone);
+    std::vector<uint32_t> next_of_position;  // per mesh vertex: the next one with its v
+    std::vector<ObjCorner> source;           // per mesh vertex: the (v, vt, vn) it is
+    source.reserve(geometry.vertex_count());
+    next_of_position.reserve(geometry.vertex_count());
+    auto vertex = [&](ObjCorner corner) {
+        if (!use_texcoords) corner.vt = -1;
+        if (!use_normals) corner.vn = -1;
+        uint32_t* link = &first_of_position[size_t(corner.v)];
+        for (; *link != kNone; link = &next_of_position[*link]) {
+            const ObjCorner& known = source[*link];
+            if (known.vt == corner.vt && known.vn == corner.vn) return *link;
+        }
+        const uint32_t id = static_cast<uint32_t>(source.size());
+        *link = id;  // before the push_backs, which may move next_of_position
+        source.push_back(corner);
+        next_of_position.push_back(kNone);
+        return id;
+    };
+
+    Mesh& mesh = model.mesh;
+    const size_t triangles = geometry.triangle_count();
+    mesh.indices.reserve(3 * triangles);
+    mesh.material_ids.reserve(triangles);
+    std::vector<uint8_t> textured;  // per triangle: every corner has a vt
+    if (use_texcoords) textured.reserve(triangles);
+    bool all_textured = true;
+    std::optional<uint32_t> default_id;  // added to the list only when some face lacks a material
+    size_t next_statement = 0;
+    const ObjCorner* corners = geometry.corners.data();
+    const float* positions = geometry.positions.data();
+    for (size_t face = 0; face < geometry.face_sizes.size(); ++face) {
+        while (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)
+            material = material_after[next_statement++];
+        if (next_statement == 0) material = -1;
+        uint32_t material_id;
+        if (material >= 0 && static_cast<size_t>(material) < model.materials.size()) {
+            material_id = static_cast<uint32_t>(material);
+        } else {
+            if (!default_id) {
+                default_id = static_cast<uint32_t>(model.materials.size());
+                model.materials.push_back(default_material());
+            }
+            material_id = *default_id;
+        }
+        // tinyobjloader's triangulation: a quad along its shorter diagonal.
+        auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) {
+            mesh.indices.push_back(vertex(a));
+            mesh.indices.push_back(vertex(b));
+            mesh.indices.push_back(vertex(c));
+            mesh.material_ids.push_back(material_id);
+            if (use_texcoords) {
+                const bool has = a.vt >= 0 && b.vt >= 0 && c.vt >= 0;
+                textured.push_back(has);
+                all_textured = all_textured && has;
+            }
+        };
+        const ObjCorner* f = corners;
+        if (geometry.face_sizes[face] == 3) {
+            triangle(f[0], f[1], f[2]);
+        } else if (quad_splits_along_02(positions + 3 * f[0].v, positions + 3 * f[1].v, positions + 3 * f[2].v,
+                                        positions + 3 * f[3].v)) {
+            triangle(f[0], f[1], f[2]);
+            triangle(f[0], f[2], f[3]);
+        } else {
+            triangle(f[0], f[1], f[3]);
+            triangle(f[1], f[2], f[3]);
+        }
+        corners += geometry.face_sizes[face];
+    }
+    // The corners' memory back before the vertices take theirs.
+    geometry.corners = {};
+    geometry.face_sizes = {};
+    first_of_position = {};
+    next_of_position = {};
+
+    mesh.positions.resize(source.size());
+    if (use_normals) mesh.normals.resize(source.size());
+    if (use_texcoords) mesh.texcoords.resize(source.size());
+    if (use_colors) mesh.colors.resize(source.size());
+    const float* colors = geometry.colors.data();
+    const float* texcoords = geometry.texcoords.data();
+    for (size_t i = 0; i < source.size(); ++i) {
+        const ObjCorner& s = source[i];
+        const size_t p = 3 * size_t(s.v);
+        mesh.positions[i] = {positions[p], positions[p + 1], positions[p + 2]};
+        if (use_normals) {
+            const size_t n = 3 * size_t(s.vn);
+            mesh.normals[i] = normalize({normals[n], normals[n + 1], normals[n + 2]});
+        }
+        // OBJ's v points up the image, as Mesh's does: taken as they are.
+        if (use_texcoords) mesh.texcoords[i] = s.vt >= 0 ? Vec2{texcoords[2 * size_t(s.vt)], texcoords[2 * size_t(s.vt) + 1]} : Vec2{};
+        if (use_colors) mesh.colors[i] = {colors[p], colors[p + 1], colors[p + 2]};
+    }
+    if (use_texcoords && !all_textured) mesh.textured_triangles = std::move(textured);
+    model.normals_from_file = use_normals;
+    return model;
+}
+
+}  // namespace
+
+ObjModel load_obj(const std::string& path) {
+    if (std::optional<ObjGeometry> geometry = read_obj_geometry(path))
+        if (std::optional<ObjModel> model = model_of_geometry(path, std::move(*geometry))) return std::move(*model);
+    return load_obj_in_full(path);
 }
 
 }  // namespace senca

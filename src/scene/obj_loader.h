@@ -1,4 +1,5 @@
-// Wavefront OBJ + MTL meshes, parsed by tinyobjloader.
+// Wavefront OBJ + MTL meshes: the geometry by senca's own reader (scene/obj_parser.h) or by
+// tinyobjloader, the MTL files by tinyobjloader.
 #pragma once
 
 #include <string>
@@ -27,6 +28,12 @@ struct ObjModel {
 Material default_material();
 
 // Throws InputError naming the file (and line where it can be found) on bad input.
+// The geometry is read by read_obj_geometry (scene/obj_parser.h) where it can, else by
+// load_obj_in_full; the two give the same model, to the bit.
 ObjModel load_obj(const std::string& path);
+
+// The full path: every line checked (the messages, with their lines), then tinyobjloader. Slower,
+// and it holds the whole text and tinyobjloader's arrays; it reads every file load_obj reads.
+ObjModel load_obj_in_full(const std::string& path);
 
 }  // namespace senca

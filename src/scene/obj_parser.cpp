@@ -1,0 +1,500 @@
+#include "scene/obj_parser.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <memory>
+
+#include "core/memory_budget.h"
+#include "core/parallel.h"
+#include "scene/scene_check.h"
+
+// Compiled with -ffp-contract=off (CMakeLists.txt): the numbers and the quads' diagonals must
+// come out as tinyobjloader's library (built without FMA) computes them.
+
+namespace senca {
+
+size_t ObjGeometry::triangle_count() const {
+    return corners.size() - 2 * face_sizes.size();  // a face of n corners is n - 2 triangles
+}
+
+namespace {
+
+// Values the full path accepts and reads alike, whatever the rounding of the two number readers
+// it runs (strtod for its checks, tinyobjloader's own for the values): well inside kMaxCoordinate
+// and float's range.
+constexpr double kFastLimit = 1e17;
+static_assert(kFastLimit < double(kMaxCoordinate) / 2);
+// The range the full path allows a vertex colour (obj_loader.cpp).
+constexpr float kMaxColor = 1e6f;
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_blank(char c) { return c == ' ' || c == '\t'; }
+bool ends_word(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+// One number word [s, e) as tinyobjloader 2.0.0rc10's tryParseDouble computes it (digit by digit
+// in double, the exponent through pow(5, e) and ldexp), so that positions keep the bits the
+// renderers saw before. Only words strtod reads whole are taken ([+-] digits [. digits]
+// [e [+-] digits], at least one digit before the exponent); the others are for the full path.
+bool read_number(const char* s, const char* e, double& out) {
+    const char* c = s;
+    double sign = 1;
+    if (c < e && (*c == '+' || *c == '-')) sign = *c++ == '-' ? -1 : 1;
+    double mantissa = 0;
+    int digits = 0;
+    while (c < e && is_digit(*c)) {
+        mantissa *= 10;
+        mantissa += static_cast<int>(*c - '0');
+        ++c;
+        ++digits;
+    }
+    if (c < e && *c == '.') {
+        ++c;
+        static const double pow_lut[] = {1.0, 0.1, 0.01, 0.001, 0.0001, 0.00001, 0.000001, 0.0000001};
+        for (int read = 1; c < e && is_digit(*c); ++read, ++c, ++digits)
+            mantissa += static_cast<int>(*c - '0') * (read < 8 ? pow_lut[read] : std::pow(10.0, -read));
+    }
+    if (digits == 0) return false;
+    int exponent = 0;
+    if (c < e && (*c == 'e' || *c == 'E')) {
+        ++c;
+        int exponent_sign = 1;
+        if (c < e && (*c == '+' || *c == '-')) exponent_sign = *c++ == '-' ? -1 : 1;
+        int exponent_digits = 0;
+        for (; c < e && is_digit(*c); ++c, ++exponent_digits) exponent = exponent * 10 + (*c - '0');
+        if (exponent_digits == 0 || exponent_digits > 4) return false;
+        exponent *= exponent_sign;
+    }
+    if (c != e) return false;
+    out = sign * (exponent ? std::ldexp(mantissa * std::pow(5.0, exponent), exponent) : mantissa);
+    return true;
+}
+
+// A face index: an optional '-' and up to 10 digits, not 0 (the full path explains 0).
+bool read_index(const char*& p, const char* end, int64_t& out) {
+    bool negative = p < end && *p == '-';
+    if (negative) ++p;
+    int64_t value = 0;
+    int digits = 0;
+    for (; p < end && is_digit(*p); ++p, ++digits) value = value * 10 + (*p - '0');
+    if (digits == 0 || digits > 10 || value == 0 || value > INT32_MAX) return false;
+    out = negative ? -value : value;
+    return true;
+}
+
+// What one piece of the text (whole lines) holds, parsed.
+struct Piece {
+    const char* begin = nullptr;
+    const char* end = nullptr;
+
+    std::vector<float> positions, colors, normals, texcoords;
+    std::vector<ObjCorner> corners;
+    std::vector<uint8_t> face_sizes;
+    std::vector<ObjMaterialStatement> statements;  // faces_before counts this piece's faces
+    size_t vertices_with_color = 0;
+    bool saw_relative_index = false;  // a negative index, resolved against base counts that were not known yet
+    bool ok = true;
+
+    int64_t v_base = 0, vt_base = 0, vn_base = 0;  // the counts before this piece
+
+    int64_t v_count() const { return int64_t(positions.size() / 3); }
+    int64_t vn_count() const { return int64_t(normals.size() / 3); }
+    int64_t vt_count() const { return int64_t(texcoords.size() / 2); }
+
+    void clear_output() {
+        positions.clear(), colors.clear(), normals.clear(), texcoords.clear();
+        corners.clear(), face_sizes.clear(), statements.clear();
+        vertices_with_color = 0;
+        saw_relative_index = false;
+        ok = true;
+    }
+};
+
+class PieceParser {
+public:
+    PieceParser(Piece& piece, bool bases_known) : piece_(piece), p_(piece.begin), end_(piece.end), bases_known_(bases_known) {}
+
+    void run() {
+        while (p_ < end_) {
+            while (p_ < end_ && is_blank(*p_)) ++p_;
+            if (p_ == end_) break;
+            if (*p_ == '\n') {
+                ++p_;
+                continue;
+            }
+            if (*p_ == '#') {
+                if (!skip_rest_of_line()) return fail();
+                continue;
+            }
+            const char* word = p_;
+            while (p_ < end_ && !ends_word(*p_)) ++p_;
+            if (p_ == word) {  // a blank line ending in CRLF, or a CR alone
+                if (!at_line_end()) return fail();
+                step_over_line_end();
+                continue;
+            }
+            if (!statement(std::string_view(word, size_t(p_ - word)))) return fail();
+            if (!at_line_end()) return fail();
+            step_over_line_end();
+        }
+    }
+
+private:
+    void fail() { piece_.ok = false; }
+
+    // The end of a line: LF, CRLF, or the end of the text (a CR there is a blank). A CR alone
+    // elsewhere ends a line for tinyobjloader but not for the full path's checks: not taken.
+    bool at_line_end() const {
+        if (p_ == end_ || *p_ == '\n') return true;
+        return *p_ == '\r' && (p_ + 1 == end_ || p_[1] == '\n');
+    }
+    void step_over_line_end() {
+        if (p_ < end_ && *p_ == '\r') ++p_;
+        if (p_ < end_ && *p_ == '\n') ++p_;
+    }
+    void skip_blanks() {
+        while (p_ < end_ && is_blank(*p_)) ++p_;
+    }
+    // To the end of the line (left at its line end), refusing a CR alone on the way: a CR may
+    // only end the line, before its LF or at the end of the text.
+    bool skip_rest_of_line() {
+        const char* newline = static_cast<const char*>(std::memchr(p_, '\n', size_t(end_ - p_)));
+        const char* stop = newline ? newline : end_;
+        const char* cr = static_cast<const char*>(std::memchr(p_, '\r', size_t(stop - p_)));
+        if (cr && cr + 1 != stop) return false;
+        p_ = stop;
+        return true;
+    }
+    // The rest of the line as text, without its line end; false where it holds a NUL or a CR alone.
+    bool rest_of_line(std::string& text) {
+        const char* start = p_;
+        if (!skip_rest_of_line()) return false;
+        const char* stop = p_;
+        if (stop > start && stop[-1] == '\r') --stop;
+        if (std::memchr(start, '\0', size_t(stop - start))) return false;  // tinyobjloader would stop there
+        text.assign(start, stop);
+        return true;
+    }
+
+    // Up to `most` numbers to the end of the line; their count, or -1 where one is not taken.
+    int numbers(double* values, int most) {
+        int n = 0;
+        for (;;) {
+            skip_blanks();
+            if (at_line_end()) return n;
+            if (n == most) return -1;
+            const char* word = p_;
+            while (p_ < end_ && !ends_word(*p_)) ++p_;
+            if (!read_number(word, p_, values[n])) return -1;
+            ++n;
+        }
+    }
+
+    static bool usable(double value, float& out) {
+        if (!(std::abs(value) <= kFastLimit)) return false;  // NaN too
+        out = static_cast<float>(value);
+        return true;
+    }
+
+    // One corner's index, resolved; false where it is not taken (or a negative one falls before 1).
+    bool resolve(int64_t index, int64_t count_here, int64_t base, int32_t& out) {
+        int64_t resolved;
+        if (index > 0) {
+            resolved = index - 1;
+        } else {
+            resolved = base + count_here + index;  // negative: relative to the last one defined
+            if (!bases_known_) piece_.saw_relative_index = true;
+            else if (resolved < 0) return false;
+        }
+        if (resolved > INT32_MAX) return false;
+        out = static_cast<int32_t>(resolved);
+        return true;
+    }
+
+    bool face() {
+        ObjCorner corners[4];
+        int n = 0;
+        for (;;) {
+            skip_blanks();
+            if (at_line_end()) break;
+            if (n == 4) return false;  // a larger polygon: tinyobjloader's ear clipping, on the full path
+            ObjCorner& corner = corners[n++];
+            corner = {-1, -1, -1};
+            int64_t index;
+            if (!read_index(p_, end_, index) || !resolve(index, piece_.v_count(), piece_.v_base, corner.v)) return false;
+            if (p_ < end_ && *p_ == '/') {
+                ++p_;
+                if (p_ < end_ && *p_ == '/') {
+                    ++p_;
+                    if (!read_index(p_, end_, index) || !resolve(index, piece_.vn_count(), piece_.vn_base, corner.vn))
+                        return false;
+                } else {
+                    if (!read_index(p_, end_, index) || !resolve(index, piece_.vt_count(), piece_.vt_base, corner.vt))
+                        return false;
+                    if (p_ < end_ && *p_ == '/') {
+                        ++p_;
+                        if (!read_index(p_, end_, index) ||
+                            !resolve(index, piece_.vn_count(), piece_.vn_base, corner.vn))
+                            return false;
+                    }
+                }
+            }
+            if (p_ < end_ && !ends_word(*p_)) return false;
+        }
+        if (n < 3) return false;
+        piece_.corners.insert(piece_.corners.end(), corners, corners + n);
+        piece_.face_sizes.push_back(static_cast<uint8_t>(n));
+        return true;
+    }
+
+    bool statement(std::string_view keyword) {
+        double values[7];
+        float f[7];
+        if (keyword == "f") return face();
+        if (keyword == "v") {
+            // x y z, or x y z r g b (the vertex colour extension)
+            const int n = numbers(values, 6);
+            if (n != 3 && n != 6) return false;
+            for (int i = 0; i < n; ++i)
+                if (!usable(values[i], f[i])) return false;
+            piece_.positions.insert(piece_.positions.end(), f, f + 3);
+            if (n == 6) {
+                for (int i = 3; i < 6; ++i)
+                    if (!(f[i] >= 0 && f[i] <= kMaxColor)) return false;  // the full path's message
+                // Kept while every vertex so far has one (only then are they used).
+                if (piece_.vertices_with_color + 1 == size_t(piece_.v_count()))
+                    piece_.colors.insert(piece_.colors.end(), f + 3, f + 6);
+                ++piece_.vertices_with_color;
+            }
+            return true;
+        }
+        if (keyword == "vn") {
+            if (numbers(values, 3) != 3) return false;
+            for (int i = 0; i < 3; ++i)
+                if (!usable(values[i], f[i])) return false;
+            piece_.normals.insert(piece_.normals.end(), f, f + 3);
+            return true;
+        }
+        if (keyword == "vt") {
+            // vt u [v [w]]: v defaults to 0; w is not used.
+            const int n = numbers(values, 3);
+            if (n < 1) return false;
+            for (int i = 0; i < n; ++i)
+                if (!usable(values[i], f[i])) return false;
+            piece_.texcoords.push_back(f[0]);
+            piece_.texcoords.push_back(n > 1 ? f[1] : 0.0f);
+            return true;
+        }
+        if (keyword == "usemtl") {
+            // tinyobjloader's name: the next word (empty where there is none).
+            skip_blanks();
+            const char* name = p_;
+            while (p_ < end_ && !ends_word(*p_)) ++p_;
+            ObjMaterialStatement s{piece_.face_sizes.size(), false, std::string(name, p_)};
+            if (s.text.find('\0') != std::string::npos) return false;
+            if (!skip_rest_of_line()) return false;
+            piece_.statements.push_back(std::move(s));
+            return true;
+        }
+        if (keyword == "mtllib") {
+            if (at_line_end()) return true;  // tinyobjloader needs a blank after the keyword,
+            if (*p_ == '\r') return false;
+            ++p_;  // which is not part of the names
+            ObjMaterialStatement s{piece_.face_sizes.size(), true, {}};
+            if (!rest_of_line(s.text)) return false;
+            piece_.statements.push_back(std::move(s));
+            return true;
+        }
+        if (keyword == "g") {
+            // "g" and blanks alone: tinyobjloader warns of an empty group name, with the line.
+            if (!at_line_end()) {
+                skip_blanks();
+                if (at_line_end() || *p_ == '\0') return false;
+            }
+            return skip_rest_of_line();
+        }
+        if (keyword == "o" || keyword == "s") return skip_rest_of_line();  // groups and smoothing: one mesh
+        return false;
+    }
+
+    Piece& piece_;
+    const char* p_;
+    const char* end_;
+    bool bases_known_;
+};
+
+// Grows v to hold `more` elements beyond its size, to the predicted final size where that is
+// larger (so that a long file does not double its arrays at the end).
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from, double predicted_total) {
+    const size_t needed = to.size() + from.size();
+    if (needed > to.capacity()) to.reserve(std::max(needed, static_cast<size_t>(predicted_total)));
+    to.insert(to.end(), from.begin(), from.end());
+}
+
+// Feeds blocks of whole lines, in order, into one ObjGeometry.
+class GeometryReader {
+public:
+    GeometryReader(size_t total_bytes, size_t piece_bytes) : total_bytes_(total_bytes), piece_bytes_(piece_bytes) {}
+
+    // [begin, end) is whole lines (the last block may end without a line end). False where the
+    // fast reader gives up.
+    bool add_block(const char* begin, const char* end) {
+        std::vector<Piece> pieces;
+        for (const char* p = begin; p < end;) {
+            const char* cut = p + std::min(piece_bytes_, size_t(end - p));
+            if (cut < end) {
+                const char* newline = static_cast<const char*>(std::memchr(cut, '\n', size_t(end - cut)));
+                cut = newline ? newline + 1 : end;
+            }
+            Piece piece;
+            piece.begin = p;
+            piece.end = cut;
+            pieces.push_back(std::move(piece));
+            p = cut;
+        }
+        parallel::parallel_for(size_t(0), pieces.size(), [&](size_t i) { PieceParser(pieces[i], false).run(); });
+
+        // The counts before each piece; pieces with negative indices are read again with them.
+        int64_t v = geometry_.vertex_count(), vn = geometry_.normals.size() / 3, vt = geometry_.texcoords.size() / 2;
+        bool again = false;
+        for (Piece& piece : pieces) {
+            if (!piece.ok) return false;
+            piece.v_base = v, piece.vn_base = vn, piece.vt_base = vt;
+            v += piece.v_count(), vn += piece.vn_count(), vt += piece.vt_count();
+            again = again || piece.saw_relative_index;
+        }
+        if (again)
+            parallel::parallel_for(size_t(0), pieces.size(), [&](size_t i) {
+                if (pieces[i].saw_relative_index) {
+                    pieces[i].clear_output();
+                    PieceParser(pieces[i], true).run();
+                }
+            });
+
+        bytes_done_ += size_t(end - begin);
+        const double scale = bytes_done_ > 0 ? 1.02 * double(total_bytes_) / double(bytes_done_) : 1.0;
+        size_t faces = geometry_.face_sizes.size(), corners = geometry_.corners.size();
+        for (const Piece& piece : pieces) {
+            if (!piece.ok) return false;
+            faces += piece.face_sizes.size();
+            corners += piece.corners.size();
+        }
+        // The triangles so far against the memory budget before they are kept; over it, the full
+        // path counts them all and says so.
+        if (over_memory_budget(int64_t(corners - 2 * faces) * kBytesPerTriangle, "", "")) return false;
+
+        for (Piece& piece : pieces) {
+            append(geometry_.positions, piece.positions, scale * double(geometry_.positions.size() + piece.positions.size()));
+            // Colours stay while every vertex has them.
+            if (all_colored_ && piece.vertices_with_color == size_t(piece.v_count()))
+                append(geometry_.colors, piece.colors, scale * double(geometry_.positions.size()));
+            else
+                all_colored_ = false, geometry_.colors.clear(), geometry_.colors.shrink_to_fit();
+            append(geometry_.normals, piece.normals, scale * double(geometry_.normals.size() + piece.normals.size()));
+            append(geometry_.texcoords, piece.texcoords, scale * double(geometry_.texcoords.size() + piece.texcoords.size()));
+            const size_t faces_before = geometry_.face_sizes.size();
+            append(geometry_.corners, piece.corners, scale * double(geometry_.corners.size() + piece.corners.size()));
+            append(geometry_.face_sizes, piece.face_sizes, scale * double(geometry_.face_sizes.size() + piece.face_sizes.size()));
+            for (ObjMaterialStatement& s : piece.statements) {
+                s.faces_before += faces_before;
+                geometry_.material_statements.push_back(std::move(s));
+            }
+            piece = Piece();  // its memory back before the next one grows the arrays
+        }
+        return true;
+    }
+
+    // The geometry, once every corner names a vertex, texture coordinate and normal that exist.
+    std::optional<ObjGeometry> finish() {
+        if (geometry_.face_sizes.empty()) return std::nullopt;  // the full path says there are no faces
+        const int64_t v = geometry_.vertex_count(), vt = geometry_.texcoords.size() / 2, vn = geometry_.normals.size() / 3;
+        std::atomic<bool> in_range = true;
+        const ObjCorner* corners = geometry_.corners.data();
+        parallel::parallel_for(tbb::blocked_range<size_t>(0, geometry_.corners.size(), 1 << 16),
+                               [&](const tbb::blocked_range<size_t>& range) {
+                                   bool ok = true;
+                                   for (size_t i = range.begin(); i != range.end(); ++i) {
+                                       const ObjCorner& c = corners[i];
+                                       ok &= c.v >= 0 && c.v < v && c.vt >= -1 && c.vt < vt && c.vn >= -1 && c.vn < vn;
+                                   }
+                                   if (!ok) in_range.store(false, std::memory_order_relaxed);
+                               });
+        if (!in_range) return std::nullopt;  // the full path names the line
+        return std::move(geometry_);
+    }
+
+private:
+    size_t total_bytes_, piece_bytes_;
+    size_t bytes_done_ = 0;
+    bool all_colored_ = true;
+    ObjGeometry geometry_;
+};
+
+// Text is read in blocks of this size (or more, for a longer line) and cut into pieces of about
+// kPieceBytes for the threads.
+constexpr size_t kBlockBytes = size_t(32) << 20;
+constexpr size_t kPieceBytes = size_t(1) << 20;
+
+// Closes a file descriptor at scope exit.
+struct FileDescriptor {
+    int fd;
+    ~FileDescriptor() {
+        if (fd >= 0) ::close(fd);
+    }
+};
+
+}  // namespace
+
+std::optional<ObjGeometry> read_obj_geometry(const std::string& path) {
+    FileDescriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
+    if (file.fd < 0) return std::nullopt;
+    const off_t size = ::lseek(file.fd, 0, SEEK_END);
+    if (size < 0 || ::lseek(file.fd, 0, SEEK_SET) != 0) return std::nullopt;
+#ifdef POSIX_FADV_SEQUENTIAL
+    ::posix_fadvise(file.fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+#endif
+    GeometryReader reader(size_t(size), kPieceBytes);
+    // One block at a time, so the text is never all in memory: [0, filled) holds the bytes read
+    // and not yet parsed, which start at a line.
+    std::vector<char> buffer(kBlockBytes);
+    size_t filled = 0;
+    for (bool at_end = false; !at_end;) {
+        if (buffer.size() - filled < kBlockBytes / 2) buffer.resize(filled + kBlockBytes);
+        const ssize_t got = ::read(file.fd, buffer.data() + filled, buffer.size() - filled);
+        if (got < 0) return std::nullopt;
+        filled += size_t(got);
+        at_end = got == 0;
+        size_t whole = filled;  // the bytes up to the last line end
+        if (!at_end) {
+            const char* last_newline = static_cast<const char*>(::memrchr(buffer.data(), '\n', filled));
+            if (!last_newline) continue;  // a line longer than the buffer: read on
+            whole = size_t(last_newline - buffer.data()) + 1;
+        }
+        if (whole > 0 && !reader.add_block(buffer.data(), buffer.data() + whole)) return std::nullopt;
+        std::memmove(buffer.data(), buffer.data() + whole, filled - whole);
+        filled -= whole;
+    }
+    return reader.finish();
+}
+
+std::optional<ObjGeometry> read_obj_geometry_text(const char* text, size_t size, size_t piece_bytes) {
+    GeometryReader reader(size, std::max<size_t>(piece_bytes, 1));
+    if (size > 0 && !reader.add_block(text, text + size)) return std::nullopt;
+    return reader.finish();
+}
+
+bool quad_splits_along_02(const float* p0, const float* p1, const float* p2, const float* p3) {
+    // tinyobjloader 2.0.0rc10, exportGroupsToShape: the squared diagonals, in its real_t (float).
+    const float e02x = p2[0] - p0[0], e02y = p2[1] - p0[1], e02z = p2[2] - p0[2];
+    const float e13x = p3[0] - p1[0], e13y = p3[1] - p1[1], e13z = p3[2] - p1[2];
+    const float sqr02 = e02x * e02x + e02y * e02y + e02z * e02z;
+    const float sqr13 = e13x * e13x + e13y * e13y + e13z * e13z;
+    return sqr02 < sqr13;
+}
+
+}  // namespace senca
