@@ -36,52 +36,93 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 bool is_blank(char c) { return c == ' ' || c == '\t'; }
 bool ends_word(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
-// One number word [s, e) as tinyobjloader 2.0.0rc10's tryParseDouble computes it (digit by digit
-// in double, the exponent through pow(5, e) and ldexp), so that positions keep the bits the
-// renderers saw before. Only words strtod reads whole are taken ([+-] digits [. digits]
-// [e [+-] digits], at least one digit before the exponent); the others are for the full path.
-bool read_number(const char* s, const char* e, double& out) {
-    const char* c = s;
+// The digits at p, up to 8 of them, read 8 bytes at a time (the text must have 8 bytes from p):
+// their count and value. The byte tricks are simdjson's (Lemire, "Parsing integers quickly",
+// 2018): each byte minus '0' is a digit where neither it nor it plus 0x76 sets its top bit.
+inline int eight_digits(const char* p, uint32_t& value) {
+    uint64_t bytes;
+    std::memcpy(&bytes, p, 8);
+    const uint64_t digits = bytes - 0x3030303030303030ull;
+    const uint64_t not_digit = (digits | (digits + 0x7676767676767676ull)) & 0x8080808080808080ull;
+    const int count = not_digit ? __builtin_ctzll(not_digit) / 8 : 8;
+    if (count == 0) return 0;
+    // The digits moved to the top bytes, zeros below them, then summed pairwise.
+    uint64_t v = digits << (8 * (8 - count));
+    v = (v * 10) + (v >> 8);
+    v = (((v & 0x000000FF000000FFull) * (100 + (1000000ull << 32))) +
+         (((v >> 16) & 0x000000FF000000FFull) * (1 + (10000ull << 32)))) >>
+        32;
+    value = static_cast<uint32_t>(v);
+    return count;
+}
+
+// A number at p as tinyobjloader 2.0.0rc10's tryParseDouble computes it (digit by digit in
+// double, the exponent through pow(5, e) and ldexp), so that positions keep the bits the renderers
+// saw before; p is left after it, which must end the word. Only words strtod reads whole are taken
+// ([+-] digits [. digits] [e [+-] digits], a digit before the exponent); the others are for the
+// full path.
+inline bool read_number(const char*& p, const char* end, double& out) {
+    const char* c = p;
     double sign = 1;
-    if (c < e && (*c == '+' || *c == '-')) sign = *c++ == '-' ? -1 : 1;
-    double mantissa = 0;
-    int digits = 0;
-    while (c < e && is_digit(*c)) {
+    if (c < end && (*c == '+' || *c == '-')) sign = *c++ == '-' ? -1 : 1;
+    // The integer part: exact in double up to 15 digits, so summed as an integer there.
+    uint64_t integer = 0;
+    const char* digits_start = c;
+    while (c < end && is_digit(*c) && c - digits_start < 15) integer = integer * 10 + uint64_t(*c++ - '0');
+    double mantissa = double(integer);
+    while (c < end && is_digit(*c)) {
         mantissa *= 10;
-        mantissa += static_cast<int>(*c - '0');
-        ++c;
-        ++digits;
+        mantissa += static_cast<int>(*c++ - '0');
     }
-    if (c < e && *c == '.') {
-        ++c;
+    int digits = int(c - digits_start);
+    if (c < end && *c == '.') {
+        // The decimals found first, then summed in their order: digit k (from 1) times 10^-k,
+        // from tinyobjloader's table up to the 7th, std::pow after it.
+        const char* decimals = ++c;
+        uint32_t unused;
+        int count = end - c >= 8 ? eight_digits(c, unused) : 0;
+        c += count;
+        if (count == 8 || end - c < 8)
+            while (c < end && is_digit(*c)) ++c;
+        count = int(c - decimals);
         static const double pow_lut[] = {1.0, 0.1, 0.01, 0.001, 0.0001, 0.00001, 0.000001, 0.0000001};
-        for (int read = 1; c < e && is_digit(*c); ++read, ++c, ++digits)
-            mantissa += static_cast<int>(*c - '0') * (read < 8 ? pow_lut[read] : std::pow(10.0, -read));
+        const int from_table = std::min(count, 7);
+        for (int k = 0; k < from_table; ++k) mantissa += static_cast<int>(decimals[k] - '0') * pow_lut[k + 1];
+        for (int k = from_table; k < count; ++k) mantissa += static_cast<int>(decimals[k] - '0') * std::pow(10.0, -(k + 1));
+        digits += count;
     }
     if (digits == 0) return false;
     int exponent = 0;
-    if (c < e && (*c == 'e' || *c == 'E')) {
+    if (c < end && (*c == 'e' || *c == 'E')) {
         ++c;
         int exponent_sign = 1;
-        if (c < e && (*c == '+' || *c == '-')) exponent_sign = *c++ == '-' ? -1 : 1;
+        if (c < end && (*c == '+' || *c == '-')) exponent_sign = *c++ == '-' ? -1 : 1;
         int exponent_digits = 0;
-        for (; c < e && is_digit(*c); ++c, ++exponent_digits) exponent = exponent * 10 + (*c - '0');
+        for (; c < end && is_digit(*c); ++c, ++exponent_digits) exponent = exponent * 10 + (*c - '0');
         if (exponent_digits == 0 || exponent_digits > 4) return false;
         exponent *= exponent_sign;
     }
-    if (c != e) return false;
+    if (c < end && !ends_word(*c)) return false;
     out = sign * (exponent ? std::ldexp(mantissa * std::pow(5.0, exponent), exponent) : mantissa);
+    p = c;
     return true;
 }
 
 // A face index: an optional '-' and up to 10 digits, not 0 (the full path explains 0).
-bool read_index(const char*& p, const char* end, int64_t& out) {
-    bool negative = p < end && *p == '-';
+inline bool read_index(const char*& p, const char* end, int64_t& out) {
+    const bool negative = p < end && *p == '-';
     if (negative) ++p;
-    int64_t value = 0;
-    int digits = 0;
-    for (; p < end && is_digit(*p); ++p, ++digits) value = value * 10 + (*p - '0');
-    if (digits == 0 || digits > 10 || value == 0 || value > INT32_MAX) return false;
+    uint32_t eight = 0;
+    int count = end - p >= 8 ? eight_digits(p, eight) : 0;
+    int64_t value = eight;
+    if (count == 8 || count == 0) {  // more digits, or too near the end for 8-byte reads
+        const char* start = p;
+        for (value = 0; p < end && is_digit(*p) && p - start <= 10; ++p) value = value * 10 + (*p - '0');
+        count = int(p - start);
+    } else {
+        p += count;
+    }
+    if (count == 0 || count > 10 || value == 0 || value > INT32_MAX) return false;
     out = negative ? -value : value;
     return true;
 }
@@ -96,6 +137,8 @@ struct Piece {
     std::vector<uint8_t> face_sizes;
     std::vector<ObjMaterialStatement> statements;  // faces_before counts this piece's faces
     size_t vertices_with_color = 0;
+    // The bytes of the v, vn, vt and f lines, for the arrays' sizes (GeometryReader::add_block).
+    size_t v_bytes = 0, vn_bytes = 0, vt_bytes = 0, f_bytes = 0;
     bool saw_relative_index = false;  // a negative index, resolved against base counts that were not known yet
     bool ok = true;
 
@@ -105,10 +148,27 @@ struct Piece {
     int64_t vn_count() const { return int64_t(normals.size() / 3); }
     int64_t vt_count() const { return int64_t(texcoords.size() / 2); }
 
+    // Room for everything `bytes` of text can hold (the shortest lines of each kind: "v 1 2 3",
+    // "vn 1 2 3", "vt 1", "f 1 2 3", a corner in 2 bytes), made on the calling thread: arrays
+    // that a worker grew would leave their pages in the worker's malloc arena, whose top glibc
+    // keeps (malloc_trim included), resident through the render. Pages never written cost only
+    // address space.
+    void reserve_for(size_t bytes) {
+        const size_t lines = bytes / 5 + 1;
+        if (corners.capacity() >= bytes / 2 + 1 && texcoords.capacity() >= 2 * lines) return;
+        positions.reserve(3 * (bytes / 8 + 1));
+        colors.reserve(3 * (bytes / 8 + 1));
+        normals.reserve(3 * (bytes / 9 + 1));
+        texcoords.reserve(2 * lines);
+        corners.reserve(bytes / 2 + 1);
+        face_sizes.reserve(bytes / 8 + 1);
+    }
+
     void clear_output() {
         positions.clear(), colors.clear(), normals.clear(), texcoords.clear();
         corners.clear(), face_sizes.clear(), statements.clear();
         vertices_with_color = 0;
+        v_bytes = vn_bytes = vt_bytes = f_bytes = 0;
         saw_relative_index = false;
         ok = true;
     }
@@ -120,6 +180,7 @@ public:
 
     void run() {
         while (p_ < end_) {
+            const char* line = p_;
             while (p_ < end_ && is_blank(*p_)) ++p_;
             if (p_ == end_) break;
             if (*p_ == '\n') {
@@ -137,9 +198,11 @@ public:
                 step_over_line_end();
                 continue;
             }
+            line_bytes_ = nullptr;
             if (!statement(std::string_view(word, size_t(p_ - word)))) return fail();
             if (!at_line_end()) return fail();
             step_over_line_end();
+            if (line_bytes_) *line_bytes_ += size_t(p_ - line);
         }
     }
 
@@ -186,10 +249,7 @@ private:
         for (;;) {
             skip_blanks();
             if (at_line_end()) return n;
-            if (n == most) return -1;
-            const char* word = p_;
-            while (p_ < end_ && !ends_word(*p_)) ++p_;
-            if (!read_number(word, p_, values[n])) return -1;
+            if (n == most || !read_number(p_, end_, values[n])) return -1;
             ++n;
         }
     }
@@ -254,8 +314,12 @@ private:
     bool statement(std::string_view keyword) {
         double values[7];
         float f[7];
-        if (keyword == "f") return face();
+        if (keyword == "f") {
+            line_bytes_ = &piece_.f_bytes;
+            return face();
+        }
         if (keyword == "v") {
+            line_bytes_ = &piece_.v_bytes;
             // x y z, or x y z r g b (the vertex colour extension)
             const int n = numbers(values, 6);
             if (n != 3 && n != 6) return false;
@@ -273,6 +337,7 @@ private:
             return true;
         }
         if (keyword == "vn") {
+            line_bytes_ = &piece_.vn_bytes;
             if (numbers(values, 3) != 3) return false;
             for (int i = 0; i < 3; ++i)
                 if (!usable(values[i], f[i])) return false;
@@ -281,6 +346,7 @@ private:
         }
         if (keyword == "vt") {
             // vt u [v [w]]: v defaults to 0; w is not used.
+            line_bytes_ = &piece_.vt_bytes;
             const int n = numbers(values, 3);
             if (n < 1) return false;
             for (int i = 0; i < n; ++i)
@@ -322,13 +388,14 @@ private:
     }
 
     Piece& piece_;
+    size_t* line_bytes_ = nullptr;  // the counter of the current line's kind
     const char* p_;
     const char* end_;
     bool bases_known_;
 };
 
-// Grows v to hold `more` elements beyond its size, to the predicted final size where that is
-// larger (so that a long file does not double its arrays at the end).
+// Appends `from`, growing `to` where it must to the predicted final size where that is larger,
+// so that the arrays are not copied to twice their size again and again as they grow.
 template <class T>
 void append(std::vector<T>& to, const std::vector<T>& from, double predicted_total) {
     const size_t needed = to.size() + from.size();
@@ -344,19 +411,23 @@ public:
     // [begin, end) is whole lines (the last block may end without a line end). False where the
     // fast reader gives up.
     bool add_block(const char* begin, const char* end) {
-        std::vector<Piece> pieces;
-        for (const char* p = begin; p < end;) {
+        // The pieces' arrays are kept from block to block (cleared, not freed): no regrowth.
+        std::vector<Piece>& pieces = pieces_;
+        size_t count = 0;
+        for (const char* p = begin; p < end; ++count) {
             const char* cut = p + std::min(piece_bytes_, size_t(end - p));
             if (cut < end) {
                 const char* newline = static_cast<const char*>(std::memchr(cut, '\n', size_t(end - cut)));
                 cut = newline ? newline + 1 : end;
             }
-            Piece piece;
-            piece.begin = p;
-            piece.end = cut;
-            pieces.push_back(std::move(piece));
+            if (count == pieces.size()) pieces.emplace_back();
+            pieces[count].clear_output();
+            pieces[count].reserve_for(size_t(cut - p));
+            pieces[count].begin = p;
+            pieces[count].end = cut;
             p = cut;
         }
+        pieces.resize(count);
         parallel::parallel_for(size_t(0), pieces.size(), [&](size_t i) { PieceParser(pieces[i], false).run(); });
 
         // The counts before each piece; pieces with negative indices are read again with them.
@@ -377,7 +448,17 @@ public:
             });
 
         bytes_done_ += size_t(end - begin);
-        const double scale = bytes_done_ > 0 ? 1.02 * double(total_bytes_) / double(bytes_done_) : 1.0;
+        for (const Piece& piece : pieces) {
+            v_bytes_ += piece.v_bytes, vn_bytes_ += piece.vn_bytes, vt_bytes_ += piece.vt_bytes, f_bytes_ += piece.f_bytes;
+        }
+        // Each array's size were the rest of the file lines of its kind, of the length seen so
+        // far: an upper bound for the usual files (vertices first, then faces), and reserving
+        // more than is used costs address space only (untouched pages are not resident).
+        const double remaining = double(total_bytes_ > bytes_done_ ? total_bytes_ - bytes_done_ : 0);
+        auto predicted = [&](size_t size_so_far, size_t incoming, size_t line_bytes) {
+            const double size = double(size_so_far + incoming);
+            return line_bytes > 0 ? size + remaining * size / double(line_bytes) : size;
+        };
         size_t faces = geometry_.face_sizes.size(), corners = geometry_.corners.size();
         for (const Piece& piece : pieces) {
             if (!piece.ok) return false;
@@ -389,22 +470,22 @@ public:
         if (over_memory_budget(int64_t(corners - 2 * faces) * kBytesPerTriangle, "", "")) return false;
 
         for (Piece& piece : pieces) {
-            append(geometry_.positions, piece.positions, scale * double(geometry_.positions.size() + piece.positions.size()));
+            append(geometry_.positions, piece.positions, predicted(geometry_.positions.size(), piece.positions.size(), v_bytes_));
             // Colours stay while every vertex has them.
             if (all_colored_ && piece.vertices_with_color == size_t(piece.v_count()))
-                append(geometry_.colors, piece.colors, scale * double(geometry_.positions.size()));
+                append(geometry_.colors, piece.colors, predicted(geometry_.colors.size(), piece.colors.size(), v_bytes_));
             else
                 all_colored_ = false, geometry_.colors.clear(), geometry_.colors.shrink_to_fit();
-            append(geometry_.normals, piece.normals, scale * double(geometry_.normals.size() + piece.normals.size()));
-            append(geometry_.texcoords, piece.texcoords, scale * double(geometry_.texcoords.size() + piece.texcoords.size()));
+            append(geometry_.normals, piece.normals, predicted(geometry_.normals.size(), piece.normals.size(), vn_bytes_));
+            append(geometry_.texcoords, piece.texcoords, predicted(geometry_.texcoords.size(), piece.texcoords.size(), vt_bytes_));
             const size_t faces_before = geometry_.face_sizes.size();
-            append(geometry_.corners, piece.corners, scale * double(geometry_.corners.size() + piece.corners.size()));
-            append(geometry_.face_sizes, piece.face_sizes, scale * double(geometry_.face_sizes.size() + piece.face_sizes.size()));
+            append(geometry_.corners, piece.corners, predicted(geometry_.corners.size(), piece.corners.size(), f_bytes_));
+            append(geometry_.face_sizes, piece.face_sizes, predicted(geometry_.face_sizes.size(), piece.face_sizes.size(), f_bytes_));
             for (ObjMaterialStatement& s : piece.statements) {
                 s.faces_before += faces_before;
                 geometry_.material_statements.push_back(std::move(s));
             }
-            piece = Piece();  // its memory back before the next one grows the arrays
+            piece.clear_output();
         }
         return true;
     }
@@ -431,13 +512,15 @@ public:
 private:
     size_t total_bytes_, piece_bytes_;
     size_t bytes_done_ = 0;
+    size_t v_bytes_ = 0, vn_bytes_ = 0, vt_bytes_ = 0, f_bytes_ = 0;  // of the lines so far, by kind
     bool all_colored_ = true;
+    std::vector<Piece> pieces_;
     ObjGeometry geometry_;
 };
 
 // Text is read in blocks of this size (or more, for a longer line) and cut into pieces of about
 // kPieceBytes for the threads.
-constexpr size_t kBlockBytes = size_t(32) << 20;
+constexpr size_t kBlockBytes = size_t(16) << 20;
 constexpr size_t kPieceBytes = size_t(1) << 20;
 
 // Closes a file descriptor at scope exit.

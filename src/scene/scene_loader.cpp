@@ -1,5 +1,7 @@
 #include "scene/scene_loader.h"
 
+#include <malloc.h>
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -1017,7 +1019,9 @@ private:
 
 }  // namespace
 
-Scene load_scene(const std::string& path, const LoadOptions& options) {
+namespace {
+
+Scene load_scene_of_type(const std::string& path, const LoadOptions& options) {
     std::string ext = lowercase_extension(path);
     if (ext == ".toml") return load_scene_file(path, options);
     if (ext == ".obj" || assimp_reads(ext)) return load_mesh_as_scene(path, options);
@@ -1025,6 +1029,18 @@ Scene load_scene(const std::string& path, const LoadOptions& options) {
     throw InputError(path, 0, "unsupported input type '" + ext +
                                   "' (expected a .toml scene, a mesh (.obj, .ply, .stl, .dae, .fbx, .3ds, .off and the "
                                   "other formats assimp reads) or a .gltf/.glb model)");
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const LoadOptions& options) {
+    Scene scene = load_scene_of_type(path, options);
+    // glibc keeps the pages of freed heap blocks (blocks under its mmap threshold, which grows
+    // to 32 MiB as large blocks are freed), so the loaders' temporaries (a large mesh's parse
+    // arrays and vertex tables, its tangents' sums: 119 MB of a 4M-triangle OBJ's 283) would stay
+    // resident through the render. Given back here, once.
+    malloc_trim(0);
+    return scene;
 }
 
 toml::table parse_scene_text(std::string_view text, const std::string& path) {
