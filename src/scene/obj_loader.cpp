@@ -22,6 +22,7 @@
 
 #include "core/error.h"
 #include "core/memory_budget.h"
+#include "core/parallel.h"
 #include "scene/scene_check.h"
 
 namespace senca {
@@ -716,18 +717,22 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     if (use_colors) mesh.colors.resize(source.size());
     const float* colors = geometry.colors.data();
     const float* texcoords = geometry.texcoords.data();
-    for (size_t i = 0; i < source.size(); ++i) {
-        const ObjCorner& s = source[i];
-        const size_t p = 3 * size_t(s.v);
-        mesh.positions[i] = {positions[p], positions[p + 1], positions[p + 2]};
-        if (use_normals) {
-            const size_t n = 3 * size_t(s.vn);
-            mesh.normals[i] = normalize({normals[n], normals[n + 1], normals[n + 2]});
+    // Each vertex on its own: on all threads.
+    parallel::parallel_for(tbb::blocked_range<size_t>(0, source.size(), 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end(); ++i) {
+            const ObjCorner& s = source[i];
+            const size_t p = 3 * size_t(s.v);
+            mesh.positions[i] = {positions[p], positions[p + 1], positions[p + 2]};
+            if (use_normals) {
+                const size_t n = 3 * size_t(s.vn);
+                mesh.normals[i] = normalize({normals[n], normals[n + 1], normals[n + 2]});
+            }
+            // OBJ's v points up the image, as Mesh's does: taken as they are.
+            if (use_texcoords)
+                mesh.texcoords[i] = s.vt >= 0 ? Vec2{texcoords[2 * size_t(s.vt)], texcoords[2 * size_t(s.vt) + 1]} : Vec2{};
+            if (use_colors) mesh.colors[i] = {colors[p], colors[p + 1], colors[p + 2]};
         }
-        // OBJ's v points up the image, as Mesh's does: taken as they are.
-        if (use_texcoords) mesh.texcoords[i] = s.vt >= 0 ? Vec2{texcoords[2 * size_t(s.vt)], texcoords[2 * size_t(s.vt) + 1]} : Vec2{};
-        if (use_colors) mesh.colors[i] = {colors[p], colors[p + 1], colors[p + 2]};
-    }
+    });
     if (use_texcoords && !all_textured) mesh.textured_triangles = std::move(textured);
     model.normals_from_file = use_normals;
     return model;

@@ -1,12 +1,14 @@
 #include "scene/scene_check.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "core/error.h"
 #include "core/memory_budget.h"
+#include "core/parallel.h"
 
 namespace senca {
 
@@ -19,6 +21,21 @@ std::string float_text(float v) {
 }
 
 [[noreturn]] void fail(const Scene& scene, const std::string& message) { throw InputError(scene.source, 0, message); }
+
+// The first i in [0, n) with bad(i), or n: the one a loop would find, looked for on all threads
+// (a mesh of millions of vertices is checked before every render).
+template <class Bad>
+size_t first_where(size_t n, const Bad& bad) {
+    std::atomic<size_t> first{n};
+    parallel::parallel_for(tbb::blocked_range<size_t>(0, n, 1 << 14), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t i = r.begin(); i != r.end() && i < first.load(std::memory_order_relaxed); ++i)
+            if (bad(i)) {
+                for (size_t seen = first.load(); i < seen && !first.compare_exchange_weak(seen, i);) {}
+                return;
+            }
+    });
+    return first.load();
+}
 
 void check_colour(const Scene& scene, const Color& c, const std::string& what) {
     if (!is_finite(c)) fail(scene, what + " is " + point_text(c) + ", not finite");
@@ -39,21 +56,36 @@ float float_step(float c) {
 // their distance from the origin: e.g. a unit object 1e7 from the origin, where floats are 1 apart.
 void warn_about_precision(Scene& scene) {
     const Mesh& mesh = scene.mesh;
-    size_t coarse = 0, example = 0;
-    float example_step = 0;
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+    // Whether triangle t is coarse, and the float step at its farthest coordinate.
+    auto coarse_triangle = [&](size_t t, float& step) {
         const Vec3& a = mesh.positions[mesh.indices[3 * t]];
         const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
         const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
         const float edge = std::max({length(b - a), length(c - b), length(a - c)});
-        if (!(edge > 0)) continue;  // degenerate at any position
+        if (!(edge > 0)) return false;  // degenerate at any position
         float far = 0;
         for (const Vec3* p : {&a, &b, &c}) far = std::max({far, std::abs(p->x), std::abs(p->y), std::abs(p->z)});
-        const float step = float_step(far);
-        if (edge < kMinEdgeSteps * step) {
-            if (coarse++ == 0) example = t, example_step = step;
+        step = float_step(far);
+        return edge < kMinEdgeSteps * step;
+    };
+    // Counted on all threads, by blocks; the example is the first coarse triangle.
+    struct Count {
+        size_t coarse = 0, first = SIZE_MAX;
+    };
+    constexpr size_t kBlock = 1 << 14;
+    std::vector<Count> blocks((mesh.triangle_count() + kBlock - 1) / kBlock);
+    parallel::parallel_for(size_t(0), blocks.size(), [&](size_t b) {
+        Count& c = blocks[b];
+        for (size_t t = b * kBlock; t < std::min(mesh.triangle_count(), (b + 1) * kBlock); ++t) {
+            float step;
+            if (coarse_triangle(t, step) && c.coarse++ == 0) c.first = t;
         }
-    }
+    });
+    Count count;
+    for (const Count& c : blocks) count = {count.coarse + c.coarse, std::min(count.first, c.first)};
+    const size_t coarse = count.coarse, example = count.first;
+    float example_step = 0;
+    if (coarse > 0) coarse_triangle(example, example_step);
     if (coarse == 0 || coarse * 100 <= mesh.triangle_count()) return;
     const Vec3& p = mesh.positions[mesh.indices[3 * example]];
     scene.warnings.push_back(scene.source + ": " + std::to_string(coarse) + " of " +
@@ -97,31 +129,45 @@ void check_world_scene(Scene& scene, bool passes) {
                                        "the mesh of " + std::to_string(mesh.triangle_count()) + " triangles",
                                        "use a coarser mesh, fewer subdivisions or a lower tessellation level"))
         fail(scene, *over);
-    for (size_t i = 0; i < mesh.positions.size(); ++i)
-        if (auto problem = coordinate_problem(mesh.positions[i]))
-            fail(scene, "vertex " + std::to_string(i) + " of the world-space mesh " + *problem);
+    // Each array's first bad vertex, as the loop over them found it.
+    const size_t vertices = mesh.positions.size();
+    if (size_t i = first_where(vertices, [&](size_t i) { return coordinate_problem(mesh.positions[i]).has_value(); });
+        i < vertices)
+        fail(scene, "vertex " + std::to_string(i) + " of the world-space mesh " + *coordinate_problem(mesh.positions[i]));
     if (mesh.has_normals())
-        for (size_t i = 0; i < mesh.normals.size(); ++i)
-            if (!is_finite(mesh.normals[i]) || !(length(mesh.normals[i]) > 0.5f))
-                fail(scene, "the normal of vertex " + std::to_string(i) + " of the world-space mesh is " +
-                                point_text(mesh.normals[i]) + ", not a unit vector");
-    if (mesh.has_texcoords())
-        for (size_t i = 0; i < mesh.texcoords.size(); ++i)
-            for (float c : {mesh.texcoords[i].x, mesh.texcoords[i].y})
-                if (auto problem = coordinate_problem(c))
-                    fail(scene, "a texture coordinate of vertex " + std::to_string(i) + " " + *problem);
+        if (size_t i = first_where(mesh.normals.size(),
+                                   [&](size_t i) { return !is_finite(mesh.normals[i]) || !(length(mesh.normals[i]) > 0.5f); });
+            i < mesh.normals.size())
+            fail(scene, "the normal of vertex " + std::to_string(i) + " of the world-space mesh is " +
+                            point_text(mesh.normals[i]) + ", not a unit vector");
+    if (mesh.has_texcoords()) {
+        auto problem = [&](size_t i) {
+            auto p = coordinate_problem(mesh.texcoords[i].x);
+            return p ? p : coordinate_problem(mesh.texcoords[i].y);
+        };
+        if (size_t i = first_where(mesh.texcoords.size(), [&](size_t i) { return problem(i).has_value(); });
+            i < mesh.texcoords.size())
+            fail(scene, "a texture coordinate of vertex " + std::to_string(i) + " " + *problem(i));
+    }
     if (mesh.has_colors())
-        for (size_t i = 0; i < mesh.colors.size(); ++i)
-            for (float c : {mesh.colors[i].x, mesh.colors[i].y, mesh.colors[i].z})
-                if (!(c >= 0 && c <= kMaxColour))
-                    fail(scene, "the colour of vertex " + std::to_string(i) + " of the world-space mesh is " +
-                                    point_text(mesh.colors[i]) + ", not a colour (each channel finite, in [0, 1e6])");
+        if (size_t i = first_where(mesh.colors.size(),
+                                   [&](size_t i) {
+                                       const Color& c = mesh.colors[i];
+                                       return !(c.x >= 0 && c.x <= kMaxColour) || !(c.y >= 0 && c.y <= kMaxColour) ||
+                                              !(c.z >= 0 && c.z <= kMaxColour);
+                                   });
+            i < mesh.colors.size())
+            fail(scene, "the colour of vertex " + std::to_string(i) + " of the world-space mesh is " +
+                            point_text(mesh.colors[i]) + ", not a colour (each channel finite, in [0, 1e6])");
     if (mesh.has_tangents())
-        for (size_t i = 0; i < mesh.tangents.size(); ++i) {
-            const Vec4& t = mesh.tangents[i];
-            if (!std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z) || !std::isfinite(t.w))
-                fail(scene, "the tangent of vertex " + std::to_string(i) + " of the world-space mesh is not finite");
-        }
+        if (size_t i = first_where(mesh.tangents.size(),
+                                   [&](size_t i) {
+                                       const Vec4& t = mesh.tangents[i];
+                                       return !std::isfinite(t.x) || !std::isfinite(t.y) || !std::isfinite(t.z) ||
+                                              !std::isfinite(t.w);
+                                   });
+            i < mesh.tangents.size())
+            fail(scene, "the tangent of vertex " + std::to_string(i) + " of the world-space mesh is not finite");
 
     const Camera& c = scene.camera;
     if (auto problem = coordinate_problem(c.position)) fail(scene, "the camera position " + *problem);
