@@ -394,13 +394,12 @@ private:
     bool bases_known_;
 };
 
-// Appends `from`, growing `to` where it must to the predicted final size where that is larger,
-// so that the arrays are not copied to twice their size again and again as they grow.
+// Makes room in `to` for `incoming` more elements: where it must grow, to the predicted final
+// size where that is larger, so that the arrays are not copied to larger ones again and again.
 template <class T>
-void append(std::vector<T>& to, const std::vector<T>& from, double predicted_total) {
-    const size_t needed = to.size() + from.size();
+void make_room(std::vector<T>& to, size_t incoming, double predicted_total) {
+    const size_t needed = to.size() + incoming;
     if (needed > to.capacity()) to.reserve(std::max(needed, static_cast<size_t>(predicted_total)));
-    to.insert(to.end(), from.begin(), from.end());
 }
 
 // Feeds blocks of whole lines, in order, into one ObjGeometry.
@@ -457,7 +456,7 @@ public:
         const double remaining = double(total_bytes_ > bytes_done_ ? total_bytes_ - bytes_done_ : 0);
         auto predicted = [&](size_t size_so_far, size_t incoming, size_t line_bytes) {
             const double size = double(size_so_far + incoming);
-            return line_bytes > 0 ? size + remaining * size / double(line_bytes) : size;
+            return line_bytes > 0 ? size + 1.05 * remaining * size / double(line_bytes) : size;  // 5 % for longer lines
         };
         size_t faces = geometry_.face_sizes.size(), corners = geometry_.corners.size();
         for (const Piece& piece : pieces) {
@@ -469,18 +468,31 @@ public:
         // path counts them all and says so.
         if (over_memory_budget(int64_t(corners - 2 * faces) * kBytesPerTriangle, "", "")) return false;
 
+        // Room for the whole block first (each array grown at most once), then the pieces in order.
+        size_t positions = 0, colors = 0, normals = 0, texcoords = 0, corner_count = 0, face_count = 0;
+        for (const Piece& piece : pieces) {
+            positions += piece.positions.size(), colors += piece.colors.size(), normals += piece.normals.size();
+            texcoords += piece.texcoords.size(), corner_count += piece.corners.size(), face_count += piece.face_sizes.size();
+        }
+        make_room(geometry_.positions, positions, predicted(geometry_.positions.size(), positions, v_bytes_));
+        if (all_colored_) make_room(geometry_.colors, colors, predicted(geometry_.colors.size(), colors, v_bytes_));
+        make_room(geometry_.normals, normals, predicted(geometry_.normals.size(), normals, vn_bytes_));
+        make_room(geometry_.texcoords, texcoords, predicted(geometry_.texcoords.size(), texcoords, vt_bytes_));
+        make_room(geometry_.corners, corner_count, predicted(geometry_.corners.size(), corner_count, f_bytes_));
+        make_room(geometry_.face_sizes, face_count, predicted(geometry_.face_sizes.size(), face_count, f_bytes_));
+        auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
         for (Piece& piece : pieces) {
-            append(geometry_.positions, piece.positions, predicted(geometry_.positions.size(), piece.positions.size(), v_bytes_));
+            append(geometry_.positions, piece.positions);
             // Colours stay while every vertex has them.
             if (all_colored_ && piece.vertices_with_color == size_t(piece.v_count()))
-                append(geometry_.colors, piece.colors, predicted(geometry_.colors.size(), piece.colors.size(), v_bytes_));
+                append(geometry_.colors, piece.colors);
             else
                 all_colored_ = false, geometry_.colors.clear(), geometry_.colors.shrink_to_fit();
-            append(geometry_.normals, piece.normals, predicted(geometry_.normals.size(), piece.normals.size(), vn_bytes_));
-            append(geometry_.texcoords, piece.texcoords, predicted(geometry_.texcoords.size(), piece.texcoords.size(), vt_bytes_));
+            append(geometry_.normals, piece.normals);
+            append(geometry_.texcoords, piece.texcoords);
             const size_t faces_before = geometry_.face_sizes.size();
-            append(geometry_.corners, piece.corners, predicted(geometry_.corners.size(), piece.corners.size(), f_bytes_));
-            append(geometry_.face_sizes, piece.face_sizes, predicted(geometry_.face_sizes.size(), piece.face_sizes.size(), f_bytes_));
+            append(geometry_.corners, piece.corners);
+            append(geometry_.face_sizes, piece.face_sizes);
             for (ObjMaterialStatement& s : piece.statements) {
                 s.faces_before += faces_before;
                 geometry_.material_statements.push_back(std::move(s));
