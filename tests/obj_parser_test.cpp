@@ -295,3 +295,31 @@ TEST(ObjParser, MaterialsAndWarningsEqualTheFullPaths) {
     EXPECT_EQ(model.materials[model.mesh.material_ids[4]].name, "default");  // blue: not found
     EXPECT_EQ(model.warnings.size(), 3u);
 }
+
+// The file reader's blocks (16 MiB) end at line ends, carrying the rest over to the next: a file
+// of several blocks, one of its lines (a comment) longer than a block, reads as the same text in
+// memory does.
+TEST(ObjParser, FileBlocksCarryLinesOver) {
+    std::string text = "# " + std::string(size_t(17) << 20, 'x') + "\n";
+    int vertices = 0;
+    while (text.size() < (size_t(40) << 20)) {
+        text += "v " + std::to_string(vertices % 997) + ".25 -" + std::to_string(vertices % 13) + ".5 0.125\n";
+        text += "vt 0." + std::to_string(vertices % 1000) + " 0.5\nvn 0 0 1\n";
+        ++vertices;
+        if (vertices >= 3) text += "f -3/-3/-3 -2/-2/-2 -1/-1/-1\n";
+    }
+    text += "f 1/1/1 2/2/2 " + std::to_string(vertices) + "/1/1";  // no final newline
+    const std::string path = write_obj(text, "blocks.obj");
+    const auto from_file = read_obj_geometry(path);
+    const auto from_text = read_text(text);
+    ASSERT_TRUE(from_file && from_text);
+    EXPECT_EQ(from_file->vertex_count(), size_t(vertices));
+    EXPECT_EQ(from_file->face_sizes.size(), size_t(vertices - 2 + 1));
+    expect_same_geometry(*from_file, *from_text);
+    // The last face's third corner is the last vertex; a relative one in the middle of the file
+    // names the three vertices before it.
+    EXPECT_EQ(from_file->corners.back().v, vertices - 1);
+    const size_t middle = from_file->face_sizes.size() / 2;
+    EXPECT_EQ(from_file->corners[3 * middle].v + 1, from_file->corners[3 * middle + 1].v);
+    EXPECT_EQ(from_file->corners[3 * middle].vn, from_file->corners[3 * middle].v);
+}
