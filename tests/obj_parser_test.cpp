@@ -26,9 +26,9 @@ std::optional<ObjGeometry> read_text(const std::string& text, size_t piece_bytes
     return read_obj_geometry_text(text.data(), text.size(), piece_bytes);
 }
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+template <class A, class B>
+bool same_bits(const A& a, const B& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
 }
 
 void expect_same_geometry(const ObjGeometry& a, const ObjGeometry& b) {

@@ -618,7 +618,7 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
         use_normals = use_normals && corner.vn >= 0;
         use_texcoords = use_texcoords || corner.vt >= 0;
     }
-    std::vector<float>& normals = geometry.normals;
+    ObjArray<float>& normals = geometry.normals;
     if (use_normals) {
         for (size_t i = 0; i + 2 < normals.size(); i += 3) {
             Vec3 n{normals[i], normals[i + 1], normals[i + 2]};

@@ -132,9 +132,9 @@ struct Piece {
     const char* begin = nullptr;
     const char* end = nullptr;
 
-    std::vector<float> positions, colors, normals, texcoords;
-    std::vector<ObjCorner> corners;
-    std::vector<uint8_t> face_sizes;
+    ObjArray<float> positions, colors, normals, texcoords;
+    ObjArray<ObjCorner> corners;
+    ObjArray<uint8_t> face_sizes;
     std::vector<ObjMaterialStatement> statements;  // faces_before counts this piece's faces
     size_t vertices_with_color = 0;
     // The bytes of the v, vn, vt and f lines, for the arrays' sizes (GeometryReader::add_block).
@@ -397,7 +397,7 @@ private:
 // Makes room in `to` for `incoming` more elements: where it must grow, to the predicted final
 // size where that is larger, so that the arrays are not copied to larger ones again and again.
 template <class T>
-void make_room(std::vector<T>& to, size_t incoming, double predicted_total) {
+void make_room(ObjArray<T>& to, size_t incoming, double predicted_total) {
     const size_t needed = to.size() + incoming;
     if (needed > to.capacity()) to.reserve(std::max(needed, static_cast<size_t>(predicted_total)));
 }
@@ -468,36 +468,49 @@ public:
         // path counts them all and says so.
         if (over_memory_budget(int64_t(corners - 2 * faces) * kBytesPerTriangle, "", "")) return false;
 
-        // Room for the whole block first (each array grown at most once), then the pieces in order.
-        size_t positions = 0, colors = 0, normals = 0, texcoords = 0, corner_count = 0, face_count = 0;
-        for (const Piece& piece : pieces) {
-            positions += piece.positions.size(), colors += piece.colors.size(), normals += piece.normals.size();
-            texcoords += piece.texcoords.size(), corner_count += piece.corners.size(), face_count += piece.face_sizes.size();
+        // Room for the whole block first (each array grown at most once), then each piece
+        // copied to its place on all threads (so the threads touch the new pages).
+        struct Offsets {
+            size_t positions = 0, colors = 0, normals = 0, texcoords = 0, corners = 0, faces = 0;
+        };
+        std::vector<Offsets> at(pieces.size() + 1);
+        at[0] = {geometry_.positions.size(), geometry_.colors.size(), geometry_.normals.size(),
+                 geometry_.texcoords.size(), geometry_.corners.size(), geometry_.face_sizes.size()};
+        bool colored = all_colored_;  // colours stay while every vertex has them
+        for (size_t i = 0; i < pieces.size(); ++i) {
+            const Piece& piece = pieces[i];
+            colored = colored && piece.vertices_with_color == size_t(piece.v_count());
+            at[i + 1] = {at[i].positions + piece.positions.size(), at[i].colors + piece.colors.size(),
+                         at[i].normals + piece.normals.size(),     at[i].texcoords + piece.texcoords.size(),
+                         at[i].corners + piece.corners.size(),     at[i].faces + piece.face_sizes.size()};
         }
-        make_room(geometry_.positions, positions, predicted(geometry_.positions.size(), positions, v_bytes_));
-        if (all_colored_) make_room(geometry_.colors, colors, predicted(geometry_.colors.size(), colors, v_bytes_));
-        make_room(geometry_.normals, normals, predicted(geometry_.normals.size(), normals, vn_bytes_));
-        make_room(geometry_.texcoords, texcoords, predicted(geometry_.texcoords.size(), texcoords, vt_bytes_));
-        make_room(geometry_.corners, corner_count, predicted(geometry_.corners.size(), corner_count, f_bytes_));
-        make_room(geometry_.face_sizes, face_count, predicted(geometry_.face_sizes.size(), face_count, f_bytes_));
-        auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
-        for (Piece& piece : pieces) {
-            append(geometry_.positions, piece.positions);
-            // Colours stay while every vertex has them.
-            if (all_colored_ && piece.vertices_with_color == size_t(piece.v_count()))
-                append(geometry_.colors, piece.colors);
-            else
-                all_colored_ = false, geometry_.colors.clear(), geometry_.colors.shrink_to_fit();
-            append(geometry_.normals, piece.normals);
-            append(geometry_.texcoords, piece.texcoords);
-            const size_t faces_before = geometry_.face_sizes.size();
-            append(geometry_.corners, piece.corners);
-            append(geometry_.face_sizes, piece.face_sizes);
-            for (ObjMaterialStatement& s : piece.statements) {
-                s.faces_before += faces_before;
+        const Offsets& total = at.back();
+        auto grow = [&](auto& array, size_t size, size_t line_bytes) {
+            make_room(array, size - array.size(), predicted(array.size(), size - array.size(), line_bytes));
+            array.resize(size);  // not written here: DefaultInitAllocator
+        };
+        grow(geometry_.positions, total.positions, v_bytes_);
+        if (colored) grow(geometry_.colors, total.colors, v_bytes_);
+        else all_colored_ = false, geometry_.colors = {};
+        grow(geometry_.normals, total.normals, vn_bytes_);
+        grow(geometry_.texcoords, total.texcoords, vt_bytes_);
+        grow(geometry_.corners, total.corners, f_bytes_);
+        grow(geometry_.face_sizes, total.faces, f_bytes_);
+        parallel::parallel_for(size_t(0), pieces.size(), [&](size_t i) {
+            const Piece& piece = pieces[i];
+            std::copy(piece.positions.begin(), piece.positions.end(), geometry_.positions.begin() + ptrdiff_t(at[i].positions));
+            if (colored) std::copy(piece.colors.begin(), piece.colors.end(), geometry_.colors.begin() + ptrdiff_t(at[i].colors));
+            std::copy(piece.normals.begin(), piece.normals.end(), geometry_.normals.begin() + ptrdiff_t(at[i].normals));
+            std::copy(piece.texcoords.begin(), piece.texcoords.end(), geometry_.texcoords.begin() + ptrdiff_t(at[i].texcoords));
+            std::copy(piece.corners.begin(), piece.corners.end(), geometry_.corners.begin() + ptrdiff_t(at[i].corners));
+            std::copy(piece.face_sizes.begin(), piece.face_sizes.end(), geometry_.face_sizes.begin() + ptrdiff_t(at[i].faces));
+        });
+        for (size_t i = 0; i < pieces.size(); ++i) {
+            for (ObjMaterialStatement& s : pieces[i].statements) {
+                s.faces_before += at[i].faces;
                 geometry_.material_statements.push_back(std::move(s));
             }
-            piece.clear_output();
+            pieces[i].clear_output();
         }
         return true;
     }

@@ -14,11 +14,34 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace senca {
+
+// The reader's arrays: resize leaves new elements unwritten (default-initialised), so that the
+// threads that fill them are the ones that touch their pages.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+template <class T>
+using ObjArray = std::vector<T, DefaultInitAllocator<T>>;
 
 // A face corner: 0-based indices into ObjGeometry's arrays, -1 where the corner names none.
 struct ObjCorner {
@@ -33,12 +56,12 @@ struct ObjMaterialStatement {
 };
 
 struct ObjGeometry {
-    std::vector<float> positions;  // 3 per v
-    std::vector<float> colors;     // 3 per v when every v has r g b, else empty
-    std::vector<float> normals;    // 3 per vn
-    std::vector<float> texcoords;  // 2 per vt (v = 0 where the line has only u)
-    std::vector<ObjCorner> corners;
-    std::vector<uint8_t> face_sizes;  // 3 or 4 corners per face, corners in order
+    ObjArray<float> positions;  // 3 per v
+    ObjArray<float> colors;     // 3 per v when every v has r g b, else empty
+    ObjArray<float> normals;    // 3 per vn
+    ObjArray<float> texcoords;  // 2 per vt (v = 0 where the line has only u)
+    ObjArray<ObjCorner> corners;
+    ObjArray<uint8_t> face_sizes;  // 3 or 4 corners per face, corners in order
     std::vector<ObjMaterialStatement> material_statements;
 
     size_t vertex_count() const { return positions.size() / 3; }
