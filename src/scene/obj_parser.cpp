@@ -37,8 +37,8 @@ bool is_blank(char c) { return c == ' ' || c == '\t'; }
 bool ends_word(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
 // The digits at p, up to 8 of them, read 8 bytes at a time (the text must have 8 bytes from p):
-// their count and value. The byte tricks are simdjson's (Lemire, "Parsing integers quickly",
-// 2018): each byte minus '0' is a digit where neither it nor it plus 0x76 sets its top bit.
+// their count and value. A byte less '0' is a digit where neither it nor it plus 0x76 has its top
+// bit set; the value is summed pairwise as fast_float's parse_eight_digits_unrolled sums it.
 inline int eight_digits(const char* p, uint32_t& value) {
     uint64_t bytes;
     std::memcpy(&bytes, p, 8);
