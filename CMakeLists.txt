@@ -116,11 +116,13 @@ set(SENCA_SIMD_SOURCES
 # alone (setup's clipped vertices), setup on lanes and one triangle at a time, depth_at on the
 # block path and the general scan (which must pick the same triangle on depth ties), Gouraud's
 # colours in the fast path and the general one; and the surface of a triangle at a point
-# (shading/surface.h, inline), which the rasterizer and the path tracer compute alike. (Where
+# (shading/surface.h, inline), which the rasterizer and the path tracer compute alike; and the fast
+# OBJ reader's numbers and quad splits, which must match those of tinyobjloader's library (built
+# without FMA) on the full OBJ path. (Where
 # GCC fuses also depends on the code around an expression, so without this a change elsewhere
 # in a function could change an image's bits.) The same holds for the SIMD paths: with no
 # fusing in any of their files, each path draws the same bits as the others.
-set_source_files_properties(${SENCA_SIMD_SOURCES} src/trace/path_tracer.cpp
+set_source_files_properties(${SENCA_SIMD_SOURCES} src/trace/path_tracer.cpp src/scene/obj_parser.cpp
   PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # The SIMD paths. A native build has one (-march=native everywhere, above); the sanitizer,
