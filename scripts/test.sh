@@ -28,7 +28,10 @@ if [ "${SENCA_NO_SANITIZE:-0}" != 1 ]; then
   # "LeakSanitizer has encountered a fatal error") after the test has passed, in about one GL test
   # process in a thousand. senca's own code has no dynamic TLS, so the check loses nothing of ours.
   ASAN_OPTIONS=detect_leaks=1:intercept_tls_get_addr=0 LSAN_OPTIONS="suppressions=$(pwd)/tests/lsan.supp" UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)" -LE docs  # the docs' commands: the Release run's
+    ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)" -LE docs -E '^slurm_cluster$'
+  # Left to the Release run: the docs' commands, and the Slurm cluster (about 200 s of waiting on
+  # the scheduler; the senca commands its jobs run - sample ranges, SIGTERM, merge, --resume - are
+  # the sanitizer run's interruption, merge and submit tests).
   step_done "the sanitizer build and tests"
 fi
 if [ "${SENCA_NO_FUZZ:-0}" != 1 ]; then
