@@ -383,6 +383,29 @@ int line_of_vertex(const std::string& text, size_t index) {
 
 }  // namespace
 
+namespace {
+
+// A model's warnings (tinyobjloader's, one per line: those it tolerates, a missing MTL file or an
+// unknown usemtl name, leave the faces with the default material; the caller may show them) and
+// its materials with their maps, as both OBJ paths make them.
+ObjModel model_with_materials(const std::string& path, const std::string& warn,
+                              const std::vector<tinyobj::material_t>& materials, const RecordingMaterialReader& reader) {
+    ObjModel model;
+    std::istringstream warnings(warn);
+    for (std::string line; std::getline(warnings, line);) {
+        line = first_message(line);
+        if (!line.empty()) model.warnings.push_back(line);
+    }
+    for (size_t i = 0; i < materials.size(); ++i) {
+        model.materials.push_back(convert_material(path, materials[i]));
+        model.materials.back().maps = convert_maps(reader.source(i), materials[i], model.warnings);
+        bind_mtl_maps(model.materials.back(), model.warnings);
+    }
+    return model;
+}
+
+}  // namespace
+
 ObjModel load_obj_in_full(const std::string& path) {
     const std::string text = read_whole_file(path);
     check_obj_text(path, text);
@@ -402,20 +425,7 @@ ObjModel load_obj_in_full(const std::string& path) {
         throw InputError(path, line_in_message(message), first_message(message));
     }
 
-    ObjModel model;
-    // Warnings tinyobjloader tolerates (a missing MTL file, an unknown usemtl name) leave those
-    // faces with the default material; the caller may show them.
-    std::istringstream warnings(warn);
-    for (std::string line; std::getline(warnings, line);) {
-        line = first_message(line);
-        if (!line.empty()) model.warnings.push_back(line);
-    }
-
-    for (size_t i = 0; i < materials.size(); ++i) {
-        model.materials.push_back(convert_material(path, materials[i]));
-        model.materials.back().maps = convert_maps(material_reader.source(i), materials[i], model.warnings);
-        bind_mtl_maps(model.materials.back(), model.warnings);
-    }
+    ObjModel model = model_with_materials(path, warn, materials, material_reader);
 
     // The file's normals are used only when every corner names one and all are usable.
     bool use_normals = !attrib.normals.empty();
@@ -597,17 +607,7 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     }
     if (!err.empty()) return std::nullopt;
 
-    ObjModel model;
-    std::istringstream warnings(warn);
-    for (std::string line; std::getline(warnings, line);) {
-        line = first_message(line);
-        if (!line.empty()) model.warnings.push_back(line);
-    }
-    for (size_t i = 0; i < materials.size(); ++i) {
-        model.materials.push_back(convert_material(path, materials[i]));
-        model.materials.back().maps = convert_maps(material_reader.source(i), materials[i], model.warnings);
-        bind_mtl_maps(model.materials.back(), model.warnings);
-    }
+    ObjModel model = model_with_materials(path, warn, materials, material_reader);
 
     // As load_obj_in_full: the file's normals when every corner names one and none is zero,
     // texcoords when any corner names one, colours when every v has them (the reader refused
