@@ -404,6 +404,17 @@ ObjModel model_with_materials(const std::string& path, const std::string& warn,
     return model;
 }
 
+// A face's material: its MTL material id, or (for -1 or an id out of range) the default material,
+// added to the model's list the first time a face needs it.
+uint32_t face_material(ObjModel& model, int id, std::optional<uint32_t>& default_id) {
+    if (id >= 0 && static_cast<size_t>(id) < model.materials.size()) return static_cast<uint32_t>(id);
+    if (!default_id) {
+        default_id = static_cast<uint32_t>(model.materials.size());
+        model.materials.push_back(default_material());
+    }
+    return *default_id;
+}
+
 }  // namespace
 
 ObjModel load_obj_in_full(const std::string& path) {
@@ -511,16 +522,7 @@ ObjModel load_obj_in_full(const std::string& path) {
         for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
             size_t n = shape.mesh.num_face_vertices[f];
             int id = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
-            uint32_t material;
-            if (id >= 0 && static_cast<size_t>(id) < model.materials.size()) {
-                material = static_cast<uint32_t>(id);
-            } else {
-                if (!default_id) {
-                    default_id = static_cast<uint32_t>(model.materials.size());
-                    model.materials.push_back(default_material());
-                }
-                material = *default_id;
-            }
+            const uint32_t material = face_material(model, id, default_id);
             // Triangulation already made triangles; a fan covers anything it left as a polygon.
             for (size_t k = 1; k + 1 < n; ++k) {
                 const tinyobj::index_t corners[3] = {shape.mesh.indices[offset], shape.mesh.indices[offset + k],
@@ -670,16 +672,7 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
         while (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)
             material = material_after[next_statement++];
         if (next_statement == 0) material = -1;
-        uint32_t material_id;
-        if (material >= 0 && static_cast<size_t>(material) < model.materials.size()) {
-            material_id = static_cast<uint32_t>(material);
-        } else {
-            if (!default_id) {
-                default_id = static_cast<uint32_t>(model.materials.size());
-                model.materials.push_back(default_material());
-            }
-            material_id = *default_id;
-        }
+        const uint32_t material_id = face_material(model, material, default_id);
         // tinyobjloader's triangulation: a quad along its shorter diagonal.
         auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) {
             mesh.indices.push_back(vertex(a));
