@@ -158,21 +158,18 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     const Frame& frame = context.frame;
     using I = NativeInts;
     using F = NativeFloats;
-    I corner_of_lane;  // where lane l's vertex indices start, from triangle t's
-    for (int l = 0; l < kNativeLanes; ++l) corner_of_lane[l] = 3 * l;
-    const int32_t* const first = reinterpret_cast<const int32_t*>(frame.mesh.indices.data() + 3 * t);
-    // The index stream, four groups ahead: gathers do not set the hardware prefetcher going.
-    if (t + 5 * kNativeLanes <= frame.triangle_count)
-        for (int line = 0; line < 3 * kNativeLanes; line += 16) __builtin_prefetch(first + 12 * kNativeLanes + line);
-    I vertex[3];
-    for (int k = 0; k < 3; ++k) vertex[k] = gather_lanes(first + k, corner_of_lane);
+    const uint32_t* const first = frame.mesh.indices.data() + 3 * t;  // corner k of lane l: first[3 * l + k]
     // Lanes not wholly outside one plane. In a frame where no vertex needs clipping every
     // vertex has a screen position, so the outcodes need not be read: a triangle outside
     // the viewport then has no pixels in its bounds, and is dropped there.
     I live = I{} - 1;
     if (vertices.any_needs_clip.load(std::memory_order_relaxed)) {
+        I corner_of_lane;  // where lane l's vertex indices start, from triangle t's
+        for (int l = 0; l < kNativeLanes; ++l) corner_of_lane[l] = 3 * l;
         I code[3];
-        for (int k = 0; k < 3; ++k) code[k] = gather_bytes(vertices.outcode.data(), vertex[k]);
+        for (int k = 0; k < 3; ++k)
+            code[k] = gather_bytes(vertices.outcode.data(),
+                                   gather_lanes(reinterpret_cast<const int32_t*>(first) + k, corner_of_lane));
         live = (code[0] & code[1] & code[2] & int32_t(kOutsidePlanes)) == 0;
         if (any_lane(live & (((code[0] | code[1] | code[2]) & int32_t(kNeedsClip)) != 0))) return false;
     }
@@ -181,12 +178,13 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     I x[3], y[3];
     F z[3], inv_w[3];
     for (int k = 0; k < 3; ++k) {
-        const I at = vertex[k] * 4;
+        I field[4];  // the corner's screen vertices: x, y, z, 1/w
+        load_records4(screen, first + k, 3, field);
         // Zero on the other lanes: their vertices have no screen position.
-        x[k] = gather_lanes(screen, at) & live;
-        y[k] = gather_lanes(screen + 1, at) & live;
-        z[k] = F(gather_lanes(screen + 2, at));
-        inv_w[k] = F(gather_lanes(screen + 3, at));
+        x[k] = field[0] & live;
+        y[k] = field[1] & live;
+        z[k] = F(field[2]);
+        inv_w[k] = F(field[3]);
     }
     auto min3 = [](I a, I b, I c) { const I m = a < b ? a : b; return m < c ? m : c; };
     auto max3 = [](I a, I b, I c) { const I m = a > b ? a : b; return m > c ? m : c; };

@@ -266,4 +266,39 @@ inline NativeInts gather_bytes(const uint8_t* base, const NativeInts& index) {
 #endif
 }
 
+// The four 32-bit fields of kNativeLanes 16-byte records: record l starts at
+// base + 4 * index[l * stride], and field f of it lands on lane l of field[f]. With AVX2 and
+// SSE, one 16-byte load per record and a 4 x 4 transpose (unpacks), which costs a fraction of
+// four gathers on processors whose gathers are slow (AMD's up to Zen 3: about a dozen
+// micro-ops each); with AVX-512, four gathers.
+inline void load_records4(const int32_t* base, const uint32_t* index, int stride, NativeInts field[4]) {
+    auto record = [&](int l) {
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + 4 * size_t(index[size_t(l) * size_t(stride)])));
+    };
+#if defined(__AVX512F__)
+    NativeInts at;
+    for (int l = 0; l < kNativeLanes; ++l) at[l] = int32_t(4 * index[size_t(l) * size_t(stride)]);
+    for (int f = 0; f < 4; ++f) field[f] = gather_lanes(base + f, at);
+#elif defined(__AVX2__)
+    // r[l] = record l | record l + 4, so the 128-bit halves transpose on their own; xy01 holds
+    // fields 0 and 1 of records 0 and 1 interleaved, and so on.
+    __m256i r[4];
+    for (int l = 0; l < 4; ++l) r[l] = _mm256_inserti128_si256(_mm256_castsi128_si256(record(l)), record(l + 4), 1);
+    const __m256i xy01 = _mm256_unpacklo_epi32(r[0], r[1]), zw01 = _mm256_unpackhi_epi32(r[0], r[1]);
+    const __m256i xy23 = _mm256_unpacklo_epi32(r[2], r[3]), zw23 = _mm256_unpackhi_epi32(r[2], r[3]);
+    field[0] = NativeInts(_mm256_unpacklo_epi64(xy01, xy23));
+    field[1] = NativeInts(_mm256_unpackhi_epi64(xy01, xy23));
+    field[2] = NativeInts(_mm256_unpacklo_epi64(zw01, zw23));
+    field[3] = NativeInts(_mm256_unpackhi_epi64(zw01, zw23));
+#else
+    const __m128i r0 = record(0), r1 = record(1), r2 = record(2), r3 = record(3);
+    const __m128i xy01 = _mm_unpacklo_epi32(r0, r1), zw01 = _mm_unpackhi_epi32(r0, r1);
+    const __m128i xy23 = _mm_unpacklo_epi32(r2, r3), zw23 = _mm_unpackhi_epi32(r2, r3);
+    field[0] = NativeInts(_mm_unpacklo_epi64(xy01, xy23));
+    field[1] = NativeInts(_mm_unpackhi_epi64(xy01, xy23));
+    field[2] = NativeInts(_mm_unpacklo_epi64(zw01, zw23));
+    field[3] = NativeInts(_mm_unpackhi_epi64(zw01, zw23));
+#endif
+}
+
 }  // namespace senca
