@@ -43,7 +43,7 @@ Frame::Frame(const Scene& scene, const MaterialVertexSplit& mesh_, const VertexD
       method(shading.method),
       two_sided(shading.two_sided),
       perspective_correct(shading.interpolation == Interpolation::Perspective),
-      needs_position(method == ShadingMethod::Phong || scene.fog.mode != FogMode::None),
+      needs_position(scene.fog.mode != FogMode::None),
       passes(passes_),
       sides(two_sided ? 2 : 1),
       lighting(scene, shadows, environment, material_environments),
@@ -87,10 +87,7 @@ void prepare(const Frame& frame, TileBuffers& buffer) {
     buffer.visible.resize(tile_samples);
     buffer.color.resize(tile_samples);
     if (frame.needs_position) buffer.position.resize(tile_samples);
-    if (frame.method == ShadingMethod::Phong) {
-        buffer.normal.resize(tile_samples);
-        buffer.material.resize(tile_samples);
-    }
+    if (frame.method == ShadingMethod::Phong) buffer.material.resize(tile_samples);
     if (frame.passes) buffer.terms.resize(tile_samples);
 }
 

@@ -204,7 +204,7 @@ struct TileBuffers {
     // The shade stage's per-sample values, and the list of visible samples in tile order.
     std::vector<uint32_t> visible;  // the first visible_count entries are this tile's
     size_t visible_count = 0;
-    std::vector<Vec3> position, normal;
+    std::vector<Vec3> position;  // where fog needs it
     std::vector<uint32_t> material;
     std::vector<Color> color;
     std::vector<LightingTerms> terms;
@@ -246,7 +246,9 @@ struct Frame {
     int samples;
     const ShadingSettings& shading;
     ShadingMethod method;
-    bool two_sided, perspective_correct, needs_position, passes;
+    bool two_sided, perspective_correct;
+    bool needs_position;  // fog: the visible samples keep their world positions
+    bool passes;
     int sides;
     LightingModel lighting;
     FogModel fog;

@@ -224,39 +224,39 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
         const uint32_t id = triangle[at];
         const Chunk& chunk = chunks[chunk_of(id)];
         const ShadeTriangle& s = chunk.shade[local_of(id)];
+        const uint32_t t = s.source_triangle();
+        const uint32_t* tri = &frame.mesh.indices[3 * t];
+        const bool back = frame.two_sided && !s.front();
+        uint32_t material = 0;
+        if (frame.method == ShadingMethod::Phong) {
+            material = frame.scene.mesh.material_ids[t];
+            buffer.material[at] = material;
+            // A constant material's samples are interpolated and lit by light_samples, a
+            // register's worth at a time.
+            if (!(frame.any_textured && frame.textured[material])) continue;
+        }
         // The sample's screen-space barycentrics (textured_point's footprint needs them) and
         // the weights of the mesh triangle's own vertices, from the raster stage's edge values.
         float screen_b[3];
         const Vec3 lambda = vertex_weights(frame, s, clipped_weights(chunk, s), buffer.e1[at], buffer.e2[at], screen_b);
-        const uint32_t t = s.source_triangle();
-        const uint32_t* tri = &frame.mesh.indices[3 * t];
-        const bool back = frame.two_sided && !s.front();
         if (frame.method == ShadingMethod::Phong) {
+            // A textured sample has its own parameters: shaded here, one at a time.
             const TrianglePoint surface = triangle_point(no_uv, tri, lambda);
-            buffer.position[at] = surface.position;
-            const Vec3 n = surface.normal;
-            const uint32_t material = frame.scene.mesh.material_ids[t];
-            buffer.material[at] = material;
-            if (frame.any_textured && frame.textured[material]) {
-                // Every sample has its own parameters: shaded here, one at a time (light_samples
-                // takes the constant materials' samples a register's worth at a time).
-                point.position = buffer.position[at];
-                point.normal = n;
-                point.back = back;
-                point.has_frame = false;
-                point.texture = textured_point(frame, vertices, chunk, local_of(id), screen_b, t, buffer.position[at]);
-                point.texture.vertex_color = vertex_color_at(vertex_colors(frame), tri, lambda);
-                const Material& constants = frame.scene.materials[material];
-                if (constants.textures.perturbs_normal() && frame.scene.mesh.triangle_has_texcoords(t))
-                    set_triangle_frame(frame, tri, lambda, point);
-                // One copy of the material per run of its samples, whose textured parameters each
-                // sample overwrites.
-                if (material != scratch_material) scratch = constants, scratch_material = material;
-                keep(frame, shade(frame, point, constants, &scratch), &buffer.color[at],
-                     frame.passes ? &buffer.terms[at] : nullptr);
-                continue;
-            }
-            buffer.normal[at] = back ? -n : n;
+            if (frame.needs_position) buffer.position[at] = surface.position;
+            point.position = surface.position;
+            point.normal = surface.normal;
+            point.back = back;
+            point.has_frame = false;
+            point.texture = textured_point(frame, vertices, chunk, local_of(id), screen_b, t, surface.position);
+            point.texture.vertex_color = vertex_color_at(vertex_colors(frame), tri, lambda);
+            const Material& constants = frame.scene.materials[material];
+            if (constants.textures.perturbs_normal() && frame.scene.mesh.triangle_has_texcoords(t))
+                set_triangle_frame(frame, tri, lambda, point);
+            // One copy of the material per run of its samples, whose textured parameters each
+            // sample overwrites.
+            if (material != scratch_material) scratch = constants, scratch_material = material;
+            keep(frame, shade(frame, point, constants, &scratch), &buffer.color[at],
+                 frame.passes ? &buffer.terms[at] : nullptr);
             continue;
         }
         if (frame.needs_position) buffer.position[at] = barycentric(positions[tri[0]], positions[tri[1]], positions[tri[2]], lambda);
@@ -312,10 +312,94 @@ void shade_gouraud_tile(const Frame& frame, const std::vector<Chunk>& chunks, co
 
 // Phong: the lighting model at kLanes samples of one material at a time (a short run is
 // padded with copies of its last sample, whose results are dropped); a textured material's
-// samples one by one, each with its own parameters.
+// samples one by one, each with its own parameters (shaded already, by interpolate_samples).
 namespace {
 
-void light_samples(const Frame& frame, TileBuffers& buffer) {
+// The points of a run of kLanes visible samples (visible[first..], padded): interpolate_samples'
+// arithmetic for Phong (vertex_weights, then triangle_point's position and unit normal, turned
+// to the side drawn), the same operations lane by lane, so the same bits; each lane reads its
+// own triangle's records. A clipped triangle's weights are the scalar vertex_weights'.
+void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const TileBuffers& buffer, size_t first,
+                  size_t last, Vec3Of<FloatLanes>& position, Vec3Of<FloatLanes>& normal) {
+    // Each lane's values stored as floats, then read as whole registers (an insert per float
+    // costs more).
+    enum { kE1, kE2, kInvArea, kInvW0, kInvW1, kInvW2, kPosition = 6, kNormal = kPosition + 9, kFields = kNormal + 9 };
+    alignas(64) float field[kFields][kLanes];
+    alignas(64) int32_t swapped_of[kLanes], back_of[kLanes];
+    uint32_t clipped_lanes = 0;  // bit i: lane i's triangle was clipped
+    Vec3 clipped_lambda[kLanes];
+    const Vec3* const positions = frame.view.positions;
+    const Vec3* const normals = frame.view.normals;
+    for (int i = 0; i < kLanes; ++i) {
+        const uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
+        const uint32_t id = buffer.triangle[at];
+        const Chunk& chunk = chunks[chunk_of(id)];
+        const ShadeTriangle& s = chunk.shade[local_of(id)];
+        field[kE1][i] = buffer.e1[at];
+        field[kE2][i] = buffer.e2[at];
+        field[kInvArea][i] = s.inv_area;
+        for (int k = 0; k < 3; ++k) field[kInvW0 + k][i] = s.inv_w[k];
+        swapped_of[i] = s.swapped() ? -1 : 0;
+        back_of[i] = frame.two_sided && !s.front() ? -1 : 0;
+        if (s.clipped >= 0) {
+            clipped_lanes |= 1u << i;
+            clipped_lambda[i] = vertex_weights(frame, s, clipped_weights(chunk, s), buffer.e1[at], buffer.e2[at]);
+        }
+        const uint32_t* tri = &frame.mesh.indices[3 * size_t(s.source_triangle())];
+        for (int k = 0; k < 3; ++k) {
+            const Vec3& p = positions[tri[k]];
+            field[kPosition + 3 * k][i] = p.x, field[kPosition + 3 * k + 1][i] = p.y, field[kPosition + 3 * k + 2][i] = p.z;
+            const Vec3 n = normals ? normals[tri[k]] : Vec3{};
+            field[kNormal + 3 * k][i] = n.x, field[kNormal + 3 * k + 1][i] = n.y, field[kNormal + 3 * k + 2][i] = n.z;
+        }
+    }
+    auto lanes = [&](int f) {
+        FloatLanes v;
+        __builtin_memcpy(&v, field[f], sizeof v);
+        return v;
+    };
+    auto mask = [](const int32_t* of) {
+        MaskLanes m;
+        __builtin_memcpy(&m, of, sizeof m);
+        return m;
+    };
+    const FloatLanes e1 = lanes(kE1), e2 = lanes(kE2), inv_area = lanes(kInvArea);
+    const FloatLanes inv_w[3] = {lanes(kInvW0), lanes(kInvW1), lanes(kInvW2)};
+    const MaskLanes swapped = mask(swapped_of), back = mask(back_of);
+    Vec3Of<FloatLanes> corner_position[3], corner_normal[3];
+    for (int k = 0; k < 3; ++k) {
+        corner_position[k] = {lanes(kPosition + 3 * k), lanes(kPosition + 3 * k + 1), lanes(kPosition + 3 * k + 2)};
+        corner_normal[k] = {lanes(kNormal + 3 * k), lanes(kNormal + 3 * k + 1), lanes(kNormal + 3 * k + 2)};
+    }
+    // vertex_weights on lanes.
+    FloatLanes b0, b1 = e1 * inv_area, b2 = e2 * inv_area;
+    b0 = 1.0f - b1 - b2;
+    if (frame.perspective_correct) {
+        const FloatLanes q0 = b0 * inv_w[0], q1 = b1 * inv_w[1], q2 = b2 * inv_w[2];
+        const FloatLanes inv = 1.0f / (q0 + q1 + q2);
+        b0 = q0 * inv;
+        b1 = q1 * inv;
+        b2 = q2 * inv;
+    }
+    Vec3Of<FloatLanes> lambda{b0, swapped ? b2 : b1, swapped ? b1 : b2};
+    for (int i = 0; i < kLanes; ++i)
+        if (clipped_lanes & (1u << i))
+            lambda.x[i] = clipped_lambda[i].x, lambda.y[i] = clipped_lambda[i].y, lambda.z[i] = clipped_lambda[i].z;
+    // triangle_point on lanes: barycentric() and normalize() as math.h computes them.
+    auto mix = [&](const Vec3Of<FloatLanes> corner[3]) {
+        return corner[0] * lambda.x + corner[1] * lambda.y + corner[2] * lambda.z;
+    };
+    position = mix(corner_position);
+    const Vec3Of<FloatLanes> n = mix(corner_normal);
+    const FloatLanes length = square_root(dot(n, n));
+    const MaskLanes nonzero = length > 0.0f;
+    const FloatLanes inv_length = 1.0f / (nonzero ? length : FloatLanes{} + 1.0f);
+    const Vec3Of<FloatLanes> unit{nonzero ? n.x * inv_length : FloatLanes{}, nonzero ? n.y * inv_length : FloatLanes{},
+                                  nonzero ? n.z * inv_length : FloatLanes{}};
+    normal = {back ? -unit.x : unit.x, back ? -unit.y : unit.y, back ? -unit.z : unit.z};
+}
+
+void light_samples(const Frame& frame, const std::vector<Chunk>& chunks, TileBuffers& buffer) {
     const size_t count = buffer.visible_count;
     for (size_t first = 0; first < count;) {
         const uint32_t material_id = buffer.material[buffer.visible[first]];
@@ -329,15 +413,11 @@ void light_samples(const Frame& frame, TileBuffers& buffer) {
             continue;
         }
         Vec3Of<FloatLanes> p, n;
-        for (int i = 0; i < kLanes; ++i) {
-            uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
-            const Vec3 &pi = buffer.position[at], &ni = buffer.normal[at];
-            p.x[i] = pi.x, p.y[i] = pi.y, p.z[i] = pi.z;
-            n.x[i] = ni.x, n.y[i] = ni.y, n.z[i] = ni.z;
-        }
+        phong_points(frame, chunks, buffer, first, last, p, n);
         const ShadedOf<FloatLanes> lanes = shade(frame, p, n, frame.scene.materials[material_id]);
         for (size_t i = 0; i < last - first; ++i) {
             const uint32_t at = buffer.visible[first + i];
+            if (frame.needs_position) buffer.position[at] = Vec3{p.x[i], p.y[i], p.z[i]};
             keep(frame, lane(lanes, int(i)), &buffer.color[at], frame.passes ? &buffer.terms[at] : nullptr);
         }
         first = last;
@@ -438,7 +518,7 @@ void shade_samples(const Frame& frame, const VertexBuffers& vertices, const std:
         case 4: interpolate_samples<4>(frame, vertices, chunks, lit, buffer); break;
         default: interpolate_samples<16>(frame, vertices, chunks, lit, buffer); break;
     }
-    if (frame.method == ShadingMethod::Phong) light_samples(frame, buffer);
+    if (frame.method == ShadingMethod::Phong) light_samples(frame, chunks, buffer);
 }
 
 }  // namespace senca::raster

@@ -272,14 +272,15 @@ inline NativeInts gather_bytes(const uint8_t* base, const NativeInts& index) {
 // four gathers on processors whose gathers are slow (AMD's up to Zen 3: about a dozen
 // micro-ops each); with AVX-512, four gathers.
 inline void load_records4(const int32_t* base, const uint32_t* index, int stride, NativeInts field[4]) {
-    auto record = [&](int l) {
-        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + 4 * size_t(index[size_t(l) * size_t(stride)])));
-    };
 #if defined(__AVX512F__)
     NativeInts at;
     for (int l = 0; l < kNativeLanes; ++l) at[l] = int32_t(4 * index[size_t(l) * size_t(stride)]);
     for (int f = 0; f < 4; ++f) field[f] = gather_lanes(base + f, at);
-#elif defined(__AVX2__)
+#else
+    auto record = [&](int l) {
+        return _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + 4 * size_t(index[size_t(l) * size_t(stride)])));
+    };
+#if defined(__AVX2__)
     // r[l] = record l | record l + 4, so the 128-bit halves transpose on their own; xy01 holds
     // fields 0 and 1 of records 0 and 1 interleaved, and so on.
     __m256i r[4];
@@ -298,6 +299,7 @@ inline void load_records4(const int32_t* base, const uint32_t* index, int stride
     field[1] = NativeInts(_mm_unpackhi_epi64(xy01, xy23));
     field[2] = NativeInts(_mm_unpacklo_epi64(zw01, zw23));
     field[3] = NativeInts(_mm_unpackhi_epi64(zw01, zw23));
+#endif
 #endif
 }
 
