@@ -4,8 +4,7 @@ namespace senca::trace {
 namespace {
 
 uint32_t reverse_bits(uint32_t x) {
-    x = (x << 16) | (x >> 16);
-    x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+    x = __builtin_bswap32(x);  // the bytes reversed (one instruction), then the bits in each
     x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
     x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
     x = ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
@@ -23,6 +22,11 @@ uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
     return x;
 }
 
+// nested_uniform_scramble, inlined where the sampler's points call it (twice per 2-D point).
+__attribute__((always_inline)) inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+    return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
 uint32_t mix(uint32_t h) {
     h ^= h >> 16;
     h *= 0x85ebca6bu;
@@ -38,9 +42,7 @@ uint32_t hash_combine(uint32_t seed, uint32_t value) {
     return mix(seed ^ (value + 0x9e3779b9u + (seed << 6) + (seed >> 2)));
 }
 
-uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
-    return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
-}
+uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) { return owen_scramble(x, seed); }
 
 uint32_t sobol_0(uint32_t i) { return reverse_bits(i); }
 
@@ -68,15 +70,29 @@ uint32_t sobol_1(uint32_t i) {
 PixelSampler::PixelSampler(int x, int y, uint32_t seed)
     : pixel_seed_(hash_combine(hash_combine(seed, uint32_t(x)), uint32_t(y))) {}
 
-Vec2 PixelSampler::point(uint32_t index, uint32_t pair, uint32_t pixel_seed) {
+PixelSampler::PairSeeds PixelSampler::pair_seeds(uint32_t pair, uint32_t pixel_seed) {
     const uint32_t s = hash_combine(pixel_seed, pair);
-    const uint32_t i = nested_uniform_scramble(index, s);  // Burley's shuffle of the sample order
+    return {s, hash_combine(s, 0x68bc21ebu), hash_combine(s, 0x02e5be93u)};
+}
+
+Vec2 PixelSampler::point(uint32_t index, const PairSeeds& seeds) {
+    const uint32_t i = owen_scramble(index, seeds.order);  // Burley's shuffle of the sample order
     // nested_uniform_scramble(sobol_0(i), .) without its two bit reversals that cancel.
-    const uint32_t a = reverse_bits(laine_karras_permutation(i, hash_combine(s, 0x68bc21ebu)));
-    const uint32_t b = nested_uniform_scramble(sobol_1(i), hash_combine(s, 0x02e5be93u));
+    const uint32_t a = reverse_bits(laine_karras_permutation(i, seeds.x));
+    const uint32_t b = owen_scramble(sobol_1(i), seeds.y);
     return {to_unit_float(a), to_unit_float(b)};
 }
 
-Vec2 PixelSampler::next_2d() { return point(index_, pair_++, pixel_seed_); }
+Vec2 PixelSampler::point(uint32_t index, uint32_t pair, uint32_t pixel_seed) {
+    return point(index, pair_seeds(pair, pixel_seed));
+}
+
+Vec2 PixelSampler::next_2d() {
+    const uint32_t pair = pair_++;
+    if (pair < kept_) return point(index_, seeds_[pair]);
+    const PairSeeds seeds = pair_seeds(pair, pixel_seed_);
+    if (pair == kept_ && pair < kKeptPairs) seeds_[kept_++] = seeds;
+    return point(index_, seeds);
+}
 
 }  // namespace senca::trace

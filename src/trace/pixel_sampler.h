@@ -34,7 +34,7 @@ public:
         index_ = index;
         pair_ = 0;
     }
-    // The next 2-D point (a fresh pair of dimensions).
+    // The next 2-D point (a fresh pair of dimensions): point(index, pair, pixel seed).
     Vec2 next_2d();
     // The next 1-D number (the first coordinate of a fresh pair).
     float next_1d() { return next_2d().x; }
@@ -43,9 +43,21 @@ public:
     static Vec2 point(uint32_t index, uint32_t pair, uint32_t pixel_seed);
 
 private:
+    // A pair's three scrambling seeds (the sample order's, x's and y's): they depend on the pixel
+    // and the pair only, so a pixel's sampler makes them once for all the samples it draws.
+    struct PairSeeds {
+        uint32_t order, x, y;
+    };
+    static PairSeeds pair_seeds(uint32_t pair, uint32_t pixel_seed);
+    static Vec2 point(uint32_t index, const PairSeeds& seeds);
+    // Pairs from here on (paths of more than about 12 bounces) make their seeds every time.
+    static constexpr uint32_t kKeptPairs = 64;
+
     uint32_t pixel_seed_;
     uint32_t index_ = 0;
     uint32_t pair_ = 0;
+    uint32_t kept_ = 0;  // pairs [0, kept_) have their seeds in seeds_
+    PairSeeds seeds_[kKeptPairs];
 };
 
 }  // namespace senca::trace
