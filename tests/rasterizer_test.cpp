@@ -893,6 +893,63 @@ TEST(RasterizerFrames, UpdateMeshTakesTheChangedMesh) {
     EXPECT_EQ(differing_pixels(after, Rasterizer(scene).render(RenderOptions{}).color), 0u);
 }
 
+TEST(RasterizerFrames, AMeshWhoseArraysMovedIsSplitAgain) {
+    // The split reads the mesh's arrays in place: a mesh replaced without update_mesh() (its
+    // arrays elsewhere, of other sizes) is split again by the next frame, not read where it was.
+    Scene scene = dense_and_coarse_spheres({0, 0, 0}, {-1.1f, 0.4f, -0.3f});
+    scene.shading.method = ShadingMethod::Gouraud;
+    const Rasterizer reused(scene);
+    const Image before = reused.render(RenderOptions{}).color;
+    Mesh smaller = make_uv_sphere(90, 45);
+    smaller.material_ids.assign(smaller.triangle_count(), 0);
+    scene.mesh = std::move(smaller);
+    const Image after = reused.render(RenderOptions{}).color;
+    EXPECT_GT(differing_pixels(before, after), 0u);
+    EXPECT_EQ(differing_pixels(after, Rasterizer(scene).render(RenderOptions{}).color), 0u);
+}
+
+TEST(MaterialVertexSplit, ReadsTheMeshInPlaceWhereItSplitsNoVertex) {
+    Mesh mesh = make_uv_sphere(16, 8);
+    mesh.texcoords.clear();  // none: the split has none either (no zeros made)
+    mesh.material_ids.assign(mesh.triangle_count(), 1);
+    const MaterialVertexSplit split = split_vertices_by_material(mesh);
+    EXPECT_EQ(split.positions.data(), mesh.positions.data());
+    EXPECT_EQ(split.normals.data(), mesh.normals.data());
+    EXPECT_EQ(split.indices.data(), mesh.indices.data());
+    EXPECT_TRUE(split.texcoords.empty());
+    EXPECT_TRUE(split.made_of(mesh));
+    ASSERT_EQ(split.vertex_material.size(), mesh.vertex_count());
+    for (uint32_t m : split.vertex_material) EXPECT_EQ(m, 1u);
+    mesh.positions.push_back({});
+    EXPECT_FALSE(split.made_of(mesh));
+}
+
+TEST(MaterialVertexSplit, CopiesTheVerticesOfTrianglesOfDifferentMaterials) {
+    // Alternate triangles of two materials share vertices: each shared vertex gets a copy per
+    // further material, and every triangle's vertices have its material and its attributes.
+    const Mesh mesh = [] {
+        Mesh m = make_uv_sphere(16, 8);
+        for (size_t t = 0; t < m.triangle_count(); ++t) m.material_ids[t] = uint32_t(t % 2);
+        return m;
+    }();
+    MaterialVertexSplit moved = split_vertices_by_material(mesh);
+    const MaterialVertexSplit split = std::move(moved);  // its own arrays move with it
+    EXPECT_NE(split.positions.data(), mesh.positions.data());
+    EXPECT_GT(split.vertex_count(), mesh.vertex_count());
+    ASSERT_EQ(split.triangle_count(), mesh.triangle_count());
+    ASSERT_EQ(split.vertex_material.size(), split.vertex_count());
+    for (size_t t = 0; t < mesh.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t v = split.indices[3 * t + k], original = mesh.indices[3 * t + k];
+            EXPECT_EQ(split.vertex_material[v], mesh.material_ids[t]);
+            EXPECT_EQ(split.positions[v], mesh.positions[original]);
+            EXPECT_EQ(split.normals[v], mesh.normals[original]);
+            EXPECT_TRUE(split.texcoords[v].x == mesh.texcoords[original].x &&
+                        split.texcoords[v].y == mesh.texcoords[original].y);
+            EXPECT_EQ(split.tangents.size(), mesh.tangents.empty() ? 0 : split.vertex_count());
+        }
+}
+
 TEST(RasterizerFrames, ConcurrentFramesOnOneRasterizer) {
     // Frames rendered at the same time on one Rasterizer (four threads, each with its own
     // options and output) equal the frame rendered alone.

@@ -174,18 +174,11 @@ void GlRenderer::upload_mesh() {
     Resources& r = *gl_;
     // The rasterizer's vertex split (raster/material_split.h): every vertex of one material, as
     // Gouraud's vertex frames need; a mesh without normals (not drawn lit) as it is.
-    MaterialVertexSplit split;
-    if (mesh.has_normals()) {
-        split = split_vertices_by_material(mesh);
-    } else {
-        split.positions = mesh.positions;
-        split.normals.assign(mesh.vertex_count(), Vec3{});
-        split.texcoords = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
-        split.indices = mesh.indices;
-        if (mesh.has_colors()) split.colors = mesh.colors;
-    }
+    // Missing normals and texcoords are uploaded as zeros.
+    const MaterialVertexSplit split = mesh.has_normals() ? split_vertices_by_material(mesh) : mesh_arrays(mesh);
     // The vertex colours, white where the mesh has none (scene/mesh.h colors).
-    if (split.colors.empty()) split.colors.assign(std::max<size_t>(1, split.vertex_count()), Color(1.0f));
+    std::vector<Color> white;
+    if (split.colors.empty()) white.assign(std::max<size_t>(1, split.vertex_count()), Color(1.0f));
     bool perturbs = false;
     for (const Material& m : scene_.materials) perturbs |= m.textures.perturbs_normal();
     VertexDerivatives derivatives;
@@ -205,7 +198,7 @@ void GlRenderer::upload_mesh() {
     storage(r.normals, sizeof(Vec3), split.normals.empty() ? nullptr : split.normals.data());
     storage(r.texcoords, sizeof(Vec2), split.texcoords.empty() ? nullptr : split.texcoords.data());
     storage(r.tangents, sizeof(Vec4), split.tangents.empty() ? nullptr : split.tangents.data());
-    storage(r.colors, sizeof(Color), split.colors.data());
+    storage(r.colors, sizeof(Color), split.colors.empty() ? white.data() : split.colors.data());
     storage(r.dp_du, sizeof(Vec3), derivatives.dp_du.empty() ? nullptr : derivatives.dp_du.data());
     storage(r.dp_dv, sizeof(Vec3), derivatives.dp_dv.empty() ? nullptr : derivatives.dp_dv.data());
     glCreateBuffers(1, &r.indices);

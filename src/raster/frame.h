@@ -235,7 +235,7 @@ struct FrameBuffers {
 struct Frame {
     const Scene& scene;
     const MaterialVertexSplit& mesh;          // the scene's mesh, split by material
-    TriangleMeshView view;                    // mesh's arrays (shading/surface.h; texcoords always)
+    TriangleMeshView view;                    // mesh's arrays (shading/surface.h)
     const VertexDerivatives& vertex_derivatives;  // Gouraud's normal and bump maps; empty when unused
     const EnvironmentMap* environment;        // what mirrors reflect; the sky with an [environment]
     int width, height;

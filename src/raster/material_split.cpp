@@ -6,36 +6,84 @@
 
 namespace senca {
 
-MaterialVertexSplit split_vertices_by_material(const Mesh& mesh) {
+namespace {
+
+template <class T>
+std::pair<const void*, size_t> place(const std::vector<T>& array) {
+    return {array.data(), array.size()};
+}
+
+// Every array of the mesh a split reads, in place or copied.
+std::vector<std::pair<const void*, size_t>> places(const Mesh& mesh) {
+    return {place(mesh.positions), place(mesh.normals), place(mesh.texcoords),    place(mesh.tangents),
+            place(mesh.colors),    place(mesh.indices), place(mesh.material_ids), place(mesh.textured_triangles)};
+}
+
+template <class T>
+std::span<const T> span_if(bool has, const std::vector<T>& array) {
+    return has ? std::span<const T>(array) : std::span<const T>();
+}
+
+}  // namespace
+
+bool MaterialVertexSplit::made_of(const Mesh& mesh) const { return source_ == places(mesh); }
+
+MaterialVertexSplit mesh_arrays(const Mesh& mesh) {
     MaterialVertexSplit split;
     split.positions = mesh.positions;
-    split.normals = mesh.normals;
-    split.texcoords = mesh.has_texcoords() ? mesh.texcoords : std::vector<Vec2>(mesh.vertex_count());
-    if (mesh.has_tangents()) split.tangents = mesh.tangents;
-    if (mesh.has_colors()) split.colors = mesh.colors;
+    split.normals = span_if(mesh.has_normals(), mesh.normals);
+    split.texcoords = span_if(mesh.has_texcoords(), mesh.texcoords);
+    split.tangents = span_if(mesh.has_tangents(), mesh.tangents);
+    split.colors = span_if(mesh.has_colors(), mesh.colors);
     split.indices = mesh.indices;
+    split.source_ = places(mesh);
+    return split;
+}
+
+MaterialVertexSplit split_vertices_by_material(const Mesh& mesh) {
+    MaterialVertexSplit split = mesh_arrays(mesh);
+    // Each vertex's material: its first triangle's.
     split.vertex_material.assign(mesh.vertex_count(), MaterialVertexSplit::kNoMaterial);
-    // Split vertices shared by triangles of different materials.
+    bool shared = false;  // some vertex has triangles of different materials
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        const uint32_t material = mesh.material_ids[t];
+        for (int k = 0; k < 3; ++k) {
+            uint32_t& first = split.vertex_material[mesh.indices[3 * t + k]];
+            if (first == MaterialVertexSplit::kNoMaterial) first = material;
+            shared = shared || first != material;
+        }
+    }
+    if (!shared) return split;  // the mesh's arrays as they are
+    // Copies, with a copy of a shared vertex for each further material, appended.
+    Mesh& copy = split.copy_;
+    copy.positions = mesh.positions;
+    auto copy_if = [](const auto& from, auto& to) { to.assign(from.begin(), from.end()); };
+    copy_if(split.normals, copy.normals);
+    copy_if(split.texcoords, copy.texcoords);
+    copy_if(split.tangents, copy.tangents);
+    copy_if(split.colors, copy.colors);
+    copy.indices = mesh.indices;
     std::unordered_map<uint64_t, uint32_t> copies;
     for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-        uint32_t material = mesh.material_ids[t];
+        const uint32_t material = mesh.material_ids[t];
         for (int k = 0; k < 3; ++k) {
-            uint32_t& v = split.indices[3 * t + k];
-            if (split.vertex_material[v] == MaterialVertexSplit::kNoMaterial) split.vertex_material[v] = material;
+            uint32_t& v = copy.indices[3 * t + k];
             if (split.vertex_material[v] == material) continue;
-            uint64_t key = (uint64_t(v) << 32) | material;
-            auto [it, inserted] = copies.try_emplace(key, uint32_t(split.positions.size()));
+            const uint64_t key = (uint64_t(v) << 32) | material;
+            auto [it, inserted] = copies.try_emplace(key, uint32_t(copy.positions.size()));
             if (inserted) {
-                split.positions.push_back(split.positions[v]);
-                split.normals.push_back(split.normals[v]);
-                split.texcoords.push_back(split.texcoords[v]);
-                if (!split.tangents.empty()) split.tangents.push_back(split.tangents[v]);
-                if (!split.colors.empty()) split.colors.push_back(split.colors[v]);
+                copy_vertex(copy, v);
                 split.vertex_material.push_back(material);
             }
             v = it->second;
         }
     }
+    split.positions = copy.positions;
+    split.normals = copy.normals;
+    split.texcoords = copy.texcoords;
+    split.tangents = copy.tangents;
+    split.colors = copy.colors;
+    split.indices = copy.indices;
     return split;
 }
 

@@ -51,13 +51,21 @@ Rasterizer::Rasterizer(const Scene& scene) : scene_(scene) { update_mesh(); }
 
 Rasterizer::~Rasterizer() = default;
 
-void Rasterizer::update_mesh() {
-    const Mesh& mesh = scene_.mesh;
+namespace {
+
+// The scene's mesh split by material, for the frames.
+std::shared_ptr<const MaterialVertexSplit> split_of(const Mesh& mesh) {
     if (!mesh.has_normals() && mesh.vertex_count() > 0) throw RenderError("mesh has no vertex normals");
     if (mesh.triangle_count() > raster::kMaxTriangles)
         throw RenderError("too many triangles (" + std::to_string(mesh.triangle_count()) + "; at most " +
                           std::to_string(raster::kMaxTriangles) + ")");
-    auto split = std::make_shared<const MaterialVertexSplit>(split_vertices_by_material(mesh));
+    return std::make_shared<const MaterialVertexSplit>(split_vertices_by_material(mesh));
+}
+
+}  // namespace
+
+void Rasterizer::update_mesh() {
+    auto split = split_of(scene_.mesh);
     std::lock_guard<std::mutex> lock(mutex_);
     mesh_ = std::move(split);
     vertex_derivatives_.reset();
@@ -67,6 +75,12 @@ void Rasterizer::update_mesh() {
 // last frame's where they are the same).
 FrameInputs Rasterizer::frame_inputs() const {
     FrameInputs in;
+    // The split reads the mesh's arrays in place: one that moved or changed size since
+    // update_mesh() would be read where it no longer is, so the mesh is split again.
+    if (!mesh_->made_of(scene_.mesh)) {
+        mesh_ = split_of(scene_.mesh);
+        vertex_derivatives_.reset();
+    }
     in.mesh = mesh_;
     // Gouraud lights the vertices, so its normal and bump maps need each vertex's surface frame:
     // the mean of its triangles' dP/du and dP/dv (equal on a flat, evenly mapped surface).

@@ -19,7 +19,7 @@
 //            (textured materials: their parameters at the sample's texture coordinate and
 //            footprint); where the vertex and setup stages call the lighting model too
 //   resolve  (resolve.h) fog, the mean of the samples of each pixel, the background
-// The mesh split by material (material_split.h) is made once, in the constructor.
+// The mesh split by material (material_split.h) is made in the constructor and by update_mesh().
 // Tiles are the unit of parallel work; the result does not depend on the thread count.
 #pragma once
 
@@ -58,8 +58,11 @@ public:
     // textures, normal and bump maps, their own environments), lights, camera, shading settings,
     // fog, shadows, [output] (size, samples, background) and the [environment]; every frame reads
     // them as they are when it starts, so it draws what a new Rasterizer of the scene would. The
-    // mesh (its triangles, vertex attributes and material ids) is copied, split by material, at
-    // construction: after changing it call update_mesh(). A prefiltered [environment] map is
+    // mesh (its triangles, vertex attributes and material ids) is split by material at
+    // construction, reading the mesh's own arrays where it splits no vertex (material_split.h):
+    // after changing it call update_mesh(). (A frame that finds an array of the mesh moved or
+    // resized splits the mesh again itself; a change in place may show in part until then.)
+    // A prefiltered [environment] map is
     // made again when the environment's colour, intensity, rotation or image (its pixels'
     // address and size) differ from the last frame's; a material's own environment is kept as
     // long as the material holds it (it is immutable).
@@ -69,8 +72,9 @@ public:
     // the same time, for reuse).
     void render(const RenderOptions& options, RenderOutput& output) const;
 
-    // Copies the scene's mesh again (after the scene's mesh changed). Frames in flight finish
-    // with the mesh they started with.
+    // Splits the scene's mesh again (after the scene's mesh changed). Frames in flight finish
+    // with the split they started with (the scene, its mesh included, must not change while
+    // they run).
     void update_mesh();
 
 private:
@@ -91,7 +95,7 @@ private:
     mutable std::vector<std::unique_ptr<raster::FrameBuffers>> idle_buffers_;
     // The scene's mesh with vertices split where triangles of different materials meet,
     // so a vertex lit once per frame (Gouraud) has exactly one material.
-    std::shared_ptr<const MaterialVertexSplit> mesh_;
+    mutable std::shared_ptr<const MaterialVertexSplit> mesh_;
     // Gouraud with normal or bump maps: per vertex the mean dP/du, dP/dv of its triangles with
     // texture coordinates; made by the first frame in which a material perturbs normals.
     mutable std::shared_ptr<const VertexDerivatives> vertex_derivatives_;

@@ -380,7 +380,7 @@ void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3
         point.position = positions[v];
         point.normal = normals[v];
         if (frame.textured[vertex_material[v]]) {
-            point.texture = point_sample(frame.mesh.texcoords[v], positions[v],
+            point.texture = point_sample(frame.mesh.texcoords.empty() ? Vec2{0, 0} : frame.mesh.texcoords[v], positions[v],
                                          frame.mesh.colors.empty() ? Color(1.0f) : frame.mesh.colors[v]);
             if (material.textures.perturbs_normal() && !frame.vertex_derivatives.dp_du.empty())
                 set_vertex_frame(frame, v, point);

@@ -167,7 +167,7 @@ struct ViewVertex {
 // Draws every triangle into rows [row_begin, row_end) of the view. A perspective view clips a
 // triangle that reaches its near plane first (Sutherland-Hodgman against one plane: a quad at most).
 // cut_out_of: per triangle, its index in cut_outs or -1 (empty when no triangle is a cut-out).
-void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, const std::vector<uint32_t>& indices,
+void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, std::span<const uint32_t> indices,
                int row_begin, int row_end, const std::vector<int32_t>& cut_out_of, const std::vector<CutOut>& cut_outs) {
     const double band_top = row_begin - 0.5, band_bottom = row_end + 0.5;
     for (size_t i = 0; i + 2 < indices.size(); i += 3) {
@@ -208,7 +208,7 @@ void draw_band(ShadowMaps::View& view, const std::vector<ViewVertex>& vertices, 
 
 }  // namespace
 
-void ShadowMaps::plan(const Scene& scene, const std::vector<Vec3>& positions, bool any_triangles) {
+void ShadowMaps::plan(const Scene& scene, std::span<const Vec3> positions, bool any_triangles) {
     settings_ = scene.shadows;
     lights_.resize(scene.lights.size());
     Bounds bounds;
@@ -278,8 +278,8 @@ void ShadowMaps::plan(const Scene& scene, const std::vector<Vec3>& positions, bo
     }
 }
 
-void ShadowMaps::build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
-                       const std::vector<Vec2>& texcoords, const std::vector<uint32_t>& material_ids) {
+void ShadowMaps::build(const Scene& scene, std::span<const Vec3> positions, std::span<const uint32_t> indices,
+                       std::span<const Vec2> texcoords, std::span<const uint32_t> material_ids) {
     plan(scene, positions, !indices.empty());
     std::vector<View*> all_views;
     for (LightMaps& maps : lights_)

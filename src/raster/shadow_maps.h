@@ -27,6 +27,7 @@
 // which the path tracer's shadow rays share. Finer tessellation narrows the band.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "scene/scene.h"
@@ -43,12 +44,12 @@ public:
     // shadow only where its surface exists (shading/surface.h, surface_present at each texel
     // centre's texture coordinate, point-sampled; texcoords per vertex, empty for uv (0, 0)).
     // Without material_ids, or for unmasked materials, every triangle is solid.
-    void build(const Scene& scene, const std::vector<Vec3>& positions, const std::vector<uint32_t>& indices,
-               const std::vector<Vec2>& texcoords = {}, const std::vector<uint32_t>& material_ids = {});
+    void build(const Scene& scene, std::span<const Vec3> positions, std::span<const uint32_t> indices,
+               std::span<const Vec2> texcoords = {}, std::span<const uint32_t> material_ids = {});
 
     // Lays out the views of every shadow-casting light (frames, extents, sizes) without drawing
     // them: their depth stays empty. The GL backend draws the same views on the GPU.
-    void plan(const Scene& scene, const std::vector<Vec3>& positions, bool any_triangles);
+    void plan(const Scene& scene, std::span<const Vec3> positions, bool any_triangles);
 
     bool casts_shadows(size_t light) const override { return light < lights_.size() && !lights_[light].views.empty(); }
     float visibility(size_t light, const Vec3& p, const Vec3& n) const override;

@@ -12,7 +12,7 @@ namespace {
 // A block of kLanes vertices on SIMD lanes (a short last block repeats its last vertex on
 // the spare lanes and keeps only its own): clip position, outcode, screen position.
 void process_vertex_block(const Frame& frame, size_t block, VertexBuffers& out, LitColors& lit) {
-    const std::vector<Vec3>& positions = frame.mesh.positions;
+    const std::span<const Vec3> positions = frame.mesh.positions;
     const size_t v_begin = block * kLanes, v_end = std::min(frame.vertex_count, v_begin + kLanes);
     const int count = int(v_end - v_begin);
     static_assert(sizeof(Vec3) == 3 * sizeof(float) && sizeof(Vec4) == 4 * sizeof(float));
