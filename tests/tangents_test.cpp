@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <tbb/task_arena.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "scene/primitives.h"
 #include "scene/texcoords.h"
@@ -217,4 +222,30 @@ TEST(Tangents, AppendFillsTheMissingOnes) {
     EXPECT_TRUE(b.textured_triangles.empty());
     EXPECT_TRUE(b.has_tangents());
     EXPECT_EQ(b.texcoords.size(), 8u);
+}
+
+TEST(Tangents, TheSameBitsOnAnyNumberOfThreads) {
+    // A sphere of 80,000 triangles (several of compute_tangents' chunks), in its own order and
+    // shuffled (so that most vertices have triangles in several chunks): the same tangents, to
+    // the bit, on one thread and on four.
+    Mesh sphere = make_uv_sphere(200, 201);
+    for (bool shuffled : {false, true}) {
+        if (shuffled) {
+            std::vector<uint32_t> order(sphere.triangle_count());
+            for (uint32_t t = 0; t < order.size(); ++t) order[t] = t;
+            std::shuffle(order.begin(), order.end(), std::mt19937(7));
+            std::vector<uint32_t> indices(sphere.indices.size());
+            for (size_t t = 0; t < order.size(); ++t)
+                for (int k = 0; k < 3; ++k) indices[3 * t + k] = sphere.indices[3 * size_t(order[t]) + k];
+            sphere.indices = indices;
+        }
+        Mesh one = sphere, four = sphere;
+        tbb::task_arena(1).execute([&] { compute_tangents(one); });
+        tbb::task_arena(4).execute([&] { compute_tangents(four); });
+        ASSERT_EQ(one.tangents.size(), sphere.vertex_count());
+        ASSERT_EQ(four.tangents.size(), sphere.vertex_count());
+        EXPECT_EQ(std::memcmp(one.tangents.data(), four.tangents.data(), one.tangents.size() * sizeof(Vec4)), 0)
+            << "shuffled " << shuffled;
+        expect_unit_and_orthogonal(four);
+    }
 }
