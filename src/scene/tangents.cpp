@@ -73,15 +73,18 @@ void compute_tangents(Mesh& mesh) {
     // would, to the bit, on all threads: the triangles in chunks, a vertex whose triangles are all
     // in one chunk summed by that chunk's task, the others (whose triangles are in several chunks:
     // usually the few along the chunks' borders) afterwards on one thread, in triangle order.
-    constexpr size_t kChunk = size_t(1) << 14;
+    // A few chunks per thread: each border's vertices cost a second look at their triangles.
+    const size_t kChunk = std::max<size_t>(size_t(1) << 14, triangle_count / 16 + 1);
+    const size_t chunks = (triangle_count + kChunk - 1) / kChunk;
     constexpr uint32_t kNoChunk = UINT32_MAX, kSeveral = UINT32_MAX - 1;
     std::vector<uint32_t> owner(vertex_count, kNoChunk);  // per vertex: the chunk of its triangles
-    for (size_t i = 0; i < mesh.indices.size(); ++i) {
-        const uint32_t v = mesh.indices[i];
+    for (const uint32_t v : mesh.indices)
         if (v >= vertex_count) throw std::invalid_argument("tangents: index " + std::to_string(v) + " out of range");
-        const uint32_t chunk = uint32_t(i / 3 / kChunk);
-        owner[v] = owner[v] == kNoChunk || owner[v] == chunk ? chunk : kSeveral;
-    }
+    for (size_t c = 0; c < chunks; ++c)
+        for (size_t i = 3 * c * kChunk; i < 3 * std::min(triangle_count, (c + 1) * kChunk); ++i) {
+            uint32_t& o = owner[mesh.indices[i]];
+            o = o == kNoChunk || o == c ? uint32_t(c) : kSeveral;
+        }
     std::vector<Vec3> tangent_sum(vertex_count), bitangent_sum(vertex_count);
     // Adds triangle t's terms to those of its vertices that `owner` gives `chunk`.
     auto add = [&](size_t t, uint32_t chunk) {
@@ -95,7 +98,6 @@ void compute_tangents(Mesh& mesh) {
             bitangent_sum[v] += bitangent * angles[k];
         }
     };
-    const size_t chunks = (triangle_count + kChunk - 1) / kChunk;
     std::vector<std::vector<uint32_t>> with_several(chunks);  // per chunk: its triangles with such vertices
     parallel::parallel_for(size_t(0), chunks, [&](size_t c) {
         for (size_t t = c * kChunk; t < std::min(triangle_count, (c + 1) * kChunk); ++t) {
