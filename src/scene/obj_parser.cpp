@@ -568,11 +568,13 @@ std::optional<ObjGeometry> read_obj_geometry(const std::string& path) {
 #endif
     GeometryReader reader(size_t(size), kPieceBytes);
     // One block at a time, so the text is never all in memory: [0, filled) holds the bytes read
-    // and not yet parsed, which start at a line.
-    std::vector<char> buffer(kBlockBytes);
+    // and not yet parsed, which start at a line. A small file's block is its size, and the
+    // buffer is not zeroed (read() fills what is used).
+    const size_t block = std::clamp(size_t(size), size_t(1), kBlockBytes);
+    ObjArray<char> buffer(block);
     size_t filled = 0;
     for (bool at_end = false; !at_end;) {
-        if (buffer.size() - filled < kBlockBytes / 2) buffer.resize(filled + kBlockBytes);
+        if (buffer.size() - filled < block / 2 + 1) buffer.resize(filled + block);
         const ssize_t got = ::read(file.fd, buffer.data() + filled, buffer.size() - filled);
         if (got < 0) return std::nullopt;
         filled += size_t(got);
