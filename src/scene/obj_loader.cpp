@@ -642,7 +642,8 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     std::vector<ObjCorner> source;           // per mesh vertex: the (v, vt, vn) it is
     source.reserve(geometry.vertex_count());
     next_of_position.reserve(geometry.vertex_count());
-    auto vertex = [&](ObjCorner corner) {
+    // (Inlined: this runs for every corner, on one thread.)
+    auto vertex = [&](ObjCorner corner) __attribute__((always_inline)) {
         if (!use_texcoords) corner.vt = -1;
         if (!use_normals) corner.vn = -1;
         uint32_t* link = &first_of_position[size_t(corner.v)];
@@ -659,31 +660,39 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
 
     Mesh& mesh = model.mesh;
     const size_t triangles = geometry.triangle_count();
-    mesh.indices.reserve(3 * triangles);
-    mesh.material_ids.reserve(triangles);
-    std::vector<uint8_t> textured;  // per triangle: every corner has a vt
-    if (use_texcoords) textured.reserve(triangles);
+    mesh.indices.resize(3 * triangles);
+    mesh.material_ids.resize(triangles);
+    std::vector<uint8_t> textured(use_texcoords ? triangles : 0);  // per triangle: every corner has a vt
     bool all_textured = true;
     std::optional<uint32_t> default_id;  // added to the list only when some face lacks a material
     size_t next_statement = 0;
+    uint32_t material_id = 0;
+    size_t t = 0;  // the next triangle
     const ObjCorner* corners = geometry.corners.data();
     const float* positions = geometry.positions.data();
     for (size_t face = 0; face < geometry.face_sizes.size(); ++face) {
-        while (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)
-            material = material_after[next_statement++];
-        if (next_statement == 0) material = -1;
-        const uint32_t material_id = face_material(model, material, default_id);
+        // The material changes only at a statement (none before the first).
+        if (face == 0 ||
+            (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)) {
+            while (next_statement < material_after.size() &&
+                   geometry.material_statements[next_statement].faces_before <= face)
+                material = material_after[next_statement++];
+            if (next_statement == 0) material = -1;
+            material_id = face_material(model, material, default_id);
+        }
         // tinyobjloader's triangulation: a quad along its shorter diagonal.
-        auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) {
-            mesh.indices.push_back(vertex(a));
-            mesh.indices.push_back(vertex(b));
-            mesh.indices.push_back(vertex(c));
-            mesh.material_ids.push_back(material_id);
+        auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) __attribute__((always_inline)) {
+            uint32_t* out = &mesh.indices[3 * t];
+            out[0] = vertex(a);
+            out[1] = vertex(b);
+            out[2] = vertex(c);
+            mesh.material_ids[t] = material_id;
             if (use_texcoords) {
                 const bool has = a.vt >= 0 && b.vt >= 0 && c.vt >= 0;
-                textured.push_back(has);
+                textured[t] = has;
                 all_textured = all_textured && has;
             }
+            ++t;
         };
         const ObjCorner* f = corners;
         if (geometry.face_sizes[face] == 3) {
