@@ -2,6 +2,7 @@
 #include "scene/tangents.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -77,14 +78,20 @@ void compute_tangents(Mesh& mesh) {
     const size_t kChunk = std::max<size_t>(size_t(1) << 14, triangle_count / 16 + 1);
     const size_t chunks = (triangle_count + kChunk - 1) / kChunk;
     constexpr uint32_t kNoChunk = UINT32_MAX, kSeveral = UINT32_MAX - 1;
-    std::vector<uint32_t> owner(vertex_count, kNoChunk);  // per vertex: the chunk of its triangles
     for (const uint32_t v : mesh.indices)
         if (v >= vertex_count) throw std::invalid_argument("tangents: index " + std::to_string(v) + " out of range");
-    for (size_t c = 0; c < chunks; ++c)
+    // Per vertex the chunk of its triangles, or kSeveral: what each chunk's task finds first, or
+    // kSeveral where another task's chunk is found (the same whichever task comes first).
+    std::vector<uint32_t> owner(vertex_count, kNoChunk);
+    parallel::parallel_for(size_t(0), chunks, [&](size_t c) {
         for (size_t i = 3 * c * kChunk; i < 3 * std::min(triangle_count, (c + 1) * kChunk); ++i) {
-            uint32_t& o = owner[mesh.indices[i]];
-            o = o == kNoChunk || o == c ? uint32_t(c) : kSeveral;
+            std::atomic_ref<uint32_t> o(owner[mesh.indices[i]]);
+            uint32_t seen = o.load(std::memory_order_relaxed);
+            while (seen != c && seen != kSeveral &&
+                   !o.compare_exchange_weak(seen, seen == kNoChunk ? uint32_t(c) : kSeveral, std::memory_order_relaxed)) {
+            }
         }
+    });
     std::vector<Vec3> tangent_sum(vertex_count), bitangent_sum(vertex_count);
     // Adds triangle t's terms to those of its vertices that `owner` gives `chunk`.
     auto add = [&](size_t t, uint32_t chunk) {
