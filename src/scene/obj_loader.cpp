@@ -6,6 +6,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -614,23 +615,37 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     // As load_obj_in_full: the file's normals when every corner names one and none is zero,
     // texcoords when any corner names one, colours when every v has them (the reader refused
     // colours out of range, which the full path reports).
-    bool use_normals = !geometry.normals.empty();
-    bool use_texcoords = false;
-    for (const ObjCorner& corner : geometry.corners) {
-        use_normals = use_normals && corner.vn >= 0;
-        use_texcoords = use_texcoords || corner.vt >= 0;
-    }
+    // (Each on all threads, by blocks: they run over every corner and every vn.)
+    std::atomic<bool> every_vn = !geometry.normals.empty(), some_vt = false;
+    const ObjCorner* all_corners = geometry.corners.data();
+    parallel::parallel_for(tbb::blocked_range<size_t>(0, geometry.corners.size(), 1 << 16),
+                           [&](const tbb::blocked_range<size_t>& r) {
+                               bool vn = true, vt = false;
+                               for (size_t i = r.begin(); i != r.end(); ++i) {
+                                   vn &= all_corners[i].vn >= 0;
+                                   vt |= all_corners[i].vt >= 0;
+                               }
+                               if (!vn) every_vn.store(false, std::memory_order_relaxed);
+                               if (vt) some_vt.store(true, std::memory_order_relaxed);
+                           });
+    const bool use_texcoords = some_vt;
     ObjArray<float>& normals = geometry.normals;
-    if (use_normals) {
-        for (size_t i = 0; i + 2 < normals.size(); i += 3) {
-            Vec3 n{normals[i], normals[i + 1], normals[i + 2]};
-            // Scaled to a largest component of 1 first, so a long vn (1e30) does not overflow its length.
-            const float largest = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
-            if (largest > 0)
-                for (int c = 0; c < 3; ++c) normals[i + size_t(c)] /= largest;
-            if (!(largest > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
-        }
+    if (every_vn) {
+        parallel::parallel_for(tbb::blocked_range<size_t>(0, normals.size() / 3, 1 << 14),
+                               [&](const tbb::blocked_range<size_t>& r) {
+                                   for (size_t i = 3 * r.begin(); i != 3 * r.end(); i += 3) {
+                                       // Scaled to a largest component of 1 first, so a long vn (1e30) does not
+                                       // overflow its length.
+                                       const float largest =
+                                           std::max({std::abs(normals[i]), std::abs(normals[i + 1]), std::abs(normals[i + 2])});
+                                       if (largest > 0)
+                                           for (int c = 0; c < 3; ++c) normals[i + size_t(c)] /= largest;
+                                       else  // a zero vn: recompute all rather than shade black
+                                           every_vn.store(false, std::memory_order_relaxed);
+                                   }
+                               });
     }
+    const bool use_normals = every_vn;
     const bool use_colors = !geometry.colors.empty() && geometry.colors.size() == geometry.positions.size();
 
     // One mesh vertex per distinct (v, vt, vn) the faces use, numbered in the order the
