@@ -122,6 +122,15 @@ std::optional<std::string> coordinate_problem(const Vec3& p) {
     return std::nullopt;
 }
 
+namespace {
+
+// Whether coordinate_problem has nothing to say, without making its message (this runs for every
+// vertex): finite and within the supported range.
+bool within_range(float c) { return std::abs(c) <= kMaxCoordinate; }
+bool within_range(const Vec3& p) { return within_range(p.x) && within_range(p.y) && within_range(p.z); }
+
+}  // namespace
+
 void check_world_scene(Scene& scene, bool passes) {
     const Mesh& mesh = scene.mesh;
     // Memory first: the renderers' copies of the mesh are still to come.
@@ -131,8 +140,7 @@ void check_world_scene(Scene& scene, bool passes) {
         fail(scene, *over);
     // Each array's first bad vertex, as the loop over them found it.
     const size_t vertices = mesh.positions.size();
-    if (size_t i = first_where(vertices, [&](size_t i) { return coordinate_problem(mesh.positions[i]).has_value(); });
-        i < vertices)
+    if (size_t i = first_where(vertices, [&](size_t i) { return !within_range(mesh.positions[i]); }); i < vertices)
         fail(scene, "vertex " + std::to_string(i) + " of the world-space mesh " + *coordinate_problem(mesh.positions[i]));
     if (mesh.has_normals())
         if (size_t i = first_where(mesh.normals.size(),
@@ -145,7 +153,8 @@ void check_world_scene(Scene& scene, bool passes) {
             auto p = coordinate_problem(mesh.texcoords[i].x);
             return p ? p : coordinate_problem(mesh.texcoords[i].y);
         };
-        if (size_t i = first_where(mesh.texcoords.size(), [&](size_t i) { return problem(i).has_value(); });
+        if (size_t i = first_where(mesh.texcoords.size(),
+                                   [&](size_t i) { return !within_range(mesh.texcoords[i].x) || !within_range(mesh.texcoords[i].y); });
             i < mesh.texcoords.size())
             fail(scene, "a texture coordinate of vertex " + std::to_string(i) + " " + *problem(i));
     }
