@@ -615,22 +615,10 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     // As load_obj_in_full: the file's normals when every corner names one and none is zero,
     // texcoords when any corner names one, colours when every v has them (the reader refused
     // colours out of range, which the full path reports).
-    // (Each on all threads, by blocks: they run over every corner and every vn.)
-    std::atomic<bool> every_vn = !geometry.normals.empty(), some_vt = false;
-    const ObjCorner* all_corners = geometry.corners.data();
-    parallel::parallel_for(tbb::blocked_range<size_t>(0, geometry.corners.size(), 1 << 16),
-                           [&](const tbb::blocked_range<size_t>& r) {
-                               bool vn = true, vt = false;
-                               for (size_t i = r.begin(); i != r.end(); ++i) {
-                                   vn &= all_corners[i].vn >= 0;
-                                   vt |= all_corners[i].vt >= 0;
-                               }
-                               if (!vn) every_vn.store(false, std::memory_order_relaxed);
-                               if (vt) some_vt.store(true, std::memory_order_relaxed);
-                           });
-    const bool use_texcoords = some_vt;
+    std::atomic<bool> every_vn = !geometry.normals.empty() && geometry.every_corner_has_vn;
+    const bool use_texcoords = geometry.some_corner_has_vt;
     ObjArray<float>& normals = geometry.normals;
-    if (every_vn) {
+    if (every_vn) {  // (on all threads: this runs over every vn)
         parallel::parallel_for(tbb::blocked_range<size_t>(0, normals.size() / 3, 1 << 14),
                                [&](const tbb::blocked_range<size_t>& r) {
                                    for (size_t i = 3 * r.begin(); i != 3 * r.end(); i += 3) {

@@ -519,17 +519,24 @@ public:
     std::optional<ObjGeometry> finish() {
         if (geometry_.face_sizes.empty()) return std::nullopt;  // the full path says there are no faces
         const int64_t v = geometry_.vertex_count(), vt = geometry_.texcoords.size() / 2, vn = geometry_.normals.size() / 3;
-        std::atomic<bool> in_range = true;
+        // The ranges, and what the model asks of every corner (without branches, on all threads).
+        std::atomic<bool> in_range = true, every_vn = true, some_vt = false;
         const ObjCorner* corners = geometry_.corners.data();
         parallel::parallel_for(tbb::blocked_range<size_t>(0, geometry_.corners.size(), 1 << 16),
                                [&](const tbb::blocked_range<size_t>& range) {
-                                   bool ok = true;
+                                   bool ok = true, has_vn = true, has_vt = false;
                                    for (size_t i = range.begin(); i != range.end(); ++i) {
                                        const ObjCorner& c = corners[i];
-                                       ok &= c.v >= 0 && c.v < v && c.vt >= -1 && c.vt < vt && c.vn >= -1 && c.vn < vn;
+                                       ok &= (c.v >= 0) & (c.v < v) & (c.vt >= -1) & (c.vt < vt) & (c.vn >= -1) & (c.vn < vn);
+                                       has_vn &= c.vn >= 0;
+                                       has_vt |= c.vt >= 0;
                                    }
                                    if (!ok) in_range.store(false, std::memory_order_relaxed);
+                                   if (!has_vn) every_vn.store(false, std::memory_order_relaxed);
+                                   if (has_vt) some_vt.store(true, std::memory_order_relaxed);
                                });
+        geometry_.every_corner_has_vn = every_vn;
+        geometry_.some_corner_has_vt = some_vt;
         if (!in_range) return std::nullopt;  // the full path names the line
         return std::move(geometry_);
     }

@@ -63,6 +63,7 @@ struct ObjGeometry {
     ObjArray<ObjCorner> corners;
     ObjArray<uint8_t> face_sizes;  // 3 or 4 corners per face, corners in order
     std::vector<ObjMaterialStatement> material_statements;
+    bool every_corner_has_vn = false, some_corner_has_vt = false;  // (vn, vt: an index, not -1)
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangle_count() const;
