@@ -6,6 +6,7 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -614,23 +615,25 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     // As load_obj_in_full: the file's normals when every corner names one and none is zero,
     // texcoords when any corner names one, colours when every v has them (the reader refused
     // colours out of range, which the full path reports).
-    bool use_normals = !geometry.normals.empty();
-    bool use_texcoords = false;
-    for (const ObjCorner& corner : geometry.corners) {
-        use_normals = use_normals && corner.vn >= 0;
-        use_texcoords = use_texcoords || corner.vt >= 0;
-    }
+    std::atomic<bool> every_vn = !geometry.normals.empty() && geometry.every_corner_has_vn;
+    const bool use_texcoords = geometry.some_corner_has_vt;
     ObjArray<float>& normals = geometry.normals;
-    if (use_normals) {
-        for (size_t i = 0; i + 2 < normals.size(); i += 3) {
-            Vec3 n{normals[i], normals[i + 1], normals[i + 2]};
-            // Scaled to a largest component of 1 first, so a long vn (1e30) does not overflow its length.
-            const float largest = std::max({std::abs(n.x), std::abs(n.y), std::abs(n.z)});
-            if (largest > 0)
-                for (int c = 0; c < 3; ++c) normals[i + size_t(c)] /= largest;
-            if (!(largest > 0)) use_normals = false;  // a zero vn: recompute all rather than shade black
-        }
+    if (every_vn) {  // (on all threads: this runs over every vn)
+        parallel::parallel_for(tbb::blocked_range<size_t>(0, normals.size() / 3, 1 << 14),
+                               [&](const tbb::blocked_range<size_t>& r) {
+                                   for (size_t i = 3 * r.begin(); i != 3 * r.end(); i += 3) {
+                                       // Scaled to a largest component of 1 first, so a long vn (1e30) does not
+                                       // overflow its length.
+                                       const float largest =
+                                           std::max({std::abs(normals[i]), std::abs(normals[i + 1]), std::abs(normals[i + 2])});
+                                       if (largest > 0)
+                                           for (int c = 0; c < 3; ++c) normals[i + size_t(c)] /= largest;
+                                       else  // a zero vn: recompute all rather than shade black
+                                           every_vn.store(false, std::memory_order_relaxed);
+                                   }
+                               });
     }
+    const bool use_normals = every_vn;
     const bool use_colors = !geometry.colors.empty() && geometry.colors.size() == geometry.positions.size();
 
     // One mesh vertex per distinct (v, vt, vn) the faces use, numbered in the order the
@@ -642,7 +645,8 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
     std::vector<ObjCorner> source;           // per mesh vertex: the (v, vt, vn) it is
     source.reserve(geometry.vertex_count());
     next_of_position.reserve(geometry.vertex_count());
-    auto vertex = [&](ObjCorner corner) {
+    // (Inlined: this runs for every corner, on one thread.)
+    auto vertex = [&](ObjCorner corner) __attribute__((always_inline)) {
         if (!use_texcoords) corner.vt = -1;
         if (!use_normals) corner.vn = -1;
         uint32_t* link = &first_of_position[size_t(corner.v)];
@@ -659,31 +663,39 @@ std::optional<ObjModel> model_of_geometry(const std::string& path, ObjGeometry&&
 
     Mesh& mesh = model.mesh;
     const size_t triangles = geometry.triangle_count();
-    mesh.indices.reserve(3 * triangles);
-    mesh.material_ids.reserve(triangles);
-    std::vector<uint8_t> textured;  // per triangle: every corner has a vt
-    if (use_texcoords) textured.reserve(triangles);
+    mesh.indices.resize(3 * triangles);
+    mesh.material_ids.resize(triangles);
+    std::vector<uint8_t> textured(use_texcoords ? triangles : 0);  // per triangle: every corner has a vt
     bool all_textured = true;
     std::optional<uint32_t> default_id;  // added to the list only when some face lacks a material
     size_t next_statement = 0;
+    uint32_t material_id = 0;
+    size_t t = 0;  // the next triangle
     const ObjCorner* corners = geometry.corners.data();
     const float* positions = geometry.positions.data();
     for (size_t face = 0; face < geometry.face_sizes.size(); ++face) {
-        while (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)
-            material = material_after[next_statement++];
-        if (next_statement == 0) material = -1;
-        const uint32_t material_id = face_material(model, material, default_id);
+        // The material changes only at a statement (none before the first).
+        if (face == 0 ||
+            (next_statement < material_after.size() && geometry.material_statements[next_statement].faces_before <= face)) {
+            while (next_statement < material_after.size() &&
+                   geometry.material_statements[next_statement].faces_before <= face)
+                material = material_after[next_statement++];
+            if (next_statement == 0) material = -1;
+            material_id = face_material(model, material, default_id);
+        }
         // tinyobjloader's triangulation: a quad along its shorter diagonal.
-        auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) {
-            mesh.indices.push_back(vertex(a));
-            mesh.indices.push_back(vertex(b));
-            mesh.indices.push_back(vertex(c));
-            mesh.material_ids.push_back(material_id);
+        auto triangle = [&](const ObjCorner& a, const ObjCorner& b, const ObjCorner& c) __attribute__((always_inline)) {
+            uint32_t* out = &mesh.indices[3 * t];
+            out[0] = vertex(a);
+            out[1] = vertex(b);
+            out[2] = vertex(c);
+            mesh.material_ids[t] = material_id;
             if (use_texcoords) {
                 const bool has = a.vt >= 0 && b.vt >= 0 && c.vt >= 0;
-                textured.push_back(has);
+                textured[t] = has;
                 all_textured = all_textured && has;
             }
+            ++t;
         };
         const ObjCorner* f = corners;
         if (geometry.face_sizes[face] == 3) {

@@ -519,17 +519,24 @@ public:
     std::optional<ObjGeometry> finish() {
         if (geometry_.face_sizes.empty()) return std::nullopt;  // the full path says there are no faces
         const int64_t v = geometry_.vertex_count(), vt = geometry_.texcoords.size() / 2, vn = geometry_.normals.size() / 3;
-        std::atomic<bool> in_range = true;
+        // The ranges, and what the model asks of every corner (without branches, on all threads).
+        std::atomic<bool> in_range = true, every_vn = true, some_vt = false;
         const ObjCorner* corners = geometry_.corners.data();
         parallel::parallel_for(tbb::blocked_range<size_t>(0, geometry_.corners.size(), 1 << 16),
                                [&](const tbb::blocked_range<size_t>& range) {
-                                   bool ok = true;
+                                   bool ok = true, has_vn = true, has_vt = false;
                                    for (size_t i = range.begin(); i != range.end(); ++i) {
                                        const ObjCorner& c = corners[i];
-                                       ok &= c.v >= 0 && c.v < v && c.vt >= -1 && c.vt < vt && c.vn >= -1 && c.vn < vn;
+                                       ok &= (c.v >= 0) & (c.v < v) & (c.vt >= -1) & (c.vt < vt) & (c.vn >= -1) & (c.vn < vn);
+                                       has_vn &= c.vn >= 0;
+                                       has_vt |= c.vt >= 0;
                                    }
                                    if (!ok) in_range.store(false, std::memory_order_relaxed);
+                                   if (!has_vn) every_vn.store(false, std::memory_order_relaxed);
+                                   if (has_vt) some_vt.store(true, std::memory_order_relaxed);
                                });
+        geometry_.every_corner_has_vn = every_vn;
+        geometry_.some_corner_has_vt = some_vt;
         if (!in_range) return std::nullopt;  // the full path names the line
         return std::move(geometry_);
     }
@@ -568,11 +575,13 @@ std::optional<ObjGeometry> read_obj_geometry(const std::string& path) {
 #endif
     GeometryReader reader(size_t(size), kPieceBytes);
     // One block at a time, so the text is never all in memory: [0, filled) holds the bytes read
-    // and not yet parsed, which start at a line.
-    std::vector<char> buffer(kBlockBytes);
+    // and not yet parsed, which start at a line. A small file's block is its size, and the
+    // buffer is not zeroed (read() fills what is used).
+    const size_t block = std::clamp(size_t(size), size_t(1), kBlockBytes);
+    ObjArray<char> buffer(block);
     size_t filled = 0;
     for (bool at_end = false; !at_end;) {
-        if (buffer.size() - filled < kBlockBytes / 2) buffer.resize(filled + kBlockBytes);
+        if (buffer.size() - filled < block / 2 + 1) buffer.resize(filled + block);
         const ssize_t got = ::read(file.fd, buffer.data() + filled, buffer.size() - filled);
         if (got < 0) return std::nullopt;
         filled += size_t(got);
