@@ -418,7 +418,8 @@ void light_samples(const Frame& frame, const std::vector<Chunk>& chunks, TileBuf
         for (size_t i = 0; i < last - first; ++i) {
             const uint32_t at = buffer.visible[first + i];
             if (frame.needs_position) buffer.position[at] = Vec3{p.x[i], p.y[i], p.z[i]};
-            keep(frame, lane(lanes, int(i)), &buffer.color[at], frame.passes ? &buffer.terms[at] : nullptr);
+            buffer.color[at] = {lanes.color.x[i], lanes.color.y[i], lanes.color.z[i]};
+            if (frame.passes) buffer.terms[at] = lane(lanes.terms, int(i));  // (only then: 15 floats a sample)
         }
         first = last;
     }

@@ -65,11 +65,17 @@ inline FloatLanes square_root(FloatLanes a) {
 }
 inline bool any(bool m) { return m; }
 inline bool any(MaskLanes m) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi32_mask(__m512i(m), __m512i(m)) != 0;
+#elif defined(__AVX2__)
+    return !_mm256_testz_si256(__m256i(m), __m256i(m));  // one test of the whole register
+#else
     uint64_t words[kLanes / 2];
     __builtin_memcpy(words, &m, sizeof m);  // OR-reduce the lanes without a branch per lane
     uint64_t all = 0;
     for (uint64_t w : words) all |= w;
     return all != 0;
+#endif
 }
 // Rounds to the nearest integer, ties to even (the default rounding mode), like lrint; one
 // conversion instruction per register. Out of range (or NaN) gives INT32_MIN, as the
