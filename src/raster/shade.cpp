@@ -321,41 +321,67 @@ namespace {
 // own triangle's records. A clipped triangle's weights are the scalar vertex_weights'.
 void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const TileBuffers& buffer, size_t first,
                   size_t last, Vec3Of<FloatLanes>& position, Vec3Of<FloatLanes>& normal) {
-    // Each lane's values stored as floats, then read as whole registers (an insert per float
-    // costs more).
-    enum { kE1, kE2, kInvArea, kInvW0, kInvW1, kInvW2, kPosition = 6, kNormal = kPosition + 9, kFields = kNormal + 9 };
+    // Each triangle's values stored as floats once per run (neighbouring samples mostly share
+    // one), in slot j of field[f]; each lane's as whole registers: with AVX2 a permute of the
+    // slots by the lanes' slot numbers, otherwise a copy per lane (an insert per float costs
+    // more than either).
+    enum { kInvArea, kInvW0, kInvW1, kInvW2, kPosition = 4, kNormal = kPosition + 9, kFields = kNormal + 9 };
     alignas(64) float field[kFields][kLanes];
-    alignas(64) int32_t swapped_of[kLanes], back_of[kLanes];
+    alignas(64) float e1_of[kLanes], e2_of[kLanes];
+    alignas(64) int32_t swapped_of[kLanes], back_of[kLanes], slot_of[kLanes];
     uint32_t clipped_lanes = 0;  // bit i: lane i's triangle was clipped
     Vec3 clipped_lambda[kLanes];
     const Vec3* const positions = frame.view.positions;
     const Vec3* const normals = frame.view.normals;
+    uint32_t slot_id = kNoTriangle;
+    int slots = 0;
     for (int i = 0; i < kLanes; ++i) {
         const uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
         const uint32_t id = buffer.triangle[at];
         const Chunk& chunk = chunks[chunk_of(id)];
         const ShadeTriangle& s = chunk.shade[local_of(id)];
-        field[kE1][i] = buffer.e1[at];
-        field[kE2][i] = buffer.e2[at];
-        field[kInvArea][i] = s.inv_area;
-        for (int k = 0; k < 3; ++k) field[kInvW0 + k][i] = s.inv_w[k];
+        e1_of[i] = buffer.e1[at];
+        e2_of[i] = buffer.e2[at];
         swapped_of[i] = s.swapped() ? -1 : 0;
         back_of[i] = frame.two_sided && !s.front() ? -1 : 0;
         if (s.clipped >= 0) {
             clipped_lanes |= 1u << i;
-            clipped_lambda[i] = vertex_weights(frame, s, clipped_weights(chunk, s), buffer.e1[at], buffer.e2[at]);
+            clipped_lambda[i] = vertex_weights(frame, s, clipped_weights(chunk, s), e1_of[i], e2_of[i]);
         }
-        const uint32_t* tri = &frame.mesh.indices[3 * size_t(s.source_triangle())];
-        for (int k = 0; k < 3; ++k) {
-            const Vec3& p = positions[tri[k]];
-            field[kPosition + 3 * k][i] = p.x, field[kPosition + 3 * k + 1][i] = p.y, field[kPosition + 3 * k + 2][i] = p.z;
-            const Vec3 n = normals ? normals[tri[k]] : Vec3{};
-            field[kNormal + 3 * k][i] = n.x, field[kNormal + 3 * k + 1][i] = n.y, field[kNormal + 3 * k + 2][i] = n.z;
+        if (id != slot_id) {  // a triangle the lane before did not have: a new slot
+            const int j = slots++;
+            slot_id = id;
+            field[kInvArea][j] = s.inv_area;
+            for (int k = 0; k < 3; ++k) field[kInvW0 + k][j] = s.inv_w[k];
+            const uint32_t* tri = &frame.mesh.indices[3 * size_t(s.source_triangle())];
+            for (int k = 0; k < 3; ++k) {
+                const Vec3& p = positions[tri[k]];
+                field[kPosition + 3 * k][j] = p.x, field[kPosition + 3 * k + 1][j] = p.y, field[kPosition + 3 * k + 2][j] = p.z;
+                const Vec3 n = normals ? normals[tri[k]] : Vec3{};
+                field[kNormal + 3 * k][j] = n.x, field[kNormal + 3 * k + 1][j] = n.y, field[kNormal + 3 * k + 2][j] = n.z;
+            }
         }
+        slot_of[i] = slots - 1;
     }
+    MaskLanes slot;
+    __builtin_memcpy(&slot, slot_of, sizeof slot);
+#if !defined(__AVX2__)
+    // Without AVX2's permute: each lane's copy of its slot, lanes from the last down (a slot
+    // is never after its lane, so no slot is overwritten before its lanes have read it).
+    for (int i = kLanes - 1; i >= 0; --i)
+        for (int f = 0; f < kFields; ++f) field[f][i] = field[f][slot_of[i]];
+#endif
     auto lanes = [&](int f) {
         FloatLanes v;
         __builtin_memcpy(&v, field[f], sizeof v);
+#if defined(__AVX2__)
+        v = __builtin_shuffle(v, slot);
+#endif
+        return v;
+    };
+    auto floats = [](const float* of) {
+        FloatLanes v;
+        __builtin_memcpy(&v, of, sizeof v);
         return v;
     };
     auto mask = [](const int32_t* of) {
@@ -363,7 +389,7 @@ void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const Ti
         __builtin_memcpy(&m, of, sizeof m);
         return m;
     };
-    const FloatLanes e1 = lanes(kE1), e2 = lanes(kE2), inv_area = lanes(kInvArea);
+    const FloatLanes e1 = floats(e1_of), e2 = floats(e2_of), inv_area = lanes(kInvArea);
     const FloatLanes inv_w[3] = {lanes(kInvW0), lanes(kInvW1), lanes(kInvW2)};
     const MaskLanes swapped = mask(swapped_of), back = mask(back_of);
     Vec3Of<FloatLanes> corner_position[3], corner_normal[3];
