@@ -219,9 +219,16 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
     Material scratch;
     uint32_t scratch_material = MaterialVertexSplit::kNoMaterial;
     SurfacePoint point;  // a textured sample's, made once: each sample sets what it uses
+    // Phong: the last triangle whose material is constant (most samples' triangle is the one
+    // before theirs), so its samples need no look-up of their material.
+    uint32_t constant_id = kNoTriangle, constant_material = 0;
     for (size_t v = 0; v < visible_count; ++v) {
         const uint32_t at = visible[v];
         const uint32_t id = triangle[at];
+        if (frame.method == ShadingMethod::Phong && id == constant_id) {
+            buffer.material[at] = constant_material;
+            continue;
+        }
         const Chunk& chunk = chunks[chunk_of(id)];
         const ShadeTriangle& s = chunk.shade[local_of(id)];
         const uint32_t t = s.source_triangle();
@@ -233,7 +240,10 @@ void interpolate_samples(const Frame& frame, const VertexBuffers& vertices, cons
             buffer.material[at] = material;
             // A constant material's samples are interpolated and lit by light_samples, a
             // register's worth at a time.
-            if (!(frame.any_textured && frame.textured[material])) continue;
+            if (!(frame.any_textured && frame.textured[material])) {
+                constant_id = id, constant_material = material;
+                continue;
+            }
         }
         // The sample's screen-space barycentrics (textured_point's footprint needs them) and
         // the weights of the mesh triangle's own vertices, from the raster stage's edge values.
