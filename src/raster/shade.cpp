@@ -146,10 +146,11 @@ Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& mate
     return {frame.lighting.finish(terms), terms};
 }
 
-ShadedOf<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
-                           const Material& material) {
-    const LightingTermsOf<FloatLanes> terms = LightingLanes::evaluate(frame.lighting, p, n, material);
-    return {LightingLanes::finish(frame.lighting, terms), terms};
+Vec3Of<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& p, const Vec3Of<FloatLanes>& n,
+                         const Material& material, LightingTermsOf<FloatLanes>* terms) {
+    const LightingTermsOf<FloatLanes> t = LightingLanes::evaluate(frame.lighting, p, n, material);
+    if (terms) *terms = t;
+    return LightingLanes::finish(frame.lighting, t);
 }
 
 namespace {
@@ -450,12 +451,13 @@ void light_samples(const Frame& frame, const std::vector<Chunk>& chunks, TileBuf
         }
         Vec3Of<FloatLanes> p, n;
         phong_points(frame, chunks, buffer, first, last, p, n);
-        const ShadedOf<FloatLanes> lanes = shade(frame, p, n, frame.scene.materials[material_id]);
+        LightingTermsOf<FloatLanes> terms;
+        const Vec3Of<FloatLanes> color = shade(frame, p, n, frame.scene.materials[material_id], frame.passes ? &terms : nullptr);
         for (size_t i = 0; i < last - first; ++i) {
             const uint32_t at = buffer.visible[first + i];
             if (frame.needs_position) buffer.position[at] = Vec3{p.x[i], p.y[i], p.z[i]};
-            buffer.color[at] = {lanes.color.x[i], lanes.color.y[i], lanes.color.z[i]};
-            if (frame.passes) buffer.terms[at] = lane(lanes.terms, int(i));  // (only then: 15 floats a sample)
+            buffer.color[at] = {color.x[i], color.y[i], color.z[i]};
+            if (frame.passes) buffer.terms[at] = lane(terms, int(i));
         }
         first = last;
     }
@@ -480,10 +482,11 @@ void light_vertices(const Frame& frame, size_t v_begin, size_t v_end, const Vec3
         const Vec3Of<FloatLanes> n = load_interleaved3(&normals[v_begin].x);
         const Material& material = frame.scene.materials[vertex_material[v_begin]];
         for (int side = 0; side < frame.sides; ++side) {
-            const ShadedOf<FloatLanes> lanes = shade(frame, p, side == 0 ? n : -n, material);
-            store_interleaved3(lanes.color, &lit.vertex_color[side][v_begin].x);
+            LightingTermsOf<FloatLanes> terms;
+            const Vec3Of<FloatLanes> color = shade(frame, p, side == 0 ? n : -n, material, frame.passes ? &terms : nullptr);
+            store_interleaved3(color, &lit.vertex_color[side][v_begin].x);
             if (frame.passes)
-                for (int i = 0; i < kLanes; ++i) lit.vertex_terms[side][v_begin + i] = lane(lanes.terms, i);
+                for (int i = 0; i < kLanes; ++i) lit.vertex_terms[side][v_begin + i] = lane(terms, i);
         }
         return;
     }

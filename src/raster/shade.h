@@ -32,14 +32,6 @@ struct Shaded {
     Color color;
     LightingTerms terms;
 };
-template <class F>
-struct ShadedOf {
-    Vec3Of<F> color;
-    LightingTermsOf<F> terms;
-};
-inline Shaded lane(const ShadedOf<FloatLanes>& s, int i) {
-    return {{s.color.x[i], s.color.y[i], s.color.z[i]}, lane(s.terms, i)};
-}
 
 // The one shading step of every method (they differ only in where they call it): a textured
 // material's parameters at the point (material_at), its normal and bump maps tilting the normal
@@ -48,9 +40,10 @@ inline Shaded lane(const ShadedOf<FloatLanes>& s, int i) {
 // material copies it once); null makes a copy per call.
 Shaded shade(const Frame& frame, const SurfacePoint& point, const Material& material, Material* parameters = nullptr);
 // The same at kLanes points of one untextured material (unit normals, or zero, already on the
-// side drawn).
-ShadedOf<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& position, const Vec3Of<FloatLanes>& normal,
-                           const Material& material);
+// side drawn): the colours, and the terms into *terms where given (only the passes need them,
+// and a copy of them is 480 bytes).
+Vec3Of<FloatLanes> shade(const Frame& frame, const Vec3Of<FloatLanes>& position, const Vec3Of<FloatLanes>& normal,
+                         const Material& material, LightingTermsOf<FloatLanes>* terms);
 
 // Gouraud: the lighting model at vertices [v_begin, v_end) (positions: theirs on lanes, a short
 // block padded), clamped there as OpenGL does, into lit.vertex_color (and terms).
