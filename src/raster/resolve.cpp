@@ -50,7 +50,34 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
         }
         fill_background(py, 0, buffer.touched_x0);
         fill_background(py, buffer.touched_x1 + 1, tile_w);
-        for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+        int lx = buffer.touched_x0;
+        if constexpr (kSamples == 1) {
+            // The commonest case (one sample, a plain background, no fog, no passes) a
+            // register's worth of pixels at a time: the loop below's operations lane by lane.
+            if (!sky && !frame.needs_position && !frame.passes) {
+                // The background's channels on every lane, as they are (no 0 + x, which turns -0 to +0).
+                auto every_lane = [](float v) {
+                    float lanes[kLanes];
+                    std::fill_n(lanes, kLanes, v);
+                    FloatLanes r;
+                    __builtin_memcpy(&r, lanes, sizeof r);
+                    return r;
+                };
+                const FloatLanes back[3] = {every_lane(background.x), every_lane(background.y), every_lane(background.z)};
+                for (; lx + kLanes - 1 <= buffer.touched_x1; lx += kLanes) {
+                    const uint32_t at = uint32_t(ly) * kTileSize + uint32_t(lx);
+                    MaskLanes covered;
+                    for (int i = 0; i < kLanes; ++i) covered[i] = buffer.triangle[at + uint32_t(i)] == kNoTriangle ? 0 : -1;
+                    const Vec3Of<FloatLanes> lit = load_interleaved3(&buffer.color[at].x);
+                    // sum = 0 + (the colour or the background), times 1 / samples.
+                    const Vec3Of<FloatLanes> pixel{(FloatLanes{} + (covered ? lit.x : back[0])) * inv_samples,
+                                                   (FloatLanes{} + (covered ? lit.y : back[1])) * inv_samples,
+                                                   (FloatLanes{} + (covered ? lit.z : back[2])) * inv_samples};
+                    store_interleaved3(pixel, &output.color.at(rect.x0 + lx, py).x);
+                }
+            }
+        }
+        for (; lx <= buffer.touched_x1; ++lx) {
             const int px = rect.x0 + lx;
             const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(kSamples);
             Color sum, background_sum;
