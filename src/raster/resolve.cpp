@@ -51,9 +51,11 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
         fill_background(py, 0, buffer.touched_x0);
         fill_background(py, buffer.touched_x1 + 1, tile_w);
         int lx = buffer.touched_x0;
+#if defined(__AVX2__)
         if constexpr (kSamples == 1) {
             // The commonest case (one sample, a plain background, no fog, no passes) a
             // register's worth of pixels at a time: the loop below's operations lane by lane.
+            // (With AVX2 only: on SSE's registers the selects go lane by lane.)
             if (!sky && !frame.needs_position && !frame.passes) {
                 // The background's channels on every lane, as they are (no 0 + x, which turns -0 to +0).
                 auto every_lane = [](float v) {
@@ -77,6 +79,7 @@ void resolve_tile_of(const Frame& frame, const TileRect& rect, const TileBuffers
                 }
             }
         }
+#endif
         for (; lx <= buffer.touched_x1; ++lx) {
             const int px = rect.x0 + lx;
             const uint32_t base = (uint32_t(ly) * kTileSize + uint32_t(lx)) * uint32_t(kSamples);

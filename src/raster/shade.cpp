@@ -333,9 +333,9 @@ namespace {
 void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const TileBuffers& buffer, size_t first,
                   size_t last, Vec3Of<FloatLanes>& position, Vec3Of<FloatLanes>& normal) {
     // Each triangle's values stored as floats once per run (neighbouring samples mostly share
-    // one), in slot j of field[f]; each lane's as whole registers: with AVX2 a permute of the
-    // slots by the lanes' slot numbers, otherwise a copy per lane (an insert per float costs
-    // more than either).
+    // one), in slot j of field[f], and permuted to the lanes by their slot numbers with AVX2
+    // (without it, every lane is its own slot: a permute on two SSE registers costs more than
+    // the stores it saves); either costs less than an insert per float.
     enum { kInvArea, kInvW0, kInvW1, kInvW2, kPosition = 4, kNormal = kPosition + 9, kFields = kNormal + 9 };
     alignas(64) float field[kFields][kLanes];
     alignas(64) float e1_of[kLanes], e2_of[kLanes];
@@ -344,7 +344,7 @@ void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const Ti
     Vec3 clipped_lambda[kLanes];
     const Vec3* const positions = frame.view.positions;
     const Vec3* const normals = frame.view.normals;
-    uint32_t slot_id = kNoTriangle;
+    [[maybe_unused]] uint32_t slot_id = kNoTriangle;
     int slots = 0;
     for (int i = 0; i < kLanes; ++i) {
         const uint32_t at = buffer.visible[std::min(first + size_t(i), last - 1)];
@@ -359,9 +359,14 @@ void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const Ti
             clipped_lanes |= 1u << i;
             clipped_lambda[i] = vertex_weights(frame, s, clipped_weights(chunk, s), e1_of[i], e2_of[i]);
         }
-        if (id != slot_id) {  // a triangle the lane before did not have: a new slot
+#if defined(__AVX2__)
+        const bool new_slot = id != slot_id;  // a triangle the lane before did not have
+        slot_id = id;
+#else
+        const bool new_slot = true;  // no permute: every lane its own slot
+#endif
+        if (new_slot) {
             const int j = slots++;
-            slot_id = id;
             field[kInvArea][j] = s.inv_area;
             for (int k = 0; k < 3; ++k) field[kInvW0 + k][j] = s.inv_w[k];
             const uint32_t* tri = &frame.mesh.indices[3 * size_t(s.source_triangle())];
@@ -376,12 +381,6 @@ void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const Ti
     }
     MaskLanes slot;
     __builtin_memcpy(&slot, slot_of, sizeof slot);
-#if !defined(__AVX2__)
-    // Without AVX2's permute: each lane's copy of its slot, lanes from the last down (a slot
-    // is never after its lane, so no slot is overwritten before its lanes have read it).
-    for (int i = kLanes - 1; i >= 0; --i)
-        for (int f = 0; f < kFields; ++f) field[f][i] = field[f][slot_of[i]];
-#endif
     auto lanes = [&](int f) {
         FloatLanes v;
         __builtin_memcpy(&v, field[f], sizeof v);
