@@ -277,18 +277,29 @@ inline const Vec3* clipped_weights(const Chunk& chunk, const ShadeTriangle& s) {
 // the scene asks (attributes are linear in clip space, not on screen: interpolate b/w and
 // renormalise; screen interpolation is the notes' linear I_a, I_b, I_p), then mapped through
 // a clipped piece's barycentric table (null when unclipped) or the swap of vertices 1 and 2.
+// Its two steps, for one sample (F = float) or a register's worth (F = FloatLanes), the same
+// operations either way: the screen-space barycentrics b from the edge values, and b made
+// perspective-correct with the vertices' 1/w.
+template <class F>
+inline void screen_barycentrics(F e1, F e2, F inv_area, F b[3]) {
+    b[1] = e1 * inv_area;
+    b[2] = e2 * inv_area;
+    b[0] = 1.0f - b[1] - b[2];
+}
+template <class F>
+inline void perspective_barycentrics(const F inv_w[3], F b[3]) {
+    const F q0 = b[0] * inv_w[0], q1 = b[1] * inv_w[1], q2 = b[2] * inv_w[2];
+    const F inv = 1.0f / (q0 + q1 + q2);
+    b[0] = q0 * inv;
+    b[1] = q1 * inv;
+    b[2] = q2 * inv;
+}
 inline Vec3 vertex_weights(const Frame& frame, const ShadeTriangle& s, const Vec3* clipped, float e1, float e2,
                            float* screen_b = nullptr) {
-    float b[3] = {0, e1 * s.inv_area, e2 * s.inv_area};
-    b[0] = 1.0f - b[1] - b[2];
+    float b[3];
+    screen_barycentrics(e1, e2, s.inv_area, b);
     if (screen_b) std::copy(b, b + 3, screen_b);
-    if (frame.perspective_correct) {
-        const float q0 = b[0] * s.inv_w[0], q1 = b[1] * s.inv_w[1], q2 = b[2] * s.inv_w[2];
-        const float inv = 1.0f / (q0 + q1 + q2);
-        b[0] = q0 * inv;
-        b[1] = q1 * inv;
-        b[2] = q2 * inv;
-    }
+    if (frame.perspective_correct) perspective_barycentrics(s.inv_w, b);
     if (clipped) return clipped[0] * b[0] + clipped[1] * b[1] + clipped[2] * b[2];
     if (s.swapped()) return {b[0], b[2], b[1]};
     return {b[0], b[1], b[2]};

@@ -408,16 +408,10 @@ void phong_points(const Frame& frame, const std::vector<Chunk>& chunks, const Ti
         corner_normal[k] = {lanes(kNormal + 3 * k), lanes(kNormal + 3 * k + 1), lanes(kNormal + 3 * k + 2)};
     }
     // vertex_weights on lanes.
-    FloatLanes b0, b1 = e1 * inv_area, b2 = e2 * inv_area;
-    b0 = 1.0f - b1 - b2;
-    if (frame.perspective_correct) {
-        const FloatLanes q0 = b0 * inv_w[0], q1 = b1 * inv_w[1], q2 = b2 * inv_w[2];
-        const FloatLanes inv = 1.0f / (q0 + q1 + q2);
-        b0 = q0 * inv;
-        b1 = q1 * inv;
-        b2 = q2 * inv;
-    }
-    Vec3Of<FloatLanes> lambda{b0, swapped ? b2 : b1, swapped ? b1 : b2};
+    FloatLanes b[3];
+    screen_barycentrics(e1, e2, inv_area, b);
+    if (frame.perspective_correct) perspective_barycentrics(inv_w, b);
+    Vec3Of<FloatLanes> lambda{b[0], swapped ? b[2] : b[1], swapped ? b[1] : b[2]};
     for (int i = 0; i < kLanes; ++i)
         if (clipped_lanes & (1u << i))
             lambda.x[i] = clipped_lambda[i].x, lambda.y[i] = clipped_lambda[i].y, lambda.z[i] = clipped_lambda[i].z;
