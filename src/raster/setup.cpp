@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 
 #include <algorithm>
+#include <cstddef>
 
 #include "core/parallel.h"
 #include "raster/shade.h"
@@ -65,6 +66,18 @@ void pixel_bounds(const EmitContext& context, I min_x, I max_x, I min_y, I max_y
     py1 = smaller((max_y - context.offset_min_y) >> kSubpixelBits, I{} + context.last_y);
 }
 
+// Files a raster record in the bin of every tile it touches.
+__attribute__((always_inline)) inline void bin_record(const EmitContext& context, const RasterTriangle& r) {
+    const int tx0 = r.px0 >> kTileBits, tx1 = r.px1 >> kTileBits;
+    const int ty0 = r.py0 >> kTileBits, ty1 = r.py1 >> kTileBits;
+    if (tx0 == tx1 && ty0 == ty1) {
+        context.bins[ty0 * context.tiles_x + tx0].push_back(r);
+    } else {
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) context.bins[ty * context.tiles_x + tx].push_back(r);
+    }
+}
+
 // Stores an emitted triangle: its shade record, its raster record (r, all but its index in
 // the chunk) in the bin of every tile it touches; flat lighting once per mesh triangle. A
 // clipped one (bary given) keeps its screen vertices x, y with its clipping weights.
@@ -90,14 +103,7 @@ __attribute__((always_inline)) inline void store_triangle(const EmitContext& con
         light_flat(context.frame, t, front, context.lit);
         flat_done = true;
     }
-    const int tx0 = r.px0 >> kTileBits, tx1 = r.px1 >> kTileBits;
-    const int ty0 = r.py0 >> kTileBits, ty1 = r.py1 >> kTileBits;
-    if (tx0 == tx1 && ty0 == ty1) {
-        context.bins[ty0 * context.tiles_x + tx0].push_back(r);
-    } else {
-        for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx) context.bins[ty * context.tiles_x + tx].push_back(r);
-    }
+    bin_record(context, r);
 }
 
 // Emits one screen triangle of mesh triangle t; bary is null for an unclipped triangle.
@@ -215,22 +221,46 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     if (context.one_sample)
         keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
                                                    context.offset_min_x, context.offset_min_y);
-    for (int l = 0; l < kNativeLanes; ++l) {
-        if (!keep[l]) continue;
-        RasterTriangle r;
-        const int32_t lane_at[3] = {at_corner[0][l], at_corner[1][l], at_corner[2][l]};
-        const int32_t lane_a[3] = {edge_a[0][l], edge_a[1][l], edge_a[2][l]};
-        const int32_t lane_b[3] = {edge_b[0][l], edge_b[1][l], edge_b[2][l]};
-        const int32_t lane_bias[3] = {bias[0][l], bias[1][l], bias[2][l]};
-        set_edges(r, lane_at, lane_a, lane_b, lane_bias);
-        r.z0 = z[0][l];
-        r.dz1 = dz1[l];
-        r.dz2 = dz2[l];
-        r.px0 = int16_t(px0[l]), r.py0 = int16_t(py0[l]), r.px1 = int16_t(px1[l]), r.py1 = int16_t(py1[l]);
-        const float lane_inv_w[3] = {inv_w[0][l], inv_w1[l], inv_w2[l]};
-        bool flat_done = false;
-        store_triangle(context, chunk, t + size_t(l), r, inv_area[l], lane_inv_w, swapped[l] != 0, front[l] != 0,
-                       nullptr, nullptr, nullptr, flat_done);
+    // The kept lanes' records, their words made on lanes and transposed into place, then
+    // filed in lane order as store_triangle files one: the chunk's next index in the tag, the
+    // shade record, the bins. (Extracted word by word, the records cost a setup as much again.)
+    static_assert(sizeof(RasterTriangle) == 12 * sizeof(int32_t) && offsetof(RasterTriangle, edges.a) == 12 &&
+                  offsetof(RasterTriangle, z0) == 24 && offsetof(RasterTriangle, px0) == 36 &&
+                  offsetof(RasterTriangle, tag) == 44);
+    static_assert(sizeof(ShadeTriangle) == 6 * sizeof(int32_t) && offsetof(ShadeTriangle, inv_w) == 4 &&
+                  offsetof(ShadeTriangle, source) == 16 && offsetof(ShadeTriangle, clipped) == 20);
+    auto pack16 = [](I low, I high) { return (low & 0xffff) | (high << 16); };  // two int16 fields, low first
+    auto bits = [](F f) { return I(f); };
+    I tag = I{} + int32_t(RasterTriangle::kBlockPath);  // set_edges' tag
+    for (int k = 0; k < 3; ++k) tag |= bias[k] & int32_t(1u << (RasterTriangle::kBiasShift + k));
+    const I raster_words[12] = {at_corner[0],          at_corner[1],          at_corner[2],
+                                pack16(edge_a[0], edge_a[1]), pack16(edge_a[2], edge_b[0]), pack16(edge_b[1], edge_b[2]),
+                                bits(z[0]),            bits(dz1),             bits(dz2),
+                                pack16(px0, py0),      pack16(px1, py1),      tag};
+    alignas(64) RasterTriangle staged[kNativeLanes];
+    for (int q = 0; q < 3; ++q)
+        store_records4(raster_words + 4 * q, reinterpret_cast<int32_t*>(staged) + 4 * q, sizeof(RasterTriangle) / 4);
+    const I shade_words[4] = {bits(inv_area), bits(inv_w[0]), bits(inv_w1), bits(inv_w2)};
+    alignas(64) ShadeTriangle staged_shade[kNativeLanes];
+    store_records4(shade_words, reinterpret_cast<int32_t*>(staged_shade), sizeof(ShadeTriangle) / 4);
+    I lane_index;
+    for (int l = 0; l < kNativeLanes; ++l) lane_index[l] = l;
+    alignas(64) int32_t source_of[kNativeLanes];
+    const I source = (int32_t(t) + lane_index) | (swapped & int32_t(ShadeTriangle::kSwapped)) |
+                     (front & int32_t(ShadeTriangle::kFront));
+    __builtin_memcpy(source_of, &source, sizeof source_of);
+    for (uint32_t kept = lane_bits(keep); kept != 0; kept &= kept - 1) {
+        const int l = __builtin_ctz(kept);
+        const uint32_t i = chunk.count++;
+        ShadeTriangle& sh = chunk.shade[i];
+        __builtin_memcpy(&sh, &staged_shade[l], 4 * sizeof(float));  // inv_area, inv_w
+        sh.source = uint32_t(source_of[l]);
+        sh.clipped = -1;
+        if (frame.method == ShadingMethod::Flat)
+            light_flat(frame, t + size_t(l), (uint32_t(source_of[l]) & ShadeTriangle::kFront) != 0, context.lit);
+        RasterTriangle& r = staged[l];
+        r.tag |= i;
+        bin_record(context, r);
     }
     return true;
 }

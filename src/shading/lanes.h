@@ -241,6 +241,17 @@ inline bool any_lane(const NativeInts& mask) {
 #endif
 }
 
+// Bit l set where lane l of a native mask is.
+inline uint32_t lane_bits(const NativeInts& mask) {
+#if defined(__AVX512F__)
+    return _mm512_test_epi32_mask(__m512i(mask), __m512i(mask));
+#elif defined(__AVX2__)
+    return uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(__m256i(mask))));
+#else
+    return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(__m128i(mask))));
+#endif
+}
+
 // Lane l = base[index[l]] (a gather: one instruction where the target has one; in the masked
 // form with every lane selected, as GCC 12 warns of the plain form's undefined operand).
 inline NativeInts gather_lanes(const int32_t* base, const NativeInts& index) {
@@ -306,6 +317,40 @@ inline void load_records4(const int32_t* base, const uint32_t* index, int stride
     field[2] = NativeInts(_mm_unpacklo_epi64(zw01, zw23));
     field[3] = NativeInts(_mm_unpackhi_epi64(zw01, zw23));
 #endif
+#endif
+}
+
+
+// The inverse of load_records4: field f's lane l to 32-bit word f of record l, which starts at
+// base + l * stride (in int32s). With AVX2 and SSE a 4 x 4 transpose (unpacks) and one
+// 16-byte store per record, instead of an extract and a store per word; with AVX-512 word by
+// word. A reader of a record loads it in 16-byte pieces or smaller: a wider load could not
+// take its bytes from these pending stores.
+inline void store_records4(const NativeInts field[4], int32_t* base, size_t stride) {
+    auto record = [&](int l) { return reinterpret_cast<__m128i*>(base + size_t(l) * stride); };
+#if defined(__AVX512F__)
+    for (int l = 0; l < kNativeLanes; ++l)
+        _mm_storeu_si128(record(l), _mm_setr_epi32(field[0][l], field[1][l], field[2][l], field[3][l]));
+#elif defined(__AVX2__)
+    // Per 128-bit half: xy01 holds fields 0 and 1 of records 0 and 1 (4 and 5) interleaved,
+    // and r[l] ends as record l in its low half and record l + 4 in its high half.
+    const __m256i f0 = __m256i(field[0]), f1 = __m256i(field[1]), f2 = __m256i(field[2]), f3 = __m256i(field[3]);
+    const __m256i xy01 = _mm256_unpacklo_epi32(f0, f1), xy23 = _mm256_unpackhi_epi32(f0, f1);
+    const __m256i zw01 = _mm256_unpacklo_epi32(f2, f3), zw23 = _mm256_unpackhi_epi32(f2, f3);
+    const __m256i r[4] = {_mm256_unpacklo_epi64(xy01, zw01), _mm256_unpackhi_epi64(xy01, zw01),
+                          _mm256_unpacklo_epi64(xy23, zw23), _mm256_unpackhi_epi64(xy23, zw23)};
+    for (int l = 0; l < 4; ++l) {
+        _mm_storeu_si128(record(l), _mm256_castsi256_si128(r[l]));
+        _mm_storeu_si128(record(l + 4), _mm256_extracti128_si256(r[l], 1));
+    }
+#else
+    const __m128i f0 = __m128i(field[0]), f1 = __m128i(field[1]), f2 = __m128i(field[2]), f3 = __m128i(field[3]);
+    const __m128i xy01 = _mm_unpacklo_epi32(f0, f1), xy23 = _mm_unpackhi_epi32(f0, f1);
+    const __m128i zw01 = _mm_unpacklo_epi32(f2, f3), zw23 = _mm_unpackhi_epi32(f2, f3);
+    _mm_storeu_si128(record(0), _mm_unpacklo_epi64(xy01, zw01));
+    _mm_storeu_si128(record(1), _mm_unpackhi_epi64(xy01, zw01));
+    _mm_storeu_si128(record(2), _mm_unpacklo_epi64(xy23, zw23));
+    _mm_storeu_si128(record(3), _mm_unpackhi_epi64(xy23, zw23));
 #endif
 }
 
