@@ -225,7 +225,8 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
     // it covers none of their sample points (one sample per pixel, at the pixel's centre):
     // random triangles of up to four pixels across, many with vertices on a coarse grid so that samples fall
     // on edges and the top-left rule decides. The test must say "covers" exactly when the
-    // general scan finds a sample, for one triangle and for a register's worth on lanes.
+    // general scan finds a sample, and its coverage bits (which the raster stage takes as they
+    // are) must name exactly the pixels the scan covers, for one triangle and on lanes.
     std::mt19937 rng(77);
     const SamplePattern pattern = sample_pattern(1);
     const int32_t sample_x = pattern.offsets[0].x, sample_y = pattern.offsets[0].y;
@@ -245,26 +246,47 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
         const int py0 = -((sample_y - min_y) >> kSubpixelBits), py1 = (max_y - sample_y) >> kSubpixelBits;
         if (px0 > px1 || py0 > py1 || px1 - px0 > 2 || py1 - py0 > 2) continue;
         bool scan_covers = false;
+        int32_t scan_bits = 0;  // bit dy * 3 + dx: the sample of pixel (px0 + dx, py0 + dy) covered
         for_each_covered_sample(EdgeFunctions(x, y), pattern, px0, px1, py0, py1,
-                                [&](int, int, int, int64_t, int64_t, int64_t) { scan_covers = true; });
+                                [&](int px, int py, int, int64_t, int64_t, int64_t) {
+                                    scan_covers = true;
+                                    scan_bits |= 1 << ((py - py0) * 3 + (px - px0));
+                                });
         int32_t at[3], a[3], b[3], bias[3];
         edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at, a, b, bias);
+        int32_t coverage = -1;
         const bool covers =
-            tiny_triangle_covers<3, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
+            tiny_triangle_coverage<3, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y, coverage) != 0;
         ASSERT_EQ(covers, scan_covers) << "trial " << trial;
-        // Bounds beyond the span are not tested: "covers".
+        ASSERT_EQ(coverage, scan_bits) << "trial " << trial;
+        // Bounds beyond the span are not tested: "covers", and no coverage bits.
         const bool small_bounds = px1 - px0 <= 1 && py1 - py0 <= 1;
+        int32_t coverage_2 = -1;
         const bool covers_2 =
-            tiny_triangle_covers<2, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y) != 0;
+            tiny_triangle_coverage<2, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y, coverage_2) != 0;
         ASSERT_EQ(covers_2, small_bounds ? scan_covers : true) << "trial " << trial;
+        if (!small_bounds) ASSERT_EQ(coverage_2, 0) << "trial " << trial;
+        if (small_bounds) {
+            // The same pixels, numbered by rows of two.
+            int32_t bits_2 = 0;
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx)
+                    if (scan_bits & (1 << (dy * 3 + dx))) bits_2 |= 1 << (dy * 2 + dx);
+            ASSERT_EQ(coverage_2, bits_2) << "trial " << trial;
+        }
         // The same triangle on every lane of a part.
         NativeInts lx[3], ly[3], lat[3], la[3], lb[3], lbias[3];
         for (int k = 0; k < 3; ++k) lx[k] = NativeInts{} + x[k], ly[k] = NativeInts{} + y[k];
         edges_at_corner<NativeInts>(lx, ly, NativeInts{} + px0 * kSubpixelScale, NativeInts{} + py0 * kSubpixelScale, lat, la,
                                   lb, lbias);
-        const NativeInts lanes = tiny_triangle_covers<3, NativeInts>(lat, la, lb, lbias, NativeInts{} + px0, NativeInts{} + px1,
-                                                                 NativeInts{} + py0, NativeInts{} + py1, sample_x, sample_y);
-        for (int l = 0; l < kNativeLanes; ++l) ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
+        NativeInts lane_coverage;
+        const NativeInts lanes =
+            tiny_triangle_coverage<3, NativeInts>(lat, la, lb, lbias, NativeInts{} + px0, NativeInts{} + px1,
+                                                  NativeInts{} + py0, NativeInts{} + py1, sample_x, sample_y, lane_coverage);
+        for (int l = 0; l < kNativeLanes; ++l) {
+            ASSERT_EQ(lanes[l] != 0, scan_covers) << "trial " << trial;
+            ASSERT_EQ(lane_coverage[l], scan_bits) << "trial " << trial;
+        }
         ++tested;
         (scan_covers ? covering : empty) += 1;
     }

@@ -48,7 +48,7 @@ constexpr int kTileBits = parallel::kThreadSanitizer ? 5 : 7;
 constexpr int kTileSize = 1 << kTileBits;
 constexpr uint32_t kNoTriangle = 0xffffffffu;
 // Setup drops triangles covering no sample when their bounds span at most this many pixels
-// (tiny_triangle_covers): 3 measured faster than 2 and 4 on the million-triangle sphere.
+// (tiny_triangle_coverage): 3 measured faster than 2 and 4 on the million-triangle sphere.
 constexpr int kTinySpan = 3;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.
@@ -100,18 +100,24 @@ struct RasterTriangle {
     };
     float z0, dz1, dz2;          // window depth: z0 + E_1 dz1 + E_2 dz2 at a sample
     int16_t px0, py0, px1, py1;  // covered pixels, inclusive, inside the viewport
-    uint32_t tag;                // its index in the chunk (its ShadeTriangle's), kBlockPath and the bias bits
+    uint32_t tag;                // its index in the chunk (its ShadeTriangle's), kBlockPath, coverage, bias bits
 
     // Vertices within kSmallTriangleExtent: it may take the block path, and has edges.
     static constexpr uint32_t kBlockPath = 1u << 31;
     // Bit kBiasShift + k: edge k is not top or left (its bias is -1).
     static constexpr int kBiasShift = 28;
-    static constexpr uint32_t kLocalMask = (1u << kBiasShift) - 1;
+    // A block-path triangle of one sample per pixel whose pixels span at most kTinySpan x
+    // kTinySpan: bit kCoverageShift + dy * kTinySpan + dx set where it covers the sample of
+    // pixel (px0 + dx, py0 + dy), as setup found (tiny_triangle_coverage); all clear otherwise.
+    static constexpr int kCoverageShift = kLocalBits;
+    static constexpr uint32_t kLocalMask = (1u << kLocalBits) - 1;
 
     bool takes_block_path() const { return tag & kBlockPath; }
     uint32_t local() const { return tag & kLocalMask; }  // the index in its chunk
+    uint32_t coverage() const { return (tag >> kCoverageShift) & ((1u << (kTinySpan * kTinySpan)) - 1); }
     int32_t bias(int k) const { return -int32_t((tag >> (kBiasShift + k)) & 1u); }
 };
+static_assert(RasterTriangle::kCoverageShift + kTinySpan * kTinySpan <= RasterTriangle::kBiasShift);
 static_assert(sizeof(RasterTriangle) == 48);
 
 // A block-path triangle's record: its edges, and kBlockPath with the bias bits in its tag (its

@@ -139,11 +139,13 @@ __attribute__((always_inline)) inline void emit(const EmitContext& context, Chun
     if (block_path) {
         int32_t at_corner[3], edge_a[3], edge_b[3], bias[3];
         edges_at_corner<int32_t>(x, y, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
+        int32_t coverage = 0;
         if (context.one_sample &&
-            !tiny_triangle_covers<kTinySpan, int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
-                                                      context.offset_min_x, context.offset_min_y))
+            !tiny_triangle_coverage<kTinySpan, int32_t>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+                                                        context.offset_min_x, context.offset_min_y, coverage))
             return;
         set_edges(r, at_corner, edge_a, edge_b, bias);
+        r.tag |= uint32_t(coverage) << RasterTriangle::kCoverageShift;
     } else {
         std::copy_n(x, 3, r.vertices.x);
         std::copy_n(y, 3, r.vertices.y);
@@ -218,9 +220,10 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     const I xs[3] = {x[0], x1, x2}, ys[3] = {y[0], y1, y2};
     I at_corner[3], edge_a[3], edge_b[3], bias[3];
     edges_at_corner<I>(xs, ys, px0 * kSubpixelScale, py0 * kSubpixelScale, at_corner, edge_a, edge_b, bias);
+    I coverage = I{};
     if (context.one_sample)
-        keep &= tiny_triangle_covers<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
-                                                   context.offset_min_x, context.offset_min_y);
+        keep &= tiny_triangle_coverage<kTinySpan, I>(at_corner, edge_a, edge_b, bias, px0, px1, py0, py1,
+                                                     context.offset_min_x, context.offset_min_y, coverage);
     // The kept lanes' records, their words made on lanes and transposed into place, then
     // filed in lane order as store_triangle files one: the chunk's next index in the tag, the
     // shade record, the bins. (Extracted word by word, the records cost a setup as much again.)
@@ -231,7 +234,8 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
                   offsetof(ShadeTriangle, source) == 16 && offsetof(ShadeTriangle, clipped) == 20);
     auto pack16 = [](I low, I high) { return (low & 0xffff) | (high << 16); };  // two int16 fields, low first
     auto bits = [](F f) { return I(f); };
-    I tag = I{} + int32_t(RasterTriangle::kBlockPath);  // set_edges' tag
+    // emit's tag: set_edges' with the coverage.
+    I tag = (I{} + int32_t(RasterTriangle::kBlockPath)) | (coverage << RasterTriangle::kCoverageShift);
     for (int k = 0; k < 3; ++k) tag |= bias[k] & int32_t(1u << (RasterTriangle::kBiasShift + k));
     const I raster_words[12] = {at_corner[0],          at_corner[1],          at_corner[2],
                                 pack16(edge_a[0], edge_a[1]), pack16(edge_a[2], edge_b[0]), pack16(edge_b[1], edge_b[2]),

@@ -50,6 +50,8 @@ struct BlockLayout {
     BlockInts offset_x, offset_y;  // sample position from the block corner
     // rect[lo][hi]: -1 on lanes whose pixel column (or row) within the block is in [lo, hi]
     BlockInts columns[4][4], rows[4][4];
+    // The first and the last part holding lanes of pixel row r of the block.
+    int first_part_of_row[4], last_part_of_row[4];
     int samples;
     int pixels;  // the block is pixels x pixels
 
@@ -64,6 +66,12 @@ struct BlockLayout {
                     columns[lo][hi].set(lane, column >= lo && column <= hi ? -1 : 0);
                     rows[lo][hi].set(lane, row >= lo && row <= hi ? -1 : 0);
                 }
+        }
+        const int row_lanes = kBlockLanes / pixels;  // a row's samples are consecutive lanes
+        for (int row = 0; row < 4; ++row) {
+            const int first_lane = std::min(row, pixels - 1) * row_lanes;
+            first_part_of_row[row] = first_lane / kNativeLanes;
+            last_part_of_row[row] = (first_lane + row_lanes - 1) / kNativeLanes;
         }
     }
 };
@@ -101,22 +109,30 @@ inline void edges_at_corner(const I x[3], const I y[3], I corner_x, I corner_y, 
 // of them, by edges_at_corner's values at the corner of pixel (px0, py0): the block path's
 // test (the same integers, the same top-left rule), made in setup. -1 (true) for larger
 // bounds, which it does not test. A third of a dense mesh's triangles cover no sample at all;
-// so found before they are stored and binned, they cost the raster stage nothing.
+// so found before they are stored and binned, they cost the raster stage nothing. coverage
+// gets bit dy * kSpan + dx set where the sample of pixel (px0 + dx, py0 + dy) is covered, and
+// 0 for larger bounds: the raster stage then tests nothing more.
 template <int kSpan, class I>
-inline I tiny_triangle_covers(const I at_corner[3], const I a[3], const I b[3], const I bias[3], I px0, I px1, I py0,
-                              I py1, int32_t sample_x, int32_t sample_y) {
+inline I tiny_triangle_coverage(const I at_corner[3], const I a[3], const I b[3], const I bias[3], I px0, I px1,
+                                I py0, I py1, int32_t sample_x, int32_t sample_y, I& coverage) {
+    static_assert(kSpan * kSpan <= 31);
     const I tiny = as_mask(px1 - px0 < kSpan) & as_mask(py1 - py0 < kSpan);
-    I covers = I{};
-    for (int dy = 0; dy < kSpan; ++dy)
+    // E_k + bias_k at the first pixel's sample, then a pixel to the right adds 256 A_k and one
+    // down 256 B_k: the same integers as A_k x + B_k y at each point.
+    I row_start[3];
+    for (int k = 0; k < 3; ++k) row_start[k] = at_corner[k] + a[k] * sample_x + b[k] * sample_y + bias[k];
+    I bits = I{};
+    for (int dy = 0; dy < kSpan; ++dy) {
+        I e[3] = {row_start[0], row_start[1], row_start[2]};
         for (int dx = 0; dx < kSpan; ++dx) {
-            const int32_t x = dx * kSubpixelScale + sample_x, y = dy * kSubpixelScale + sample_y;
             const I in_bounds = as_mask(px0 + dx <= px1) & as_mask(py0 + dy <= py1);
-            const I biased_or = (at_corner[0] + a[0] * x + b[0] * y + bias[0]) |
-                                (at_corner[1] + a[1] * x + b[1] * y + bias[1]) |
-                                (at_corner[2] + a[2] * x + b[2] * y + bias[2]);
-            covers |= in_bounds & as_mask(biased_or >= 0);
+            bits |= in_bounds & as_mask((e[0] | e[1] | e[2]) >= 0) & int32_t(1u << (dy * kSpan + dx));
+            for (int k = 0; k < 3; ++k) e[k] += a[k] * kSubpixelScale;
         }
-    return covers | ~tiny;
+        for (int k = 0; k < 3; ++k) row_start[k] += b[k] * kSubpixelScale;
+    }
+    coverage = bits & tiny;
+    return as_mask(bits != 0) | ~tiny;
 }
 
 // A triangle's edge functions relative to a pixel origin, in int32. The triangle (x, y in
@@ -141,6 +157,9 @@ struct BlockEdges {
 // pixels from the edges' origin.
 struct BlockCoverage {
     BlockInts inside, e1, e2;
+    // Parts outside [part_lo, part_hi] lie outside the rows asked for: inside, e1 and e2 are 0
+    // there. (Most small triangles' rows fit one part: the other's edges are not evaluated.)
+    int part_lo, part_hi;
 };
 
 inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_corner[3], const BlockLayout& layout,
@@ -160,7 +179,13 @@ inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_co
     const BlockInts& columns = layout.columns[column_lo][column_hi];
     const BlockInts& rows = layout.rows[row_lo][row_hi];
     BlockCoverage cover;
+    cover.part_lo = layout.first_part_of_row[row_lo];
+    cover.part_hi = layout.last_part_of_row[row_hi];
     for (int p = 0; p < kBlockParts; ++p) {
+        if (p < cover.part_lo || p > cover.part_hi) {
+            cover.inside.part[p] = cover.e1.part[p] = cover.e2.part[p] = NativeInts{};
+            continue;
+        }
         const NativeInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
         const NativeInts e0 = at_corner[0] + edges.a[0] * ox + edges.b[0] * oy;
         const NativeInts e1 = at_corner[1] + edges.a[1] * ox + edges.b[1] * oy;

@@ -105,7 +105,20 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
     uint32_t* const triangle = buffer.triangle.data();
     float* const e1_of = buffer.e1.data();
     float* const e2_of = buffer.e2.data();
-    int touched_x0 = kTileSize, touched_y0 = kTileSize, touched_x1 = -1, touched_y1 = -1;
+    // The union of the records' pixel bounds, clipped to the tile once at the end (the union of
+    // the clipped bounds is the clipped union).
+    int bounds_x0 = rect.x1 + 1, bounds_y0 = rect.y1 + 1, bounds_x1 = rect.x0 - 1, bounds_y1 = rect.y0 - 1;
+    // The frame's switches as locals: the compiler would otherwise reload them after every
+    // store to the buffers.
+    const bool block_path = frame.block_path, any_masked = frame.any_masked;
+    // One sample per pixel: a tiny triangle's block at (px0, py0) must lie in the tile's buffer,
+    // and lane l of the block (row l / 4, column l % 4) holds coverage bit row * kTinySpan + column.
+    const int last_block_x = rect.x0 + kTileSize - kBlock, last_block_y = rect.y0 + kTileSize - kBlock;
+    BlockInts tiny_bit;
+    for (int lane = 0; lane < kBlockLanes; ++lane) {
+        const int column = lane % kBlock, row = lane / kBlock;
+        tiny_bit.set(lane, column < kTinySpan && row < kTinySpan ? int32_t(1u << (row * kTinySpan + column)) : 0);
+    }
     for (size_t c = 0; c < frame.chunk_count; ++c) {
         const Chunk& chunk = chunks[c];
         // The start of a later chunk's records for this tile, a cache miss each otherwise.
@@ -120,39 +133,60 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
             const uint32_t id = triangle_id(c, local);
             const int x0 = std::max(int(s.px0), rect.x0), x1 = std::min(int(s.px1), rect.x1);
             const int y0 = std::max(int(s.py0), rect.y0), y1 = std::min(int(s.py1), rect.y1);
-            touched_x0 = std::min(touched_x0, x0 - rect.x0);
-            touched_x1 = std::max(touched_x1, x1 - rect.x0);
-            touched_y0 = std::min(touched_y0, y0 - rect.y0);
-            touched_y1 = std::max(touched_y1, y1 - rect.y0);
+            bounds_x0 = std::min(bounds_x0, int(s.px0));
+            bounds_x1 = std::max(bounds_x1, int(s.px1));
+            bounds_y0 = std::min(bounds_y0, int(s.py0));
+            bounds_y1 = std::max(bounds_y1, int(s.py1));
             // A cut-out material's triangles take the general path, which tests alpha per sample.
-            const Material* const mask = cut_out_material(frame, chunk, local);
-            if (frame.block_path && s.takes_block_path() && !mask) {
+            const Material* const mask = any_masked ? cut_out_material(frame, chunk, local) : nullptr;
+            // The depth test and the writes of part p of a block (its first entry at `first`):
+            // the samples inside that are nearer keep this triangle and its edge values.
+            auto depth_test_part = [&](int p, size_t first, NativeInts inside, NativeInts e1_int, NativeInts e2_int) {
+                const NativeFloats e1 = __builtin_convertvector(e1_int, NativeFloats);
+                const NativeFloats e2 = __builtin_convertvector(e2_int, NativeFloats);
+                const NativeFloats z = depth_at(s, e1, e2);
+                const size_t at = first + part_offset<kRowEntries, kRowStride>(p);
+                const NativeFloats old_depth = load_part<kRowEntries, kRowStride, NativeFloats>(depth + at);
+                const NativeInts pass = inside & (z < old_depth);
+                if (!any_lane(pass)) return;
+                // The shade stage reads this triangle's record soon after: fetch it now.
+                __builtin_prefetch(&chunk.shade[local]);
+                store_part<kRowEntries, kRowStride>(NativeFloats(pass ? z : old_depth), depth + at);
+                const NativeInts old_triangle = load_part<kRowEntries, kRowStride, NativeInts>(triangle + at);
+                store_part<kRowEntries, kRowStride>(NativeInts(pass ? NativeInts{} + int32_t(id) : old_triangle),
+                                                     triangle + at);
+                const NativeFloats old_e1 = load_part<kRowEntries, kRowStride, NativeFloats>(e1_of + at);
+                store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e1 : old_e1), e1_of + at);
+                const NativeFloats old_e2 = load_part<kRowEntries, kRowStride, NativeFloats>(e2_of + at);
+                store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e2 : old_e2), e2_of + at);
+            };
+            const uint32_t coverage = s.coverage();
+            if (kSamples == 1 && coverage != 0 && block_path && !mask && s.px0 >= rect.x0 && s.py0 >= rect.y0 &&
+                s.px0 <= last_block_x && s.py0 <= last_block_y) {
+                // A tiny triangle whose block (at its first pixel) lies in this tile: setup found
+                // the samples it covers, and only E_1 and E_2 are left to evaluate.
+                const size_t first = size_t(s.py0 - rect.y0) * kTileSize + size_t(s.px0 - rect.x0);
+                const BlockLayout& layout = frame.block_layout;
+                const int part_hi = layout.last_part_of_row[s.py1 - s.py0];
+                const int32_t at1 = s.edges.at_corner[1], at2 = s.edges.at_corner[2];
+                const int32_t a1 = s.edges.a[1], b1 = s.edges.b[1], a2 = s.edges.a[2], b2 = s.edges.b[2];
+                for (int p = 0; p <= part_hi; ++p) {
+                    const NativeInts inside = (tiny_bit.part[p] & int32_t(coverage)) != 0;
+                    if (!any_lane(inside)) continue;
+                    const NativeInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
+                    depth_test_part(p, first, inside, at1 + a1 * ox + b1 * oy, at2 + a2 * ox + b2 * oy);
+                }
+                continue;
+            }
+            if (block_path && s.takes_block_path() && !mask) {
                 // The block path: all samples of a block at once; blocks stay inside the
                 // tile's buffer (which is whole tiles even at the image's edge).
                 for_each_block(block_edges(s), s.px0, s.py0, frame.block_layout, x0, x1, y0, y1, rect.x0 + kTileSize,
                                rect.y0 + kTileSize, [&](const BlockCoverage& cover, int bx, int by) {
                     const size_t first = (size_t(by - rect.y0) * kTileSize + size_t(bx - rect.x0)) * kSamples;
-                    for (int p = 0; p < kBlockParts; ++p) {
-                        const NativeInts inside = cover.inside.part[p];
-                        if (!any_lane(inside)) continue;
-                        const NativeFloats e1 = __builtin_convertvector(cover.e1.part[p], NativeFloats);
-                        const NativeFloats e2 = __builtin_convertvector(cover.e2.part[p], NativeFloats);
-                        const NativeFloats z = depth_at(s, e1, e2);
-                        const size_t at = first + part_offset<kRowEntries, kRowStride>(p);
-                        const NativeFloats old_depth = load_part<kRowEntries, kRowStride, NativeFloats>(depth + at);
-                        const NativeInts pass = inside & (z < old_depth);
-                        if (!any_lane(pass)) continue;
-                        // The shade stage reads this triangle's record soon after: fetch it now.
-                        __builtin_prefetch(&chunk.shade[local]);
-                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? z : old_depth), depth + at);
-                        const NativeInts old_triangle = load_part<kRowEntries, kRowStride, NativeInts>(triangle + at);
-                        store_part<kRowEntries, kRowStride>(NativeInts(pass ? NativeInts{} + int32_t(id) : old_triangle),
-                                                             triangle + at);
-                        const NativeFloats old_e1 = load_part<kRowEntries, kRowStride, NativeFloats>(e1_of + at);
-                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e1 : old_e1), e1_of + at);
-                        const NativeFloats old_e2 = load_part<kRowEntries, kRowStride, NativeFloats>(e2_of + at);
-                        store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e2 : old_e2), e2_of + at);
-                    }
+                    for (int p = cover.part_lo; p <= cover.part_hi; ++p)
+                        if (any_lane(cover.inside.part[p]))
+                            depth_test_part(p, first, cover.inside.part[p], cover.e1.part[p], cover.e2.part[p]);
                 });
                 continue;
             }
@@ -180,8 +214,9 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
                 });
         }
     }
-    buffer.touched_x0 = touched_x0, buffer.touched_x1 = touched_x1;
-    buffer.touched_y0 = touched_y0, buffer.touched_y1 = touched_y1;
+    // Nothing binned here: an empty rectangle (x0 > x1), as before any record.
+    buffer.touched_x0 = std::max(bounds_x0, rect.x0) - rect.x0, buffer.touched_x1 = std::min(bounds_x1, rect.x1) - rect.x0;
+    buffer.touched_y0 = std::max(bounds_y0, rect.y0) - rect.y0, buffer.touched_y1 = std::min(bounds_y1, rect.y1) - rect.y0;
 }
 
 }  // namespace
