@@ -265,8 +265,9 @@ TEST(EdgeFunctions, TinyTriangleTestAgreesWithTheGeneralScan) {
         const bool covers_2 =
             tiny_triangle_coverage<2, int32_t>(at, a, b, bias, px0, px1, py0, py1, sample_x, sample_y, coverage_2) != 0;
         ASSERT_EQ(covers_2, small_bounds ? scan_covers : true) << "trial " << trial;
-        if (!small_bounds) ASSERT_EQ(coverage_2, 0) << "trial " << trial;
-        if (small_bounds) {
+        if (!small_bounds) {
+            ASSERT_EQ(coverage_2, 0) << "trial " << trial;
+        } else {
             // The same pixels, numbered by rows of two.
             int32_t bits_2 = 0;
             for (int dy = 0; dy < 2; ++dy)

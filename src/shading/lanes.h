@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace senca {
 
@@ -152,41 +153,45 @@ inline Vec3Of<F> normalize(const Vec3Of<F>& a) {
 
 // kLanes consecutive 3- or 4-float records (Vec3, Vec4, a screen vertex) to and from one
 // lanes vector per component, by two-register shuffles (a few per vector) instead of a
-// scalar insert or extract per float. The shuffle masks, made once:
+// scalar insert or extract per float. The shuffle masks are compile-time constants, so the
+// compiler picks the target's own permutes for each (a mask read from memory costs a general
+// two-register permute per shuffle: on AVX2 several instructions each).
 // deinterleave: component c of record l is float 3l + c of three consecutive vectors,
 // taken from the first two, then the third; interleave the other way round.
-struct InterleaveMasks {
-    MaskLanes from3_first[3], from3_second[3];  // three vectors to x, y, z
-    MaskLanes to3_first[3], to3_second[3];      // x, y (first), then z, to three vectors
-    MaskLanes to4_low[4], to4_high[4], to4_pick[4];  // x, y / z, w, then the pick, to four vectors
-};
-inline const InterleaveMasks& interleave_masks() {
-    static const InterleaveMasks masks = [] {
-        InterleaveMasks m{};
-        constexpr int K = kLanes;
-        for (int c = 0; c < 3; ++c)
-            for (int l = 0; l < K; ++l) {
-                const int at = 3 * l + c;  // in the three vectors' concatenation
-                m.from3_first[c][l] = at < 2 * K ? at : 0;
-                m.from3_second[c][l] = at < 2 * K ? l : K + at - 2 * K;
-            }
-        for (int v = 0; v < 3; ++v)
-            for (int i = 0; i < K; ++i) {
-                const int j = v * K + i, c = j % 3, record = j / 3;
-                m.to3_first[v][i] = c == 0 ? record : c == 1 ? K + record : 0;
-                m.to3_second[v][i] = c == 2 ? K + record : i;
-            }
-        for (int v = 0; v < 4; ++v)
-            for (int i = 0; i < K; ++i) {
-                const int j = v * K + i, c = j % 4, record = j / 4;
-                m.to4_low[v][i] = c == 0 ? record : K + record;   // x or y
-                m.to4_high[v][i] = c == 2 ? record : K + record;  // z or w
-                m.to4_pick[v][i] = c < 2 ? i : K + i;
-            }
-        return m;
-    }();
-    return masks;
+template <class Lane, size_t... I>
+constexpr MaskLanes lane_mask(Lane lane, std::index_sequence<I...>) {
+    return MaskLanes{int32_t(lane(int(I)))...};
 }
+template <class Lane>
+constexpr MaskLanes lane_mask(Lane lane) {
+    return lane_mask(lane, std::make_index_sequence<kLanes>{});
+}
+namespace interleave {
+constexpr int K = kLanes;
+// Three vectors to component c.
+template <int c>
+constexpr MaskLanes from3_first = lane_mask([](int l) { return 3 * l + c < 2 * K ? 3 * l + c : 0; });
+template <int c>
+constexpr MaskLanes from3_second = lane_mask([](int l) { return 3 * l + c < 2 * K ? l : K + 3 * l + c - 2 * K; });
+// x, y (first), then z, to vector v of three.
+template <int v>
+constexpr MaskLanes to3_first = lane_mask([](int i) {
+    const int j = v * K + i, c = j % 3, record = j / 3;
+    return c == 0 ? record : c == 1 ? K + record : 0;
+});
+template <int v>
+constexpr MaskLanes to3_second = lane_mask([](int i) {
+    const int j = v * K + i, c = j % 3, record = j / 3;
+    return c == 2 ? K + record : i;
+});
+// x, y / z, w, then the pick, to vector v of four.
+template <int v>
+constexpr MaskLanes to4_low = lane_mask([](int i) { return (v * K + i) % 4 == 0 ? (v * K + i) / 4 : K + (v * K + i) / 4; });
+template <int v>
+constexpr MaskLanes to4_high = lane_mask([](int i) { return (v * K + i) % 4 == 2 ? (v * K + i) / 4 : K + (v * K + i) / 4; });
+template <int v>
+constexpr MaskLanes to4_pick = lane_mask([](int i) { return (v * K + i) % 4 < 2 ? i : K + i; });
+}  // namespace interleave
 // Lane i of the result is lane mask[i] of a and b's concatenation: GCC's __builtin_shuffle;
 // clang (the fuzz build) has no shuffle by run-time indices, so there a loop does it.
 inline FloatLanes shuffle_lanes(FloatLanes a, FloatLanes b, MaskLanes mask) {
@@ -203,30 +208,29 @@ inline FloatLanes shuffle_lanes(FloatLanes a, FloatLanes b, MaskLanes mask) {
 }
 // Records from at (3 kLanes floats) as x, y, z lanes.
 inline Vec3Of<FloatLanes> load_interleaved3(const float* at) {
+    using namespace interleave;
     FloatLanes v[3];
     __builtin_memcpy(v, at, sizeof v);
-    const InterleaveMasks& m = interleave_masks();
-    Vec3Of<FloatLanes> r;
-    FloatLanes* out[3] = {&r.x, &r.y, &r.z};
-    for (int c = 0; c < 3; ++c)
-        *out[c] = shuffle_lanes(shuffle_lanes(v[0], v[1], m.from3_first[c]), v[2], m.from3_second[c]);
-    return r;
+    return {shuffle_lanes(shuffle_lanes(v[0], v[1], from3_first<0>), v[2], from3_second<0>),
+            shuffle_lanes(shuffle_lanes(v[0], v[1], from3_first<1>), v[2], from3_second<1>),
+            shuffle_lanes(shuffle_lanes(v[0], v[1], from3_first<2>), v[2], from3_second<2>)};
 }
 // x, y, z lanes as kLanes records of 3 floats at at.
 inline void store_interleaved3(const Vec3Of<FloatLanes>& r, float* at) {
-    const InterleaveMasks& m = interleave_masks();
-    FloatLanes v[3];
-    for (int k = 0; k < 3; ++k)
-        v[k] = shuffle_lanes(shuffle_lanes(r.x, r.y, m.to3_first[k]), r.z, m.to3_second[k]);
+    using namespace interleave;
+    const FloatLanes v[3] = {shuffle_lanes(shuffle_lanes(r.x, r.y, to3_first<0>), r.z, to3_second<0>),
+                             shuffle_lanes(shuffle_lanes(r.x, r.y, to3_first<1>), r.z, to3_second<1>),
+                             shuffle_lanes(shuffle_lanes(r.x, r.y, to3_first<2>), r.z, to3_second<2>)};
     __builtin_memcpy(at, v, sizeof v);
 }
 // x, y, z, w lanes as kLanes records of 4 floats (or float-sized values) at at.
 inline void store_interleaved4(FloatLanes x, FloatLanes y, FloatLanes z, FloatLanes w, void* at) {
-    const InterleaveMasks& m = interleave_masks();
-    FloatLanes v[4];
-    for (int k = 0; k < 4; ++k)
-        v[k] = shuffle_lanes(shuffle_lanes(x, y, m.to4_low[k]), shuffle_lanes(z, w, m.to4_high[k]),
-                                 m.to4_pick[k]);
+    using namespace interleave;
+    const FloatLanes v[4] = {
+        shuffle_lanes(shuffle_lanes(x, y, to4_low<0>), shuffle_lanes(z, w, to4_high<0>), to4_pick<0>),
+        shuffle_lanes(shuffle_lanes(x, y, to4_low<1>), shuffle_lanes(z, w, to4_high<1>), to4_pick<1>),
+        shuffle_lanes(shuffle_lanes(x, y, to4_low<2>), shuffle_lanes(z, w, to4_high<2>), to4_pick<2>),
+        shuffle_lanes(shuffle_lanes(x, y, to4_low<3>), shuffle_lanes(z, w, to4_high<3>), to4_pick<3>)};
     __builtin_memcpy(at, v, sizeof v);
 }
 
