@@ -174,6 +174,31 @@ Color gouraud_color(const Frame& frame, const GouraudTriangle& g, float e1, floa
     const Vec3 lambda = vertex_weights(frame, *g.shade, g.clipped, e1, e2);
     return barycentric(g.c0, g.c1, g.c2, lambda);
 }
+// gouraud_color at kLanes consecutive samples of one unclipped triangle (edge values e1_at[],
+// e2_at[]), the same operations lane by lane, the colours to `out` as kLanes Colors.
+__attribute__((always_inline)) inline void gouraud_colors(const Frame& frame, const GouraudTriangle& g, const float* e1_at, const float* e2_at, Color* out) {
+    const ShadeTriangle& s = *g.shade;
+    FloatLanes e1, e2;
+    __builtin_memcpy(&e1, e1_at, sizeof e1);
+    __builtin_memcpy(&e2, e2_at, sizeof e2);
+    FloatLanes b[3];
+    screen_barycentrics(e1, e2, FloatLanes{} + s.inv_area, b);
+    if (frame.perspective_correct) {
+        const FloatLanes inv_w[3] = {FloatLanes{} + s.inv_w[0], FloatLanes{} + s.inv_w[1], FloatLanes{} + s.inv_w[2]};
+        perspective_barycentrics(inv_w, b);
+    }
+    if (s.swapped()) std::swap(b[1], b[2]);
+    // barycentric's a0 w.x + a1 w.y + a2 w.z, per component.
+    auto mix = [&](float a0, float a1, float a2) { return a0 * b[0] + a1 * b[1] + a2 * b[2]; };
+    store_interleaved3({mix(g.c0.x, g.c1.x, g.c2.x), mix(g.c0.y, g.c1.y, g.c2.y), mix(g.c0.z, g.c1.z, g.c2.z)},
+                       &out->x);
+}
+// Whether the kLanes entries from at all hold triangle id.
+bool run_of(const uint32_t* at, uint32_t id) {
+    MaskLanes ids;
+    __builtin_memcpy(&ids, at, sizeof ids);
+    return all_lanes(ids == int32_t(id));
+}
 void interpolate_vertex_colors(const Frame& frame, const std::vector<Chunk>& chunks, const LitColors& lit,
                                TileBuffers& buffer) {
     const uint32_t* const visible = buffer.visible.data();
@@ -298,25 +323,39 @@ void shade_gouraud_tile(const Frame& frame, const std::vector<Chunk>& chunks, co
     const Color background = frame.scene.output.background;
     const int tile_w = rect.x1 - rect.x0 + 1, tile_h = rect.y1 - rect.y0 + 1;
     const uint32_t* const triangle = buffer.triangle.data();
+    const float* const e1_of = buffer.e1.data();
+    const float* const e2_of = buffer.e2.data();
+    // As locals: the colour stores might otherwise alias them, and they would be reloaded.
+    const int x0 = buffer.touched_x0, x1 = buffer.touched_x1, y0 = buffer.touched_y0, y1 = buffer.touched_y1;
     uint32_t cached = kNoTriangle;
     GouraudTriangle g{};
     for (int ly = 0; ly < tile_h; ++ly) {
         Color* const out = &image.at(rect.x0, rect.y0 + ly);
-        if (ly < buffer.touched_y0 || ly > buffer.touched_y1) {
+        if (ly < y0 || ly > y1) {
             std::fill_n(out, tile_w, background);
             continue;
         }
-        std::fill_n(out, buffer.touched_x0, background);
-        std::fill_n(out + buffer.touched_x1 + 1, tile_w - buffer.touched_x1 - 1, background);
-        for (int lx = buffer.touched_x0; lx <= buffer.touched_x1; ++lx) {
+        std::fill_n(out, x0, background);
+        std::fill_n(out + x1 + 1, tile_w - x1 - 1, background);
+        for (int lx = x0; lx <= x1; ++lx) {
             const uint32_t at = uint32_t(ly) * kTileSize + uint32_t(lx);
             const uint32_t id = triangle[at];
             if (id == kNoTriangle) {
                 out[lx] = background;
                 continue;
             }
-            if (id != cached) g = gouraud_triangle(frame, chunks, lit, cached = id);
-            out[lx] = gouraud_color(frame, g, buffer.e1[at], buffer.e2[at]);
+            // A run of kLanes pixels of one triangle (a large triangle's rows) on lanes; looked
+            // for only from a triangle's second pixel on (a dense mesh's triangles mostly
+            // cover one or two).
+            if (id != cached) {
+                g = gouraud_triangle(frame, chunks, lit, cached = id);
+            } else if (!g.clipped && lx + kLanes - 1 <= x1 && triangle[at + kLanes - 1] == id &&
+                       run_of(triangle + at, id)) {
+                gouraud_colors(frame, g, e1_of + at, e2_of + at, out + lx);
+                lx += kLanes - 1;
+                continue;
+            }
+            out[lx] = gouraud_color(frame, g, e1_of[at], e2_of[at]);
         }
     }
 }

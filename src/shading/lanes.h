@@ -256,6 +256,15 @@ inline uint32_t lane_bits(const NativeInts& mask) {
 #endif
 }
 
+// Whether every lane of a mask is set.
+inline bool all_lanes(const MaskLanes& mask) {
+    NativeInts parts[kLanes / kNativeLanes];
+    __builtin_memcpy(parts, &mask, sizeof parts);
+    bool all = true;
+    for (const NativeInts& part : parts) all = all && lane_bits(part) == (1u << kNativeLanes) - 1;
+    return all;
+}
+
 // Lane l = base[index[l]] (a gather: one instruction where the target has one; in the masked
 // form with every lane selected, as GCC 12 warns of the plain form's undefined operand).
 inline NativeInts gather_lanes(const int32_t* base, const NativeInts& index) {
