@@ -107,8 +107,9 @@ struct RasterTriangle {
     // Bit kBiasShift + k: edge k is not top or left (its bias is -1).
     static constexpr int kBiasShift = 28;
     // A block-path triangle of one sample per pixel whose pixels span at most kTinySpan x
-    // kTinySpan: bit kCoverageShift + dy * kTinySpan + dx set where it covers the sample of
-    // pixel (px0 + dx, py0 + dy), as setup found (tiny_triangle_coverage); all clear otherwise.
+    // kTinySpan, and whose block at (px0, py0) lies in one tile: bit kCoverageShift + dy *
+    // kTinySpan + dx set where it covers the sample of pixel (px0 + dx, py0 + dy), as setup
+    // found (tiny_triangle_coverage); all clear otherwise.
     static constexpr int kCoverageShift = kLocalBits;
     static constexpr uint32_t kLocalMask = (1u << kLocalBits) - 1;
 

@@ -66,6 +66,14 @@ void pixel_bounds(const EmitContext& context, I min_x, I max_x, I min_y, I max_y
     py1 = smaller((max_y - context.offset_min_y) >> kSubpixelBits, I{} + context.last_y);
 }
 
+// -1 where the block path's block at pixel (px0, py0) lies in one tile: the raster stage then
+// takes a tiny triangle's coverage as it is (RasterTriangle::coverage).
+template <class I>
+I block_in_tile(I px0, I py0) {
+    constexpr int kLast = kTileSize - block_pixels(1);  // the last block corner within a tile
+    return as_mask((px0 & (kTileSize - 1)) <= kLast) & as_mask((py0 & (kTileSize - 1)) <= kLast);
+}
+
 // Files a raster record in the bin of every tile it touches.
 __attribute__((always_inline)) inline void bin_record(const EmitContext& context, const RasterTriangle& r) {
     const int tx0 = r.px0 >> kTileBits, tx1 = r.px1 >> kTileBits;
@@ -145,7 +153,7 @@ __attribute__((always_inline)) inline void emit(const EmitContext& context, Chun
                                                         context.offset_min_x, context.offset_min_y, coverage))
             return;
         set_edges(r, at_corner, edge_a, edge_b, bias);
-        r.tag |= uint32_t(coverage) << RasterTriangle::kCoverageShift;
+        r.tag |= uint32_t(coverage & block_in_tile(px0, py0)) << RasterTriangle::kCoverageShift;
     } else {
         std::copy_n(x, 3, r.vertices.x);
         std::copy_n(y, 3, r.vertices.y);
@@ -235,7 +243,7 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     auto pack16 = [](I low, I high) { return (low & 0xffff) | (high << 16); };  // two int16 fields, low first
     auto bits = [](F f) { return I(f); };
     // emit's tag: set_edges' with the coverage.
-    I tag = (I{} + int32_t(RasterTriangle::kBlockPath)) | (coverage << RasterTriangle::kCoverageShift);
+    I tag = (I{} + int32_t(RasterTriangle::kBlockPath)) | ((coverage & block_in_tile(px0, py0)) << RasterTriangle::kCoverageShift);
     for (int k = 0; k < 3; ++k) tag |= bias[k] & int32_t(1u << (RasterTriangle::kBiasShift + k));
     const I raster_words[12] = {at_corner[0],          at_corner[1],          at_corner[2],
                                 pack16(edge_a[0], edge_a[1]), pack16(edge_a[2], edge_b[0]), pack16(edge_b[1], edge_b[2]),

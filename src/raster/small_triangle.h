@@ -216,15 +216,42 @@ inline void for_each_block(const BlockEdges& edges, int origin_x, int origin_y, 
               block_x, block_y);
         return;
     }
+    // Several blocks: each lane's A_k x + B_k y (its sample's offset in the block) is the same
+    // in every block, so made once; a block adds its corner's E_k (cover_block_at's integers,
+    // summed in another order, so exactly the same values).
+    BlockInts lane_offset[3];
+    for (int k = 0; k < 3; ++k)
+        for (int p = 0; p < kBlockParts; ++p)
+            lane_offset[k].part[p] = edges.a[k] * layout.offset_x.part[p] + edges.b[k] * layout.offset_y.part[p];
     for (int by = y0; by <= y1; by += size) {
         const int block_y = std::min(by, end_y - size);
         const int row_lo = by - block_y, row_hi = std::min(y1, by + size - 1) - block_y;
+        int32_t row_corner[3];
+        for (int k = 0; k < 3; ++k) row_corner[k] = edges.at_origin[k] + edges.b[k] * ((block_y - origin_y) * kSubpixelScale);
         for (int bx = x0; bx <= x1; bx += size) {
             const int block_x = std::min(bx, end_x - size);
             const int column_lo = bx - block_x, column_hi = std::min(x1, bx + size - 1) - block_x;
-            block(cover_block(edges, layout, block_x - origin_x, block_y - origin_y, column_lo, column_hi, row_lo,
-                              row_hi),
-                  block_x, block_y);
+            int32_t at_corner[3];
+            for (int k = 0; k < 3; ++k) at_corner[k] = row_corner[k] + edges.a[k] * ((block_x - origin_x) * kSubpixelScale);
+            const BlockInts& columns = layout.columns[column_lo][column_hi];
+            const BlockInts& rows = layout.rows[row_lo][row_hi];
+            BlockCoverage cover;
+            cover.part_lo = layout.first_part_of_row[row_lo];
+            cover.part_hi = layout.last_part_of_row[row_hi];
+            for (int p = 0; p < kBlockParts; ++p) {
+                if (p < cover.part_lo || p > cover.part_hi) {
+                    cover.inside.part[p] = cover.e1.part[p] = cover.e2.part[p] = NativeInts{};
+                    continue;
+                }
+                const NativeInts e1 = at_corner[1] + lane_offset[1].part[p];
+                const NativeInts e2 = at_corner[2] + lane_offset[2].part[p];
+                const NativeInts biased_or = (at_corner[0] + edges.bias[0] + lane_offset[0].part[p]) |
+                                             (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
+                cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
+                cover.e1.part[p] = e1;
+                cover.e2.part[p] = e2;
+            }
+            block(cover, block_x, block_y);
         }
     }
 }

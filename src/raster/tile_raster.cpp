@@ -111,9 +111,8 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
     // The frame's switches as locals: the compiler would otherwise reload them after every
     // store to the buffers.
     const bool block_path = frame.block_path, any_masked = frame.any_masked;
-    // One sample per pixel: a tiny triangle's block at (px0, py0) must lie in the tile's buffer,
-    // and lane l of the block (row l / 4, column l % 4) holds coverage bit row * kTinySpan + column.
-    const int last_block_x = rect.x0 + kTileSize - kBlock, last_block_y = rect.y0 + kTileSize - kBlock;
+    // One sample per pixel: lane l of a tiny triangle's block (row l / 4, column l % 4) holds its
+    // coverage bit row * kTinySpan + column.
     BlockInts tiny_bit;
     for (int lane = 0; lane < kBlockLanes; ++lane) {
         const int column = lane % kBlock, row = lane / kBlock;
@@ -161,8 +160,7 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
                 store_part<kRowEntries, kRowStride>(NativeFloats(pass ? e2 : old_e2), e2_of + at);
             };
             const uint32_t coverage = s.coverage();
-            if (kSamples == 1 && coverage != 0 && block_path && !mask && s.px0 >= rect.x0 && s.py0 >= rect.y0 &&
-                s.px0 <= last_block_x && s.py0 <= last_block_y) {
+            if (kSamples == 1 && coverage != 0 && block_path && !mask) {
                 // A tiny triangle whose block (at its first pixel) lies in this tile: setup found
                 // the samples it covers, and only E_1 and E_2 are left to evaluate.
                 const size_t first = size_t(s.py0 - rect.y0) * kTileSize + size_t(s.px0 - rect.x0);
