@@ -261,19 +261,32 @@ bool set_up_lanes(const EmitContext& context, const VertexBuffers& vertices, Chu
     const I source = (int32_t(t) + lane_index) | (swapped & int32_t(ShadeTriangle::kSwapped)) |
                      (front & int32_t(ShadeTriangle::kFront));
     __builtin_memcpy(source_of, &source, sizeof source_of);
+    // Each lane's bin where it touches one tile (bin_record's test on lanes), -1 elsewhere.
+    const I tile_x = px0 >> kTileBits, tile_y = py0 >> kTileBits;
+    const I one_tile = as_mask(tile_x == (px1 >> kTileBits)) & as_mask(tile_y == (py1 >> kTileBits));
+    const I bin = one_tile ? tile_y * context.tiles_x + tile_x : I{} - 1;
+    alignas(64) int32_t bin_of[kNativeLanes];
+    __builtin_memcpy(bin_of, &bin, sizeof bin_of);
+    // As locals: the records' stores might otherwise alias them, and they would be reloaded.
+    uint32_t count = chunk.count;
+    ShadeTriangle* const shade = chunk.shade.data();
+    const bool flat = frame.method == ShadingMethod::Flat;
     for (uint32_t kept = lane_bits(keep); kept != 0; kept &= kept - 1) {
         const int l = __builtin_ctz(kept);
-        const uint32_t i = chunk.count++;
-        ShadeTriangle& sh = chunk.shade[i];
+        const uint32_t i = count++;
+        ShadeTriangle& sh = shade[i];
         __builtin_memcpy(&sh, &staged_shade[l], 4 * sizeof(float));  // inv_area, inv_w
         sh.source = uint32_t(source_of[l]);
         sh.clipped = -1;
-        if (frame.method == ShadingMethod::Flat)
-            light_flat(frame, t + size_t(l), (uint32_t(source_of[l]) & ShadeTriangle::kFront) != 0, context.lit);
+        if (flat) light_flat(frame, t + size_t(l), (uint32_t(source_of[l]) & ShadeTriangle::kFront) != 0, context.lit);
         RasterTriangle& r = staged[l];
         r.tag |= i;
-        bin_record(context, r);
+        if (bin_of[l] >= 0)
+            context.bins[bin_of[l]].push_back(r);
+        else
+            bin_record(context, r);
     }
+    chunk.count = count;
     return true;
 }
 

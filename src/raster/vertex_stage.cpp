@@ -41,11 +41,19 @@ void process_vertex_block(const Frame& frame, size_t block, VertexBuffers& out, 
     MaskLanes screen_x, screen_y;
     FloatLanes depth, inv_w;
     project_of(frame, x, y, z, w, screen_x, screen_y, depth, inv_w);
+    const MaskLanes outcode = code | (needs_clip & kNeedsClip);
     bool any_needs_clip = false;
-    for (int i = 0; i < count; ++i) {
-        const size_t v = v_begin + size_t(i);
-        any_needs_clip = any_needs_clip || needs_clip[i];
-        out.outcode[v] = uint8_t(code[i] | (needs_clip[i] & kNeedsClip));
+    if (whole) {
+        // The lanes' low bytes, stored at once (the compiler's narrowing packs).
+        typedef uint8_t ByteLanes __attribute__((vector_size(kLanes)));
+        const ByteLanes bytes = __builtin_convertvector(outcode, ByteLanes);
+        __builtin_memcpy(&out.outcode[v_begin], &bytes, sizeof bytes);
+        any_needs_clip = !all_lanes(needs_clip == 0);
+    } else {
+        for (int i = 0; i < count; ++i) {
+            any_needs_clip = any_needs_clip || needs_clip[i];
+            out.outcode[v_begin + size_t(i)] = uint8_t(outcode[i]);
+        }
     }
     // The screen position is meaningless where the vertex needs clipping: its triangles
     // never read it.
