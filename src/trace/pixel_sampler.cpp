@@ -46,6 +46,11 @@ uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) { return owen_scramb
 
 uint32_t sobol_0(uint32_t i) { return reverse_bits(i); }
 
+void PixelSampler::start(uint32_t index) {
+    reversed_index_ = reverse_bits(index);  // the first step of every pair's shuffle of the index
+    pair_ = 0;
+}
+
 // The second Sobol' dimension (primitive polynomial x + 1, all m_k = 1): direction numbers
 // v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1), the Pascal matrix mod 2.
 // The value is linear over GF(2) in the bits of i, so it is the XOR of one precomputed entry per
@@ -67,6 +72,28 @@ uint32_t sobol_1(uint32_t i) {
            kSobol1.byte[3][i >> 24];
 }
 
+// sobol_1 between two bit reversals, reverse(sobol_1(reverse(t))): linear over GF(2) as well, so
+// the same four byte tables. point() takes the second coordinate from the shuffled index before
+// its last bit reversal, which saves two reversals a point.
+constexpr Sobol1Tables make_reversed_sobol_1_tables() {
+    Sobol1Tables t{};
+    uint32_t v = 1u << 31;  // v_k, the direction number of bit k of sobol_1's argument
+    for (int k = 0; k < 32; ++k, v ^= v >> 1) {
+        uint32_t reversed = 0;  // reverse_bits(v), by a loop that can run at compile time
+        for (int bit = 0; bit < 32; ++bit)
+            if (v & (1u << bit)) reversed |= 1u << (31 - bit);
+        const int bit = 31 - k;  // bit k of reverse(t) is bit 31 - k of t
+        for (int b = 0; b < 256; ++b)
+            if (b & (1 << (bit % 8))) t.byte[bit / 8][b] ^= reversed;
+    }
+    return t;
+}
+constexpr Sobol1Tables kReversedSobol1 = make_reversed_sobol_1_tables();
+uint32_t reversed_sobol_1(uint32_t t) {
+    return kReversedSobol1.byte[0][t & 0xffu] ^ kReversedSobol1.byte[1][(t >> 8) & 0xffu] ^
+           kReversedSobol1.byte[2][(t >> 16) & 0xffu] ^ kReversedSobol1.byte[3][t >> 24];
+}
+
 PixelSampler::PixelSampler(int x, int y, uint32_t seed)
     : pixel_seed_(hash_combine(hash_combine(seed, uint32_t(x)), uint32_t(y))) {}
 
@@ -75,24 +102,27 @@ PixelSampler::PairSeeds PixelSampler::pair_seeds(uint32_t pair, uint32_t pixel_s
     return {s, hash_combine(s, 0x68bc21ebu), hash_combine(s, 0x02e5be93u)};
 }
 
-Vec2 PixelSampler::point(uint32_t index, const PairSeeds& seeds) {
-    const uint32_t i = owen_scramble(index, seeds.order);  // Burley's shuffle of the sample order
+Vec2 PixelSampler::point(uint32_t reversed_index, const PairSeeds& seeds) {
+    // Burley's shuffle of the sample order, owen_scramble(index, seeds.order), is reverse_bits(t).
+    const uint32_t t = laine_karras_permutation(reversed_index, seeds.order);
+    const uint32_t i = reverse_bits(t);
     // nested_uniform_scramble(sobol_0(i), .) without its two bit reversals that cancel.
     const uint32_t a = reverse_bits(laine_karras_permutation(i, seeds.x));
-    const uint32_t b = owen_scramble(sobol_1(i), seeds.y);
+    // nested_uniform_scramble(sobol_1(i), .) = reverse(LK(reverse(sobol_1(reverse(t))), .)).
+    const uint32_t b = reverse_bits(laine_karras_permutation(reversed_sobol_1(t), seeds.y));
     return {to_unit_float(a), to_unit_float(b)};
 }
 
 Vec2 PixelSampler::point(uint32_t index, uint32_t pair, uint32_t pixel_seed) {
-    return point(index, pair_seeds(pair, pixel_seed));
+    return point(reverse_bits(index), pair_seeds(pair, pixel_seed));
 }
 
 Vec2 PixelSampler::next_2d() {
     const uint32_t pair = pair_++;
-    if (pair < kept_) return point(index_, seeds_[pair]);
+    if (pair < kept_) return point(reversed_index_, seeds_[pair]);
     const PairSeeds seeds = pair_seeds(pair, pixel_seed_);
     if (pair == kept_ && pair < kKeptPairs) seeds_[kept_++] = seeds;
-    return point(index_, seeds);
+    return point(reversed_index_, seeds);
 }
 
 }  // namespace senca::trace

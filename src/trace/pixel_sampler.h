@@ -30,10 +30,7 @@ public:
     // The sampler of pixel (x, y) for the render seed `seed`.
     PixelSampler(int x, int y, uint32_t seed);
     // Starts sample `index` of this pixel; dimensions restart at 0.
-    void start(uint32_t index) {
-        index_ = index;
-        pair_ = 0;
-    }
+    void start(uint32_t index);
     // The next 2-D point (a fresh pair of dimensions): point(index, pair, pixel seed).
     Vec2 next_2d();
     // The next 1-D number (the first coordinate of a fresh pair).
@@ -49,12 +46,12 @@ private:
         uint32_t order, x, y;
     };
     static PairSeeds pair_seeds(uint32_t pair, uint32_t pixel_seed);
-    static Vec2 point(uint32_t index, const PairSeeds& seeds);
+    static Vec2 point(uint32_t reversed_index, const PairSeeds& seeds);
     // Pairs from here on (paths of more than about 12 bounces) make their seeds every time.
     static constexpr uint32_t kKeptPairs = 64;
 
     uint32_t pixel_seed_;
-    uint32_t index_ = 0;
+    uint32_t reversed_index_ = 0;  // the sample's index, bit-reversed
     uint32_t pair_ = 0;
     uint32_t kept_ = 0;  // pairs [0, kept_) have their seeds in seeds_
     PairSeeds seeds_[kKeptPairs];
