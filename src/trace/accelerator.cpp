@@ -3,6 +3,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -190,14 +191,36 @@ Accelerator::~Accelerator() {
     if (device_) rtcReleaseDevice(device_);
 }
 
+std::optional<Hit> Accelerator::hit_of(const RTCRayHit& rh) const {
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return Hit{rh.ray.tfar, mesh_triangle(rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v};
+}
+
 std::optional<Hit> Accelerator::intersect(const Vec3& o, const Vec3& d, float t_min, float t_max) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh = nearest_hit_query(o, d, t_min, t_max);
     rtcIntersect1(scene_, &context, &rh);
     counters_[thread_slot(kCounterSlots)].intersect.fetch_add(1, std::memory_order_relaxed);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    return Hit{rh.ray.tfar, mesh_triangle(rh.hit.geomID, rh.hit.primID), rh.hit.u, rh.hit.v};
+    return hit_of(rh);
+}
+
+void Accelerator::intersect_coherent(const Ray* rays, size_t n, std::optional<Hit>* hits) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    constexpr size_t kStream = 64;  // rays per call (5 KB of queries on the stack)
+    RTCRayHit rh[kStream];
+    for (size_t first = 0; first < n; first += kStream) {
+        const size_t m = std::min(kStream, n - first);
+        for (size_t k = 0; k < m; ++k) {
+            const Ray& r = rays[first + k];
+            rh[k] = nearest_hit_query(r.origin, r.direction, r.t_min, r.t_max);
+        }
+        rtcIntersect1M(scene_, &context, rh, unsigned(m), sizeof(RTCRayHit));
+        for (size_t k = 0; k < m; ++k) hits[first + k] = hit_of(rh[k]);
+    }
+    counters_[thread_slot(kCounterSlots)].intersect.fetch_add(n, std::memory_order_relaxed);  // each ray counts
 }
 
 bool Accelerator::occluded(const Vec3& o, const Vec3& d, float t_min, float t_max) const {

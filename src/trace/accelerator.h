@@ -17,6 +17,7 @@
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
+struct RTCRayHit;
 
 namespace senca::trace {
 
@@ -28,10 +29,16 @@ struct Hit {
     float u = 0, v = 0;
 };
 
+// A ray: origin, direction (not necessarily unit) and the range [t_min, t_max] of t it covers.
+struct Ray {
+    Vec3 origin, direction;
+    float t_min, t_max;
+};
+
 // How many ray queries an Accelerator has answered.
 struct RayCounts {
-    uint64_t intersect = 0;  // rtcIntersect1: nearest hits
-    uint64_t occluded = 0;   // rtcOccluded1: shadow rays
+    uint64_t intersect = 0;  // nearest hits: one per ray, traced alone or in a stream
+    uint64_t occluded = 0;   // shadow rays
     uint64_t total() const { return intersect + occluded; }
 };
 
@@ -48,6 +55,11 @@ public:
 
     // The nearest hit with t in [t_min, t_max], if any. Thread-safe.
     std::optional<Hit> intersect(const Vec3& origin, const Vec3& direction, float t_min, float t_max) const;
+    // The nearest hits of rays[0, n) into hits[0, n), for rays that start close together and
+    // point alike (a pixel's camera rays): streams with Embree's coherent flag, which it traces
+    // as packets of rays sharing one traversal. The same hits as intersect() ray by ray (the
+    // same ray/triangle test per ray). Thread-safe.
+    void intersect_coherent(const Ray* rays, size_t n, std::optional<Hit>* hits) const;
     // Whether anything lies along the ray with t in [t_min, t_max]. Thread-safe.
     bool occluded(const Vec3& origin, const Vec3& direction, float t_min, float t_max) const;
 
@@ -61,6 +73,7 @@ public:
 private:
     void check(const char* what) const;
     uint32_t mesh_triangle(unsigned geometry, unsigned primitive) const;
+    std::optional<Hit> hit_of(const RTCRayHit& rh) const;
     RTCDeviceTy* device_ = nullptr;
     RTCSceneTy* scene_ = nullptr;
     // With cut-outs: the mesh triangle of each primitive of the solid and of the cut-out geometry

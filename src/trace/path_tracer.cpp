@@ -140,30 +140,26 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
 
 PathTracer::~PathTracer() = default;
 
-PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
+Ray PathTracer::camera_ray(float px, float py) const {
     const CameraRay r = camera_rays_.ray(px, py);
     return {r.origin, r.direction, r.t_min, r.t_max};
 }
 
-Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
+Ray PathTracer::film_ray(int x, int y, Vec2 film) const {
+    if (settings_.filter == PixelFilter::Box) return camera_ray(float(x) + film.x, float(y) + film.y);
+    const Vec2 d = filter_offset(settings_.filter, film);
+    return camera_ray(float(x) + 0.5f + d.x, float(y) + 0.5f + d.y);
+}
+
+Color PathTracer::trace_path(Ray ray, std::optional<Hit> hit, PixelSampler& sampler) const {
     const Mesh& mesh = scene_.mesh;
     const TriangleMeshView view = view_of(mesh);
-    const Vec2 film = sampler.next_2d();
-    Ray ray;
-    if (settings_.filter == PixelFilter::Box) {
-        ray = camera_ray(float(x) + film.x, float(y) + film.y);
-    } else {
-        const Vec2 d = filter_offset(settings_.filter, film);
-        ray = camera_ray(float(x) + 0.5f + d.x, float(y) + 0.5f + d.y);
-    }
-
     Color radiance{0, 0, 0};
     Color beta{1, 1, 1};
     float previous_pdf = 0;  // solid-angle density of the BSDF sample that led here
     bool previous_delta = true;
     Vec3 previous_normal{0, 0, 1};  // the shading normal of the vertex the ray left
     for (int depth = 0;; ++depth) {
-        const std::optional<Hit> hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
         if (!hit) {
             // The environment: whole for camera rays and after a delta bounce, else MIS-weighted
             // against having sampled this direction as a light at the previous vertex.
@@ -341,6 +337,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         }
         // Leave from the side the new direction is on (through the surface for refraction).
         ray = {transmits ? offset(p, below ? -ng : ng) : origin, wi, 0.0f, kInfinity};
+        hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
     }
     return radiance;
 }
@@ -353,10 +350,23 @@ void PathTracer::clamp_sample_range(int& begin, int& end) const {
 
 void PathTracer::add_samples(int x, int y, int begin, int end, Color& sum) const {
     PixelSampler sampler(x, y, settings_.seed);
-    for (int i = begin; i < end; ++i) {
-        sampler.start(uint32_t(i));
-        const Color c = trace_sample(x, y, sampler);
-        if (is_finite(c)) sum += c;
+    // A pixel's camera rays start at one point and point alike: traced together, a batch at a
+    // time, they share Embree's traversal (packets); then each path goes on alone.
+    constexpr int kBatch = 64;
+    Ray rays[kBatch];
+    std::optional<Hit> hits[kBatch];
+    for (int first = begin; first < end; first += kBatch) {
+        const int n = std::min(kBatch, end - first);
+        for (int k = 0; k < n; ++k) {
+            sampler.start(uint32_t(first + k));
+            rays[k] = film_ray(x, y, sampler.next_2d());
+        }
+        accelerator_->intersect_coherent(rays, size_t(n), hits);
+        for (int k = 0; k < n; ++k) {
+            sampler.start(uint32_t(first + k), 1);  // pair 0 was the film position
+            const Color c = trace_path(rays[k], hits[k], sampler);
+            if (is_finite(c)) sum += c;
+        }
     }
 }
 

@@ -33,18 +33,18 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "render/render_options.h"
 #include "scene/scene.h"
+#include "trace/accelerator.h"
 #include "trace/bsdf.h"
 #include "trace/environment_light.h"
 #include "trace/pixel_filter.h"
 #include "trace/trace_settings.h"
 
 namespace senca::trace {
-
-class Accelerator;
 
 // The BSDF of a classic material: Lambert without a specular colour, else Phong.
 Bsdf bsdf_for(const Material& material);
@@ -74,12 +74,13 @@ public:
     Color render_pixel(int x, int y) const;
 
 private:
-    struct Ray {
-        Vec3 origin, direction;
-        float t_min, t_max;
-    };
     Ray camera_ray(float px, float py) const;
-    Color trace_sample(int x, int y, class PixelSampler& sampler) const;
+    // The camera ray of pixel (x, y) through film position `film` in [0, 1)^2 (the sample's
+    // first pair of dimensions), by the pixel filter.
+    Ray film_ray(int x, int y, Vec2 film) const;
+    // The radiance along a path that starts with `ray` and its nearest hit `hit`, its further
+    // random numbers from `sampler` (started at the sample's second pair).
+    Color trace_path(Ray ray, std::optional<Hit> hit, class PixelSampler& sampler) const;
     // The radiance a triangle emits at barycentrics (b1, b2): its material's emission, or its
     // emission texture's value there (shading/surface.h's parameters; never negative).
     Color emitted(uint32_t triangle, float b1, float b2) const;

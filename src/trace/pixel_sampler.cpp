@@ -46,9 +46,9 @@ uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) { return owen_scramb
 
 uint32_t sobol_0(uint32_t i) { return reverse_bits(i); }
 
-void PixelSampler::start(uint32_t index) {
+void PixelSampler::start(uint32_t index, uint32_t pair) {
     reversed_index_ = reverse_bits(index);  // the first step of every pair's shuffle of the index
-    pair_ = 0;
+    pair_ = pair;
 }
 
 // The second Sobol' dimension (primitive polynomial x + 1, all m_k = 1): direction numbers

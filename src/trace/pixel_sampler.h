@@ -29,8 +29,8 @@ class PixelSampler {
 public:
     // The sampler of pixel (x, y) for the render seed `seed`.
     PixelSampler(int x, int y, uint32_t seed);
-    // Starts sample `index` of this pixel; dimensions restart at 0.
-    void start(uint32_t index);
+    // Starts sample `index` of this pixel at pair of dimensions `pair` (0: the first).
+    void start(uint32_t index, uint32_t pair = 0);
     // The next 2-D point (a fresh pair of dimensions): point(index, pair, pixel seed).
     Vec2 next_2d();
     // The next 1-D number (the first coordinate of a fresh pair).
