@@ -106,6 +106,7 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
     const size_t n = mesh.triangle_count();
     triangle_pmf_.assign(n, 0.0f);
     triangle_area_.resize(n);
+    triangle_normal_.resize(n);
     double total = 0;
     std::vector<double> weights;
     for (size_t t = 0; t < n; ++t) {
@@ -113,6 +114,7 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
         const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
         const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
         triangle_area_[t] = 0.5f * length(cross(b - a, c - a));
+        triangle_normal_[t] = normalize(cross(b - a, c - a));
         // A textured emission is estimated from its corners and centre; a floor keeps every
         // triangle of a textured emitter selectable wherever its texture may be bright.
         Color le = scene.materials[mesh.material_ids[t]].emission;
@@ -175,11 +177,10 @@ Color PathTracer::trace_path(Ray ray, std::optional<Hit> hit, PixelSampler& samp
         }
         const uint32_t tri = hit->triangle;
         const uint32_t* const vertices = &mesh.indices[3 * tri];
-        const Vec3 &p0 = mesh.positions[vertices[0]], &p1 = mesh.positions[vertices[1]], &p2 = mesh.positions[vertices[2]];
         const Vec3 weights{1.0f - hit->u - hit->v, hit->u, hit->v};
         const TrianglePoint surface = triangle_point(view, vertices, weights);
         const Vec3 p = surface.position;
-        Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+        Vec3 ng = triangle_normal_[tri];
         Vec3 ns = ng;
         if (mesh.has_normals()) {
             ns = surface.normal;
@@ -283,7 +284,7 @@ Color PathTracer::trace_path(Ray ray, std::optional<Hit> hit, PixelSampler& samp
                     sv = 1.0f - sv;
                 }
                 const Vec3 q = a + (b - a) * su + (c - a) * sv;
-                const Vec3 nl = normalize(cross(b - a, c - a));
+                const Vec3& nl = triangle_normal_[lt];
                 const Vec3 to_light = q - p;
                 const float d2 = dot(to_light, to_light);
                 const float distance = std::sqrt(d2);

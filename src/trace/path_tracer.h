@@ -94,11 +94,13 @@ private:
     std::unique_ptr<Accelerator> accelerator_;
     std::vector<Bsdf> bsdfs_;  // per material
     // Emissive triangles: their ids, the CDF of choosing them, and per triangle the
-    // probability of choosing it (0 for others) and its area.
+    // probability of choosing it (0 for others), its area and its unit geometric normal (made
+    // once here rather than at every hit and light sample).
     std::vector<uint32_t> emitters_;
     std::vector<float> emitter_cdf_;
     std::vector<float> triangle_pmf_;
     std::vector<float> triangle_area_;
+    std::vector<Vec3> triangle_normal_;
     std::vector<float> spot_cos_cutoff_;
     EnvironmentLight environment_;
     bool sample_environment_ = false;  // the environment is a light worth sampling
