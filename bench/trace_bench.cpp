@@ -4,11 +4,13 @@
 //   trace_bench [--runs N] [--threads N] [--size S] [--spp N] [--max-depth N]
 //
 // Defaults: scenes/cornell-box.toml at 512x512, 64 samples per pixel, at most 8 bounces, 2
-// threads (a TBB arena), 3 runs. Each run renders the image (counting every rtcIntersect1 and
-// rtcOccluded1 the renderer makes through the Accelerator's per-thread counters), then traces
-// as many rays with bare rtcIntersect1 calls: origins uniform inside the box's bounds,
+// threads (a TBB arena), 3 runs. Each run renders the image, counting the renderer's rays
+// through the Accelerator's per-thread counters: every nearest-hit query and every shadow ray,
+// one each whether it was traced alone (rtcIntersect1, rtcOccluded1) or as one ray of a
+// stream (a pixel's camera rays, rtcIntersect1M: each ray of the stream counts once). Then it
+// traces as many rays with bare rtcIntersect1 calls: origins uniform inside the box's bounds,
 // directions uniform on the sphere, from a pool generated before the clock starts. It prints
-// the medians and the ratio renderer rays/s : raw rays/s against its target of 0.5, the share
+// the medians and the ratio renderer rays/s : raw rays/s against its target of 0.8, the share
 // of the render's time that is not traversal.
 #include <embree3/rtcore.h>
 #include <time.h>
@@ -173,9 +175,9 @@ int main(int argc, char** argv) {
         std::printf("paths/s:              %.3f M\n", path_rate * 1e-6);
         std::printf("renderer rays/s:      %.3f M\n", ray_rate * 1e-6);
         std::printf("raw rtcIntersect1/s:  %.3f M\n", raw_rate * 1e-6);
-        std::printf("ratio renderer:raw:   %.2f (target >= 0.5)\n", ray_rate / raw_rate);
+        std::printf("ratio renderer:raw:   %.2f (target >= 0.8)\n", ray_rate / raw_rate);
         const double cpu_ray_rate = median(cpu_ray_rates), cpu_raw_rate = median(cpu_raw_rates);
-        std::printf("per CPU second:       renderer %.3f M rays, raw %.3f M rays, ratio %.2f (target >= 0.5)\n",
+        std::printf("per CPU second:       renderer %.3f M rays, raw %.3f M rays, ratio %.2f (target >= 0.8)\n",
                     cpu_ray_rate * 1e-6, cpu_raw_rate * 1e-6, cpu_ray_rate / cpu_raw_rate);
         return 0;
     } catch (const std::exception& e) {

@@ -28,7 +28,9 @@
 // max_depth bounces. A camera ray that hits nothing sees the environment.
 //
 // Tiles of 16x16 pixels are the parallel work (TBB); every pixel's random numbers come from
-// its own seed (trace::PixelSampler), so the image is the same for any thread count.
+// its own seed (trace::PixelSampler), so the image is the same for any thread count. A pixel's
+// camera rays are traced together, as one coherent stream (Embree's packets); every later ray
+// alone.
 #pragma once
 
 #include <cstdint>
