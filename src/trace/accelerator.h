@@ -57,8 +57,9 @@ public:
     std::optional<Hit> intersect(const Vec3& origin, const Vec3& direction, float t_min, float t_max) const;
     // The nearest hits of rays[0, n) into hits[0, n), for rays that start close together and
     // point alike (a pixel's camera rays): streams with Embree's coherent flag, which it traces
-    // as packets of rays sharing one traversal. The same hits as intersect() ray by ray (the
-    // same ray/triangle test per ray). Thread-safe.
+    // as packets of rays sharing one traversal. The hits of intersect() ray by ray, but for
+    // rare ones whose t, u, v differ in their last bits (Embree's packet code and its single-ray
+    // code do not always round alike). Thread-safe.
     void intersect_coherent(const Ray* rays, size_t n, std::optional<Hit>* hits) const;
     // Whether anything lies along the ray with t in [t_min, t_max]. Thread-safe.
     bool occluded(const Vec3& origin, const Vec3& direction, float t_min, float t_max) const;
