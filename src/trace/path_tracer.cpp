@@ -106,6 +106,7 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
     const size_t n = mesh.triangle_count();
     triangle_pmf_.assign(n, 0.0f);
     triangle_area_.resize(n);
+    triangle_normal_.resize(n);
     double total = 0;
     std::vector<double> weights;
     for (size_t t = 0; t < n; ++t) {
@@ -113,6 +114,7 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
         const Vec3& b = mesh.positions[mesh.indices[3 * t + 1]];
         const Vec3& c = mesh.positions[mesh.indices[3 * t + 2]];
         triangle_area_[t] = 0.5f * length(cross(b - a, c - a));
+        triangle_normal_[t] = normalize(cross(b - a, c - a));
         // A textured emission is estimated from its corners and centre; a floor keeps every
         // triangle of a textured emitter selectable wherever its texture may be bright.
         Color le = scene.materials[mesh.material_ids[t]].emission;
@@ -140,30 +142,26 @@ PathTracer::PathTracer(const Scene& scene, const TraceSettings& settings)
 
 PathTracer::~PathTracer() = default;
 
-PathTracer::Ray PathTracer::camera_ray(float px, float py) const {
+Ray PathTracer::camera_ray(float px, float py) const {
     const CameraRay r = camera_rays_.ray(px, py);
     return {r.origin, r.direction, r.t_min, r.t_max};
 }
 
-Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
+Ray PathTracer::film_ray(int x, int y, Vec2 film) const {
+    if (settings_.filter == PixelFilter::Box) return camera_ray(float(x) + film.x, float(y) + film.y);
+    const Vec2 d = filter_offset(settings_.filter, film);
+    return camera_ray(float(x) + 0.5f + d.x, float(y) + 0.5f + d.y);
+}
+
+Color PathTracer::trace_path(Ray ray, std::optional<Hit> hit, PixelSampler& sampler) const {
     const Mesh& mesh = scene_.mesh;
     const TriangleMeshView view = view_of(mesh);
-    const Vec2 film = sampler.next_2d();
-    Ray ray;
-    if (settings_.filter == PixelFilter::Box) {
-        ray = camera_ray(float(x) + film.x, float(y) + film.y);
-    } else {
-        const Vec2 d = filter_offset(settings_.filter, film);
-        ray = camera_ray(float(x) + 0.5f + d.x, float(y) + 0.5f + d.y);
-    }
-
     Color radiance{0, 0, 0};
     Color beta{1, 1, 1};
     float previous_pdf = 0;  // solid-angle density of the BSDF sample that led here
     bool previous_delta = true;
     Vec3 previous_normal{0, 0, 1};  // the shading normal of the vertex the ray left
     for (int depth = 0;; ++depth) {
-        const std::optional<Hit> hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
         if (!hit) {
             // The environment: whole for camera rays and after a delta bounce, else MIS-weighted
             // against having sampled this direction as a light at the previous vertex.
@@ -179,11 +177,10 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         }
         const uint32_t tri = hit->triangle;
         const uint32_t* const vertices = &mesh.indices[3 * tri];
-        const Vec3 &p0 = mesh.positions[vertices[0]], &p1 = mesh.positions[vertices[1]], &p2 = mesh.positions[vertices[2]];
         const Vec3 weights{1.0f - hit->u - hit->v, hit->u, hit->v};
         const TrianglePoint surface = triangle_point(view, vertices, weights);
         const Vec3 p = surface.position;
-        Vec3 ng = normalize(cross(p1 - p0, p2 - p0));
+        Vec3 ng = triangle_normal_[tri];
         Vec3 ns = ng;
         if (mesh.has_normals()) {
             ns = surface.normal;
@@ -287,7 +284,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
                     sv = 1.0f - sv;
                 }
                 const Vec3 q = a + (b - a) * su + (c - a) * sv;
-                const Vec3 nl = normalize(cross(b - a, c - a));
+                const Vec3& nl = triangle_normal_[lt];
                 const Vec3 to_light = q - p;
                 const float d2 = dot(to_light, to_light);
                 const float distance = std::sqrt(d2);
@@ -341,6 +338,7 @@ Color PathTracer::trace_sample(int x, int y, PixelSampler& sampler) const {
         }
         // Leave from the side the new direction is on (through the surface for refraction).
         ray = {transmits ? offset(p, below ? -ng : ng) : origin, wi, 0.0f, kInfinity};
+        hit = accelerator_->intersect(ray.origin, ray.direction, ray.t_min, ray.t_max);
     }
     return radiance;
 }
@@ -353,10 +351,23 @@ void PathTracer::clamp_sample_range(int& begin, int& end) const {
 
 void PathTracer::add_samples(int x, int y, int begin, int end, Color& sum) const {
     PixelSampler sampler(x, y, settings_.seed);
-    for (int i = begin; i < end; ++i) {
-        sampler.start(uint32_t(i));
-        const Color c = trace_sample(x, y, sampler);
-        if (is_finite(c)) sum += c;
+    // A pixel's camera rays start at one point and point alike: traced together, a batch at a
+    // time, they share Embree's traversal (packets); then each path goes on alone.
+    constexpr int kBatch = 64;
+    Ray rays[kBatch];
+    std::optional<Hit> hits[kBatch];
+    for (int first = begin; first < end; first += kBatch) {
+        const int n = std::min(kBatch, end - first);
+        for (int k = 0; k < n; ++k) {
+            sampler.start(uint32_t(first + k));
+            rays[k] = film_ray(x, y, sampler.next_2d());
+        }
+        accelerator_->intersect_coherent(rays, size_t(n), hits);
+        for (int k = 0; k < n; ++k) {
+            sampler.start(uint32_t(first + k), 1);  // pair 0 was the film position
+            const Color c = trace_path(rays[k], hits[k], sampler);
+            if (is_finite(c)) sum += c;
+        }
     }
 }
 
