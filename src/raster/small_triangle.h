@@ -223,26 +223,33 @@ inline void for_each_block(const BlockEdges& edges, int origin_x, int origin_y, 
     for (int k = 0; k < 3; ++k)
         for (int p = 0; p < kBlockParts; ++p)
             lane_offset[k].part[p] = edges.a[k] * layout.offset_x.part[p] + edges.b[k] * layout.offset_y.part[p];
+    // A block to the right adds A_k times its width to the corner's E_k (the last one of a row
+    // may be shifted back: its corner is made afresh).
+    int32_t column_step[3];
+    for (int k = 0; k < 3; ++k) column_step[k] = edges.a[k] * (size * kSubpixelScale);
     for (int by = y0; by <= y1; by += size) {
         const int block_y = std::min(by, end_y - size);
         const int row_lo = by - block_y, row_hi = std::min(y1, by + size - 1) - block_y;
-        int32_t row_corner[3];
-        for (int k = 0; k < 3; ++k) row_corner[k] = edges.at_origin[k] + edges.b[k] * ((block_y - origin_y) * kSubpixelScale);
+        int32_t row_corner[3], step_corner[3];
+        for (int k = 0; k < 3; ++k) {
+            row_corner[k] = edges.at_origin[k] + edges.b[k] * ((block_y - origin_y) * kSubpixelScale);
+            step_corner[k] = row_corner[k] + edges.a[k] * ((x0 - origin_x) * kSubpixelScale);
+        }
         for (int bx = x0; bx <= x1; bx += size) {
             const int block_x = std::min(bx, end_x - size);
             const int column_lo = bx - block_x, column_hi = std::min(x1, bx + size - 1) - block_x;
             int32_t at_corner[3];
-            for (int k = 0; k < 3; ++k) at_corner[k] = row_corner[k] + edges.a[k] * ((block_x - origin_x) * kSubpixelScale);
+            for (int k = 0; k < 3; ++k) {
+                at_corner[k] = block_x == bx ? step_corner[k]
+                                             : row_corner[k] + edges.a[k] * ((block_x - origin_x) * kSubpixelScale);
+                step_corner[k] += column_step[k];
+            }
             const BlockInts& columns = layout.columns[column_lo][column_hi];
             const BlockInts& rows = layout.rows[row_lo][row_hi];
-            BlockCoverage cover;
-            cover.part_lo = layout.first_part_of_row[row_lo];
-            cover.part_hi = layout.last_part_of_row[row_hi];
+            BlockCoverage cover;  // every part: a block of the loop mostly has all its rows
+            cover.part_lo = 0;
+            cover.part_hi = kBlockParts - 1;
             for (int p = 0; p < kBlockParts; ++p) {
-                if (p < cover.part_lo || p > cover.part_hi) {
-                    cover.inside.part[p] = cover.e1.part[p] = cover.e2.part[p] = NativeInts{};
-                    continue;
-                }
                 const NativeInts e1 = at_corner[1] + lane_offset[1].part[p];
                 const NativeInts e2 = at_corner[2] + lane_offset[2].part[p];
                 const NativeInts biased_or = (at_corner[0] + edges.bias[0] + lane_offset[0].part[p]) |
