@@ -91,6 +91,26 @@ class Arithmetic(unittest.TestCase):
         self.assertIsNone(vc.parse_blender_time("Fra:1 | Time:00:01.00 | Sample 1/4"))
 
 
+class ClosedForm(unittest.TestCase):
+    def square(self, half, height):
+        return np.array([[-half, height, -half], [half, height, -half], [half, height, half], [-half, height, half]])
+
+    def test_lambert_irradiance_limits(self):
+        point, up = np.zeros((1, 3)), np.array([0.0, 1.0, 0.0])
+        # a light filling the hemisphere: E = pi L
+        self.assertAlmostEqual(vc.lambert_irradiance(point, up, self.square(1e5, 1.0))[0], np.pi, places=4)
+        # a small one straight above: E = L A / h^2
+        self.assertAlmostEqual(vc.lambert_irradiance(point, up, self.square(0.01, 10.0))[0], 4e-4 / 100, places=9)
+
+    def test_camera_rays_look_along_the_toml_camera(self):
+        origin, d = vc.camera_rays(4, 1)
+        self.assertEqual(d.shape, (4, 4, 3))
+        centre = d[1:3, 1:3].mean(axis=(0, 1))
+        np.testing.assert_allclose(centre / np.linalg.norm(centre), [0, 0, 1], atol=1e-12)
+        self.assertGreater(d[0, 0, 1], 0)  # the first row looks up
+        self.assertGreater(d[0, 0, 0], 0)  # the first column is +x: right = forward x up = -x
+
+
 class Exr(unittest.TestCase):
     def round_trip(self, compression, pixel_type, height=37):
         rng = np.random.default_rng(1)

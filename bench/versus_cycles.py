@@ -505,7 +505,8 @@ def main():
     parser.add_argument("--force-references", action="store_true", help="render the references again")
     parser.add_argument("--direct-light-check", action="store_true",
                         help="also both renderers' direct light alone against the closed form (about 2 minutes)")
-    parser.add_argument("--only-direct-light-check", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--only-direct-light-check", action="store_true",
+                        help="that check alone, without the references and the runs")
     parser.add_argument("--senca", default=os.path.join(ROOT, "build", "senca"), help="the senca binary")
     parser.add_argument("--blender", default="blender", help="the Blender command (installed when missing)")
     parser.add_argument("--folder", default=os.path.join(ROOT, "build", "versus-cycles"),

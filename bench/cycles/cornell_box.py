@@ -55,14 +55,13 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENE = os.path.join(ROOT, "scenes", "cornell-box.toml")
 OBJ = os.path.join(ROOT, "scenes", "assets", "cornell-box.obj")
 MTL = os.path.join(ROOT, "scenes", "assets", "cornell-box.mtl")
-# The OBJ's and the toml's millimetres become Blender's metres. Every quantity of the render is
-# the same at any scale but one: Cycles 3.4 picks how it samples a point on an emissive
-# triangle (spherical triangle or area) by comparing the triangle's longest edge with its
-# distance to the shaded point's plane measured in units of the triangle's doubled area, so
-# the choice depends on the unit. In millimetres it samples the light's spherical triangles
-# everywhere, and its direct light on the back wall falls 0.4 % (mid-wall) to 1.6 % (near the
-# ceiling) short of Lambert's closed form; in metres it is within 0.05 % of it, as senca is
-# (`versus_cycles.py --direct-light-check`).
+# The OBJ's and the toml's millimetres become Blender's metres. Every quantity of the render
+# should be the same at any scale, but Cycles 3.4's direct light from the mesh light is not (it
+# samples a point on an emissive triangle as a spherical triangle or by area, choosing by
+# distances: the likely cause). In millimetres
+# its direct light on the back wall falls 0.4 % (mid-wall) to 1.6 % (near the ceiling) short of
+# Lambert's closed form; in metres it is within 0.01 % of it, as senca is within 0.05 %
+# (`versus_cycles.py --only-direct-light-check`).
 METRES_PER_MM = 0.001
 
 
