@@ -47,9 +47,6 @@ namespace raster {
 constexpr int kTileBits = parallel::kThreadSanitizer ? 5 : 7;
 constexpr int kTileSize = 1 << kTileBits;
 constexpr uint32_t kNoTriangle = 0xffffffffu;
-// Setup drops triangles covering no sample when their bounds span at most this many pixels
-// (tiny_triangle_coverage): 3 measured faster than 2 and 4 on the million-triangle sphere.
-constexpr int kTinySpan = 3;
 // Triangles are set up in fixed chunks (not one per thread) so that binning, and with it
 // every tile's triangle order, is the same whatever the thread count.
 constexpr size_t kChunkTriangles = parallel::kThreadSanitizer ? 1024 : 16384;

@@ -39,6 +39,10 @@ using BlockFloats = BlockOf<NativeFloats>;
 // lie within 2^14 + 5 * 256 units of every vertex, so |E| < 2 * 2^14 * 1.08 * 2^14 < 2^30.
 constexpr int32_t kSmallTriangleExtent = 64 << kSubpixelBits;
 
+// Setup drops triangles covering no sample when their bounds span at most this many pixels
+// (tiny_triangle_coverage below): 3 measured faster than 2 and 4 on the million-triangle sphere.
+constexpr int kTinySpan = 3;
+
 // The block geometry of a sample pattern: kBlockPixels x kBlockPixels pixels, each with its
 // samples on consecutive lanes, so a block row is kBlockLanes / kBlockPixels consecutive
 // entries of a row-major, sample-interleaved buffer.
@@ -52,6 +56,9 @@ struct BlockLayout {
     BlockInts columns[4][4], rows[4][4];
     // The first and the last part holding lanes of pixel row r of the block.
     int first_part_of_row[4], last_part_of_row[4];
+    // One sample per pixel: a tiny triangle's coverage bit (tiny_triangle_coverage's bit
+    // row * kTinySpan + column) of each lane's pixel; 0 outside the kTinySpan x kTinySpan corner.
+    BlockInts tiny_bit;
     int samples;
     int pixels;  // the block is pixels x pixels
 
@@ -61,6 +68,8 @@ struct BlockLayout {
             const int column = pixel % pixels, row = pixel / pixels;
             offset_x.set(lane, column * kSubpixelScale + pattern.offsets[sample].x);
             offset_y.set(lane, row * kSubpixelScale + pattern.offsets[sample].y);
+            tiny_bit.set(lane, samples == 1 && column < kTinySpan && row < kTinySpan
+                                   ? int32_t(1u << (row * kTinySpan + column)) : 0);
             for (int lo = 0; lo < 4; ++lo)
                 for (int hi = 0; hi < 4; ++hi) {
                     columns[lo][hi].set(lane, column >= lo && column <= hi ? -1 : 0);
@@ -173,6 +182,18 @@ inline BlockCoverage cover_block(const BlockEdges& edges, const BlockLayout& lay
     return cover_block_at(edges, at_corner, layout, column_lo, column_hi, row_lo, row_hi);
 }
 
+// Part p of a block's coverage from the edge values at its corner and each lane's A_k x + B_k y
+// (its sample's offset in the block): E_k = at_corner_k + offset_k, exact integers.
+inline void cover_part(const BlockEdges& edges, const int32_t at_corner[3], const NativeInts offset[3],
+                       const BlockInts& columns, const BlockInts& rows, int p, BlockCoverage& cover) {
+    const NativeInts e1 = at_corner[1] + offset[1];
+    const NativeInts e2 = at_corner[2] + offset[2];
+    const NativeInts biased_or = (at_corner[0] + edges.bias[0] + offset[0]) | (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
+    cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
+    cover.e1.part[p] = e1;
+    cover.e2.part[p] = e2;
+}
+
 // The same with the edge values at the block's corner given.
 inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_corner[3], const BlockLayout& layout,
                                     int column_lo, int column_hi, int row_lo, int row_hi) {
@@ -187,13 +208,9 @@ inline BlockCoverage cover_block_at(const BlockEdges& edges, const int32_t at_co
             continue;
         }
         const NativeInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
-        const NativeInts e0 = at_corner[0] + edges.a[0] * ox + edges.b[0] * oy;
-        const NativeInts e1 = at_corner[1] + edges.a[1] * ox + edges.b[1] * oy;
-        const NativeInts e2 = at_corner[2] + edges.a[2] * ox + edges.b[2] * oy;
-        const NativeInts biased_or = (e0 + edges.bias[0]) | (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
-        cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
-        cover.e1.part[p] = e1;
-        cover.e2.part[p] = e2;
+        NativeInts offset[3];
+        for (int k = 0; k < 3; ++k) offset[k] = edges.a[k] * ox + edges.b[k] * oy;
+        cover_part(edges, at_corner, offset, columns, rows, p, cover);
     }
     return cover;
 }
@@ -250,13 +267,8 @@ inline void for_each_block(const BlockEdges& edges, int origin_x, int origin_y, 
             cover.part_lo = 0;
             cover.part_hi = kBlockParts - 1;
             for (int p = 0; p < kBlockParts; ++p) {
-                const NativeInts e1 = at_corner[1] + lane_offset[1].part[p];
-                const NativeInts e2 = at_corner[2] + lane_offset[2].part[p];
-                const NativeInts biased_or = (at_corner[0] + edges.bias[0] + lane_offset[0].part[p]) |
-                                             (e1 + edges.bias[1]) | (e2 + edges.bias[2]);
-                cover.inside.part[p] = (biased_or >= 0) & columns.part[p] & rows.part[p];
-                cover.e1.part[p] = e1;
-                cover.e2.part[p] = e2;
+                const NativeInts offset[3] = {lane_offset[0].part[p], lane_offset[1].part[p], lane_offset[2].part[p]};
+                cover_part(edges, at_corner, offset, columns, rows, p, cover);
             }
             block(cover, block_x, block_y);
         }

@@ -111,13 +111,6 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
     // The frame's switches as locals: the compiler would otherwise reload them after every
     // store to the buffers.
     const bool block_path = frame.block_path, any_masked = frame.any_masked;
-    // One sample per pixel: lane l of a tiny triangle's block (row l / 4, column l % 4) holds its
-    // coverage bit row * kTinySpan + column.
-    BlockInts tiny_bit;
-    for (int lane = 0; lane < kBlockLanes; ++lane) {
-        const int column = lane % kBlock, row = lane / kBlock;
-        tiny_bit.set(lane, column < kTinySpan && row < kTinySpan ? int32_t(1u << (row * kTinySpan + column)) : 0);
-    }
     for (size_t c = 0; c < frame.chunk_count; ++c) {
         const Chunk& chunk = chunks[c];
         // The start of a later chunk's records for this tile, a cache miss each otherwise.
@@ -169,7 +162,7 @@ void raster_tile_of(const Frame& frame, const VertexBuffers& vertices, const std
                 const int32_t at1 = s.edges.at_corner[1], at2 = s.edges.at_corner[2];
                 const int32_t a1 = s.edges.a[1], b1 = s.edges.b[1], a2 = s.edges.a[2], b2 = s.edges.b[2];
                 for (int p = 0; p <= part_hi; ++p) {
-                    const NativeInts inside = (tiny_bit.part[p] & int32_t(coverage)) != 0;
+                    const NativeInts inside = (layout.tiny_bit.part[p] & int32_t(coverage)) != 0;
                     if (!any_lane(inside)) continue;
                     const NativeInts ox = layout.offset_x.part[p], oy = layout.offset_y.part[p];
                     depth_test_part(p, first, inside, at1 + a1 * ox + b1 * oy, at2 + a2 * ox + b2 * oy);
